@@ -138,15 +138,18 @@ std::unique_ptr<TaskEnv> makeDoorEnv(const DoorSpec& spec) {
   return std::make_unique<DoorEnv>(spec);
 }
 
-std::unique_ptr<TaskEnv> makeEnv(const std::string& name, const std::string& task,
-                                 std::string* error) {
-  if (name == "door") {
-    DoorSpec d;
-    if (task == "door_close") d.initial_open_deg = 30.0;
-    return makeDoorEnv(d);
+std::unique_ptr<TaskEnv> makeDoorSceneEnv(const EnvOptions& o, std::string* error) {
+  if (!sceneKeysKnown("door", o.scene, {"door_open_deg"}, error)) return nullptr;
+  DoorSpec d;
+  const auto it = o.scene.find("door_open_deg");
+  if (it != o.scene.end()) {
+    if (!(it->second >= 0.0 && it->second <= 60.0)) {
+      if (error) *error = "scene.door_open_deg: must be within 0 .. 60 deg";
+      return nullptr;
+    }
+    d.initial_open_deg = it->second;
   }
-  if (error) *error = "unknown or not yet modelled environment '" + name + "'";
-  return nullptr;
+  return makeDoorEnv(d);
 }
 
 }  // namespace gcmsc::sim

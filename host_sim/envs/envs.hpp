@@ -4,8 +4,10 @@
 // chosen: host_sim/envs/README.md.
 #pragma once
 
+#include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "host_sim/plant/task_env.hpp"
 
@@ -40,12 +42,32 @@ struct DoorSpec {
 
 std::unique_ptr<TaskEnv> makeDoorEnv(const DoorSpec& spec = DoorSpec());
 
-/// An environment by scene name ("door", "oru", "card", "bolt", "dome", "lug"); nullptr and
-/// *error if unknown or not built yet.
-/// `task` selects a start state where a task begins where another ended (door_close starts with
-/// the door open 30 deg, at the end of door_open_auto).
-std::unique_ptr<TaskEnv> makeEnv(const std::string& name, const std::string& task,
-                                 std::string* error);
+/// What a task asks of its scene beyond the primitive: the task name, the gripper action
+/// ([task] gripper: "none", "close", "open") and the [scene] table (start state and scene
+/// parameters, each scene's keys in host_sim/envs/README.md). A scene rejects a key it does not
+/// know, naming it, so that a typo cannot silently run the default.
+struct EnvOptions {
+  std::string task;
+  std::string gripper = "none";
+  std::map<std::string, double> scene;
+};
+
+/// Takes the scene's known keys out of o.scene (helper for the factories): returns false with
+/// *error = "scene.<key>: unknown for scene '<name>' (known: ...)" if any key is left.
+bool sceneKeysKnown(const std::string& name, const std::map<std::string, double>& scene,
+                    const std::vector<std::string>& known, std::string* error);
+
+/// An environment by scene name ("door", "oru", "card", "bolt", "dome", "grapple_lug");
+/// nullptr and *error if unknown, not built, or given a bad [scene] key or value.
+std::unique_ptr<TaskEnv> makeEnv(const std::string& name, const EnvOptions& o, std::string* error);
+
+/// The scenes, one file each (host_sim/envs/<scene>_env.cpp).
+std::unique_ptr<TaskEnv> makeDoorSceneEnv(const EnvOptions& o, std::string* error);
+std::unique_ptr<TaskEnv> makeOruEnv(const EnvOptions& o, std::string* error);
+std::unique_ptr<TaskEnv> makeCardEnv(const EnvOptions& o, std::string* error);
+std::unique_ptr<TaskEnv> makeBoltEnv(const EnvOptions& o, std::string* error);
+std::unique_ptr<TaskEnv> makeDomeEnv(const EnvOptions& o, std::string* error);
+std::unique_ptr<TaskEnv> makeLugEnv(const EnvOptions& o, std::string* error);
 
 /// Joint angles for a T6 pose [rad]: the right-arm, elbow-up, no-flip branch nearest to
 /// Corke's qn. False if unreachable or beyond a joint limit.

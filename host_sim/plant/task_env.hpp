@@ -27,6 +27,9 @@ class TaskEnv {
   /// beginHold() records its state, hold() (every plant step) restores it.
   virtual void beginHold(MujocoSim& sim) { (void)sim; }
   virtual void hold(MujocoSim& sim) { (void)sim; }
+  /// The primitive has started (after the settle): e.g. the gripper begins its close or open
+  /// action from here.
+  virtual void start(MujocoSim& sim) { (void)sim; }
   /// Called before every plant step: writes the environment's own forces (qfrc_applied or
   /// xfrc_applied entries it owns).
   virtual void applyForces(MujocoSim& sim) { (void)sim; }

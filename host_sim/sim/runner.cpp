@@ -141,8 +141,22 @@ RunResult runTask(const taskfile::Task& task, const RunOptions& opt) {
   const double period = params.system.cartesianPeriod;
 
   std::string err;
-  auto env = makeEnv(task.env, task.name, &err);
+  EnvOptions eo;
+  eo.task = task.name;
+  eo.gripper = task.gripper;
+  for (const auto& kv : task.scene) eo.scene[kv.first] = kv.second.value;
+  auto env = makeEnv(task.env, eo, &err);
   if (!env) {
+    // A [scene] key the scene rejects is named with its place in the file.
+    const std::string pre = "scene.";
+    if (err.compare(0, pre.size(), pre) == 0) {
+      const std::string key = err.substr(pre.size(), err.find(':') - pre.size());
+      const auto it = task.scene.find(key);
+      if (it != task.scene.end()) {
+        err = task.file + ":" + std::to_string(it->second.line) + ":" +
+              std::to_string(it->second.column) + ": " + err;
+      }
+    }
     rr.error = err;
     rr.result = "env_unavailable";
     return rr;
@@ -359,6 +373,7 @@ RunResult runTask(const taskfile::Task& task, const RunOptions& opt) {
       return rr;
     }
     rr.started = true;
+    env->start(sim);
   }
   if (log) {
     std::fprintf(log,

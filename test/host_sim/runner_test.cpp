@@ -106,5 +106,28 @@ TEST(Runner, AnUnmodelledEnvironmentDoesNotStart) {
   EXPECT_EQ(r.result, "env_unavailable");
 }
 
+TEST(Runner, AnUnknownSceneKeyIsNamedWithItsPlaceAndNothingStarts) {
+  auto l = taskfile::loadFile("tasks/paper/door_close.toml");
+  ASSERT_TRUE(l.ok());
+  taskfile::Task t = *l.task;
+  t.scene["door_opne_deg"] = taskfile::SceneValue{30.0, 44, 1};
+  const RunResult r = runTask(t, RunOptions{});
+  EXPECT_FALSE(r.started);
+  EXPECT_EQ(r.result, "env_unavailable");
+  EXPECT_NE(r.error.find("tasks/paper/door_close.toml:44:1: scene.door_opne_deg: unknown"),
+            std::string::npos)
+      << r.error;
+}
+
+TEST(Runner, ASceneValueOutOfRangeDoesNotStart) {
+  auto l = taskfile::loadFile("tasks/paper/door_close.toml");
+  ASSERT_TRUE(l.ok());
+  taskfile::Task t = *l.task;
+  t.scene["door_open_deg"].value = 75.0;
+  const RunResult r = runTask(t, RunOptions{});
+  EXPECT_FALSE(r.started);
+  EXPECT_NE(r.error.find("scene.door_open_deg"), std::string::npos) << r.error;
+}
+
 }  // namespace
 }  // namespace gcmsc::sim

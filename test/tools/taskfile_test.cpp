@@ -175,6 +175,23 @@ TEST(TaskFile, FullFileLoads) {
   EXPECT_TRUE(sel[0] && sel[1] && !sel[2] && !sel[3] && !sel[4] && sel[5]);
 }
 
+TEST(TaskFileScene, NumbersAreKeptWithTheirPlace) {
+  LoadResult r =
+      loadString(kFull + "\n[scene]\ndoor_open_deg = 30.0\ncard_travel_mm = -2\n", "t.toml");
+  ASSERT_TRUE(r.ok()) << r.errorText();
+  ASSERT_EQ(r.task->scene.size(), 2u);
+  EXPECT_DOUBLE_EQ(r.task->scene.at("door_open_deg").value, 30.0);
+  EXPECT_DOUBLE_EQ(r.task->scene.at("card_travel_mm").value, -2.0);
+  EXPECT_GT(r.task->scene.at("card_travel_mm").line, r.task->scene.at("door_open_deg").line);
+}
+
+TEST(TaskFileScene, ANonNumberIsAnErrorAtItsKey) {
+  LoadResult r = loadString(kFull + "\n[scene]\ndoor_open_deg = \"open\"\n", "t.toml");
+  EXPECT_FALSE(r.ok());
+  ASSERT_EQ(r.errors.size(), 1u) << r.errorText();
+  EXPECT_EQ(r.errors[0].key, "scene.door_open_deg");
+}
+
 // ---- one test per unit: the value lands in SI in the right field -------------------------
 
 TEST(TaskFileUnits, Millimetre) {

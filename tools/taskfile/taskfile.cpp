@@ -102,7 +102,18 @@ struct Loader {
   void readSprings(Section& s);
   void readMonitor(Section& s);
   void readOperator(Section& s);
+  void readScene(Section& s);
 };
+
+void Loader::readScene(Section& s) {
+  for (const std::string& k : s.keys()) {
+    if (auto v = s.number(k, Need::kRequired, anyFinite("scene unit"))) {
+      const auto w = s.where(k);
+      task.scene[k] = SceneValue{*v, w.first, w.second};
+    }
+  }
+  s.finish();
+}
 
 void Loader::readTask(Section& s) {
   if (auto v = s.string("name", Need::kRequired)) {
@@ -408,6 +419,8 @@ void Loader::run(const toml::table& root) {
   if (mon.present()) readMonitor(mon);
   Section op = top.table("operator", Need::kOptional);
   if (op.present()) readOperator(op);
+  Section scene = top.table("scene", Need::kOptional);
+  if (scene.present()) readScene(scene);
   top.finish();
 }
 

@@ -8,6 +8,7 @@
 // a file with any error yields no Task, so nothing can run from it.
 #pragma once
 
+#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -36,6 +37,15 @@ struct OperatorScript {
   Vec6 offsetAt(double t) const;
 };
 
+/// One [scene] value: a number in the scene's own documented unit (the key names it, e.g.
+/// door_open_deg), with where it stands in the file so that host_sim can report a key its
+/// scene does not know as file:line:column.
+struct SceneValue {
+  double value = 0.0;
+  int line = 0;
+  int column = 0;
+};
+
 struct Task {
   std::string file;   ///< path as given to loadFile
   std::string name;   ///< [task] name
@@ -43,6 +53,9 @@ struct Task {
   std::string notes;  ///< [task] notes (may be empty)
   /// [task] gripper: what host_sim's gripper does during the task ("none", "close", "open").
   std::string gripper = "none";
+  /// [scene]: start state and parameters of the host_sim environment (scene-specific keys,
+  /// checked by the scene; host_sim/envs/README.md lists them). Not part of the primitive.
+  std::map<std::string, SceneValue> scene;
   GcmscParams params;  ///< SI, validated
   OperatorScript operator_script;
 };

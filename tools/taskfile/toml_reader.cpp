@@ -396,6 +396,16 @@ std::vector<Section> Section::tables(std::string_view key, Need need) {
   return out;
 }
 
+std::vector<std::string> Section::keys() const {
+  std::vector<std::string> out;
+  if (!table_) return out;
+  for (auto&& [k, v] : *table_) {
+    (void)v;
+    out.push_back(std::string(k.str()));
+  }
+  return out;
+}
+
 void Section::finish() {
   if (!table_) return;
   for (auto&& [k, v] : *table_) {

@@ -89,6 +89,9 @@ class Section {
   /// An array of tables ([[a.b]] or [ {..}, {..} ]): one Section each.
   std::vector<Section> tables(std::string_view key, Need need);
 
+  /// The keys of this table in file order (empty when absent).
+  std::vector<std::string> keys() const;
+
   /// Unknown keys in this table become errors. Call once, after every getter.
   void finish();
 

@@ -1,0 +1,15 @@
+// bolt under a socket scene. NOT BUILT YET: the factory reports env_unavailable.
+#include <memory>
+#include <string>
+
+#include "host_sim/envs/envs.hpp"
+
+namespace gcmsc::sim {
+
+std::unique_ptr<TaskEnv> makeBoltEnv(const EnvOptions& o, std::string* error) {
+  (void)o;
+  if (error) *error = "environment 'bolt' is not modelled yet";
+  return nullptr;
+}
+
+}  // namespace gcmsc::sim

@@ -1,0 +1,15 @@
+// ORU in its passive connector scene. NOT BUILT YET: the factory reports env_unavailable.
+#include <memory>
+#include <string>
+
+#include "host_sim/envs/envs.hpp"
+
+namespace gcmsc::sim {
+
+std::unique_ptr<TaskEnv> makeOruEnv(const EnvOptions& o, std::string* error) {
+  (void)o;
+  if (error) *error = "environment 'oru' is not modelled yet";
+  return nullptr;
+}
+
+}  // namespace gcmsc::sim
