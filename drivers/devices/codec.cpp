@@ -9,24 +9,34 @@ namespace gcmsc::can {
 using protocol::Message;
 using protocol::Signal;
 
+// Little-endian (Intel) signals: bit i of the raw value is bit start_bit + i of the payload.
+// Works a byte at a time (at most 9 pieces for 64 bits); the same bits as bit by bit.
 std::uint64_t extractRaw(const std::uint8_t* data, const Signal& s) noexcept {
   std::uint64_t raw = 0;
-  for (std::uint32_t i = 0; i < s.bit_len; ++i) {
+  std::uint32_t i = 0;
+  while (i < s.bit_len) {
     const std::uint32_t bit = s.start_bit + i;
-    if ((data[bit / 8u] >> (bit % 8u)) & 1u) raw |= std::uint64_t{1} << i;
+    const std::uint32_t off = bit % 8u;
+    const std::uint32_t n = (8u - off) < (s.bit_len - i) ? (8u - off) : (s.bit_len - i);
+    const std::uint32_t piece =
+        (static_cast<std::uint32_t>(data[bit / 8u]) >> off) & ((1u << n) - 1u);
+    raw |= std::uint64_t{piece} << i;
+    i += n;
   }
   return raw;
 }
 
 void insertRaw(std::uint8_t* data, const Signal& s, std::uint64_t raw) noexcept {
-  for (std::uint32_t i = 0; i < s.bit_len; ++i) {
+  std::uint32_t i = 0;
+  while (i < s.bit_len) {
     const std::uint32_t bit = s.start_bit + i;
-    const auto mask = static_cast<std::uint8_t>(1u << (bit % 8u));
-    if ((raw >> i) & 1u) {
-      data[bit / 8u] = static_cast<std::uint8_t>(data[bit / 8u] | mask);
-    } else {
-      data[bit / 8u] = static_cast<std::uint8_t>(data[bit / 8u] & ~mask);
-    }
+    const std::uint32_t off = bit % 8u;
+    const std::uint32_t n = (8u - off) < (s.bit_len - i) ? (8u - off) : (s.bit_len - i);
+    const std::uint32_t mask = ((1u << n) - 1u) << off;
+    const auto piece = static_cast<std::uint32_t>((raw >> i) & ((std::uint64_t{1} << n) - 1u))
+                       << off;
+    data[bit / 8u] = static_cast<std::uint8_t>((data[bit / 8u] & ~mask) | piece);
+    i += n;
   }
 }
 
@@ -62,6 +72,11 @@ EncodeStatus encodeAll(const Message& m, const double (&values)[N], Frame& f) {
   return EncodeStatus::kOk;
 }
 
+// std::ldexp(1.0, k) without the libm call for the usual k = 0..63 (exact either way).
+double pow2(int k) {
+  return k >= 0 && k < 64 ? static_cast<double>(std::uint64_t{1} << k) : std::ldexp(1.0, k);
+}
+
 DecodeStatus checkHeader(const Frame& f, const Message& m) {
   if (f.id != m.id) return DecodeStatus::kWrongId;
   if (f.isFd() != m.fd) return DecodeStatus::kWrongFormat;
@@ -85,9 +100,8 @@ EncodeStatus setPhysical(std::uint8_t* data, const Signal& s, double value) noex
     return EncodeStatus::kOutOfRange;
   }
   const double r = std::nearbyint((value - s.offset) / s.scale);
-  const double lo = s.is_signed ? -std::ldexp(1.0, s.bit_len - 1) : 0.0;
-  const double hi =
-      s.is_signed ? std::ldexp(1.0, s.bit_len - 1) - 1.0 : std::ldexp(1.0, s.bit_len) - 1.0;
+  const double lo = s.is_signed ? -pow2(s.bit_len - 1) : 0.0;
+  const double hi = s.is_signed ? pow2(s.bit_len - 1) - 1.0 : pow2(s.bit_len) - 1.0;
   if (r < lo || r > hi) return EncodeStatus::kOutOfRange;
   const std::uint64_t raw = s.is_signed ? static_cast<std::uint64_t>(static_cast<std::int64_t>(r))
                                         : static_cast<std::uint64_t>(r);

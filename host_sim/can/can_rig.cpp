@@ -32,6 +32,20 @@ CanRig::CanRig(const can::ForceCalibration& cal) noexcept
                  &buses_[p::kAmplifierBus[3]].port(amplifierPortOf(3)),
                  &buses_[p::kAmplifierBus[4]].port(amplifierPortOf(4)),
                  &buses_[p::kAmplifierBus[5]].port(amplifierPortOf(5))},
+      device_ports_{&buses_[p::kEncoderBus[0]].port(encoderPortOf(0)),
+                    &buses_[p::kEncoderBus[1]].port(encoderPortOf(1)),
+                    &buses_[p::kEncoderBus[2]].port(encoderPortOf(2)),
+                    &buses_[p::kEncoderBus[3]].port(encoderPortOf(3)),
+                    &buses_[p::kEncoderBus[4]].port(encoderPortOf(4)),
+                    &buses_[p::kEncoderBus[5]].port(encoderPortOf(5)),
+                    &buses_[p::kAmplifierBus[0]].port(amplifierPortOf(0)),
+                    &buses_[p::kAmplifierBus[1]].port(amplifierPortOf(1)),
+                    &buses_[p::kAmplifierBus[2]].port(amplifierPortOf(2)),
+                    &buses_[p::kAmplifierBus[3]].port(amplifierPortOf(3)),
+                    &buses_[p::kAmplifierBus[4]].port(amplifierPortOf(4)),
+                    &buses_[p::kAmplifierBus[5]].port(amplifierPortOf(5)),
+                    &buses_[p::kForceSensorBus].port(kForcePort),
+                    &buses_[p::kHandControllerBus].port(kHandPort)},
       devices_(enc_ports_, amp_ports_, buses_[p::kForceSensorBus].port(kForcePort),
                buses_[p::kHandControllerBus].port(kHandPort), cal),
       master_(master_ports_, cal, 0) {
@@ -48,9 +62,27 @@ void CanRig::setSink(FrameSink* sink) noexcept {
 }
 
 void CanRig::runTo(std::int64_t t_ns) noexcept {
-  // Bounded: one iteration per kStepNs of simulated time.
+  // Bounded: at most one iteration per kStepNs of simulated time.
   while (now_ < t_ns) {
-    const std::int64_t next = now_ + kStepNs < t_ns ? now_ + kStepNs : t_ns;
+    std::int64_t next = now_ + kStepNs < t_ns ? now_ + kStepNs : t_ns;
+    // Skip to the first step of the grid (now_ + k kStepNs, capped at t_ns) at which a device
+    // can act: a frame completes (lower bound: SimBus::nextEventNs) or a heartbeat is due. The
+    // steps in between would find every RX queue empty and no heartbeat due.
+    bool rx_pending = false;
+    for (const SimPort* port : device_ports_) rx_pending = rx_pending || port->rxPending() > 0;
+    if (!rx_pending) {
+      std::int64_t wake = devices_.heartbeatDueNs();
+      for (const auto& b : buses_) wake = b.nextEventNs() < wake ? b.nextEventNs() : wake;
+      if (wake > next) {
+        if (wake >= t_ns) {
+          next = t_ns;
+        } else {
+          const std::int64_t k = (wake - now_ + kStepNs - 1) / kStepNs;
+          next = now_ + k * kStepNs;
+          if (next > t_ns) next = t_ns;
+        }
+      }
+    }
     for (auto& b : buses_) b.advanceTo(next);
     now_ = next;
     devices_.step(now_, plant_);

@@ -9,7 +9,10 @@
 //   rig.actuation();                          // torques the amplifiers apply from the next SYNC
 //
 // Time is simulated: the buses advance in steps of kStepNs, and each device answers at the
-// first step after a frame reaches it (device latency <= kStepNs).
+// first step after a frame reaches it (device latency <= kStepNs). Steps in which no device can
+// act (no frame completes on any bus, no RX queue holds a frame, no heartbeat is due) are
+// skipped: the devices would do nothing in them, so the frames and their times are the same as
+// when every step is taken (a ~40x cheaper rig; see host_sim/sim/README.md).
 #pragma once
 
 #include <cstdint>
@@ -50,6 +53,7 @@ class CanRig {
   can::Bus* master_ports_[can::protocol::kBusCount];
   can::Bus* enc_ports_[6];
   can::Bus* amp_ports_[6];
+  SimPort* device_ports_[14];  ///< every device's port (RX pending => step next)
   DeviceEmulators devices_;
   can::CanMaster master_;
   can::CanSupervisor supervisor_;

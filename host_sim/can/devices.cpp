@@ -1,6 +1,7 @@
 #include "host_sim/can/devices.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "core/eigen.hpp"
 
@@ -24,6 +25,11 @@ void NodeEmu::heartbeat(std::int64_t now_ns) noexcept {
   (void)can::encodeHeartbeat(node_, p::kNmtOperational, f);
   send(f);
   next_hb_ns_ = now_ns + std::int64_t{p::kHeartbeatPeriodUs} * 1000;
+}
+
+std::int64_t NodeEmu::heartbeatDueNs() const noexcept {
+  return faults.mute || faults.no_heartbeat ? std::numeric_limits<std::int64_t>::max()
+                                            : next_hb_ns_;
 }
 
 std::uint8_t NodeEmu::pdoCounter(std::uint8_t sync) const noexcept {
@@ -255,6 +261,14 @@ void DeviceEmulators::step(std::int64_t now_ns, const CanPlantState& plant) noex
   for (auto& x : amp_) x.step(now_ns, plant);
   fts_.step(now_ns, plant);
   hc_.step(now_ns, plant);
+}
+
+std::int64_t DeviceEmulators::heartbeatDueNs() const noexcept {
+  std::int64_t t = fts_.heartbeatDueNs();
+  if (hc_.heartbeatDueNs() < t) t = hc_.heartbeatDueNs();
+  for (const auto& x : enc_) t = x.heartbeatDueNs() < t ? x.heartbeatDueNs() : t;
+  for (const auto& x : amp_) t = x.heartbeatDueNs() < t ? x.heartbeatDueNs() : t;
+  return t;
 }
 
 CanActuation DeviceEmulators::actuation() const noexcept {

@@ -46,6 +46,9 @@ class NodeEmu {
   NodeFaults faults;
   [[nodiscard]] std::uint32_t node() const noexcept { return node_; }
   [[nodiscard]] std::uint32_t syncsSeen() const noexcept { return syncs_; }
+  /// Earliest step() time at which this node sends a heartbeat (INT64_MAX: none while muted).
+  /// With an empty RX queue and now < heartbeatDueNs(), step() does nothing.
+  [[nodiscard]] std::int64_t heartbeatDueNs() const noexcept;
 
  protected:
   NodeEmu(can::Bus& port, std::uint32_t node) noexcept : port_(&port), node_(node) {}
@@ -139,6 +142,8 @@ class DeviceEmulators {
                   can::Bus& fts_port, can::Bus& hc_port, const can::ForceCalibration& cal) noexcept;
   void step(std::int64_t now_ns, const CanPlantState& plant) noexcept;
   [[nodiscard]] CanActuation actuation() const noexcept;
+  /// Earliest heartbeatDueNs() of the fourteen nodes.
+  [[nodiscard]] std::int64_t heartbeatDueNs() const noexcept;
   EncoderEmu& encoder(int j) noexcept { return enc_[j]; }
   AmplifierEmu& amplifier(int j) noexcept { return amp_[j]; }
   ForceSensorEmu& forceSensor() noexcept { return fts_; }

@@ -1,5 +1,7 @@
 #include "host_sim/can/sim_bus.hpp"
 
+#include <limits>
+
 #include "core/assert.hpp"
 
 namespace gcmsc::hostsim {
@@ -108,6 +110,22 @@ bool SimBus::addFault(const FaultRule& r) noexcept {
     }
   }
   return false;
+}
+
+std::int64_t SimBus::nextEventNs() const noexcept {
+  if (busy_) return current_end_;
+  std::int64_t t = std::numeric_limits<std::int64_t>::max();
+  for (const auto& r : rules_) {
+    if (r.kind == FaultKind::kBabble && !ports_[r.port].bus_off_) return idle_since_;
+  }
+  for (const auto& p : ports_) {
+    if (p.bus_off_) continue;
+    for (int i = 0; i < p.tx_count_; ++i) {
+      const std::int64_t r = p.tx_[i].ready_ns < idle_since_ ? idle_since_ : p.tx_[i].ready_ns;
+      if (r < t) t = r;
+    }
+  }
+  return t;
 }
 
 void SimBus::clearFaults() noexcept {

@@ -60,6 +60,7 @@ class SimPort final : public can::Bus {
   [[nodiscard]] can::RestartStatus restart() noexcept override;
   [[nodiscard]] bool fdEnabled() const noexcept override;
   [[nodiscard]] int txPending() const noexcept { return tx_count_; }
+  [[nodiscard]] int rxPending() const noexcept { return rx_count_; }
 
  private:
   friend class SimBus;
@@ -104,6 +105,10 @@ class SimBus {
   void advanceTo(std::int64_t t_ns) noexcept;
   [[nodiscard]] std::int64_t now() const noexcept { return now_; }
   [[nodiscard]] bool idle() const noexcept { return !busy_; }
+  /// Lower bound of the next instant a frame can complete on this bus (end of the frame on the
+  /// wire, else the earliest instant a queued frame can start; INT64_MAX: nothing queued). Lets
+  /// CanRig skip servo-grid steps in which no device can receive anything.
+  [[nodiscard]] std::int64_t nextEventNs() const noexcept;
 
   /// Adds a fault rule; false if the table is full (kSimMaxFaultRules).
   [[nodiscard]] bool addFault(const FaultRule& r) noexcept;
