@@ -133,79 +133,56 @@ std::string resultJson(const taskfile::Task& task, const RunResult& r, double pe
   return b;
 }
 
-RunResult runTask(const taskfile::Task& task, const RunOptions& opt) {
+// The runner's state: everything runTask() kept in locals, so that the loop can be stepped one
+// servo tick at a time (gcmsc-sim --remote, gcmsc-umi simulate) as well as run to the end.
+struct SimRunner::Impl {
+  const taskfile::Task& task;
+  RunOptions opt;
   RunResult rr;
   const ArmModel<6> arm = puma560::model();
-  GcmscParams params = task.params;
-  if (opt.cartesian_period_s > 0.0) params.system.cartesianPeriod = opt.cartesian_period_s;
-  const double period = params.system.cartesianPeriod;
-
-  std::string err;
-  EnvOptions eo;
-  eo.task = task.name;
-  eo.gripper = task.gripper;
-  for (const auto& kv : task.scene) eo.scene[kv.first] = kv.second.value;
-  auto env = makeEnv(task.env, eo, &err);
-  if (!env) {
-    // A [scene] key the scene rejects is named with its place in the file.
-    const std::string pre = "scene.";
-    if (err.compare(0, pre.size(), pre) == 0) {
-      const std::string key = err.substr(pre.size(), err.find(':') - pre.size());
-      const auto it = task.scene.find(key);
-      if (it != task.scene.end()) {
-        err = task.file + ":" + std::to_string(it->second.line) + ":" +
-              std::to_string(it->second.column) + ": " + err;
-      }
-    }
-    rr.error = err;
-    rr.result = "env_unavailable";
-    return rr;
-  }
-  auto plant = ArmPlant::create(arm, *env, defaultPlantSpec(), &err);
-  if (!plant) {
-    rr.error = err;
-    rr.result = "env_unavailable";
-    return rr;
-  }
-  rr.env_unit = env->envUnit();
-  // System parameters describe the hardware: the F/T sensor's mounting comes from the plant,
-  // as a real system takes it from its configuration, whatever the task file says.
-  params.system.trSensor = plant->trSensor();
-
+  double period = 0.0;  ///< Cartesian period of the current (or last) primitive [s]
+  std::unique_ptr<TaskEnv> env;
+  std::unique_ptr<ArmPlant> plant;
   std::FILE* log = nullptr;
-  if (!opt.out_dir.empty()) {
-    if (!makeDirs(opt.out_dir)) {
-      rr.error = "cannot create output directory " + opt.out_dir;
-      rr.result = "io_error";
-      return rr;
-    }
-    log = std::fopen((opt.out_dir + "/log.csv").c_str(), "w");
-  }
-
-  // CAN path: the rig (buses, drivers, device emulators) and the optional candump log.
+  bool log_header = false;
   std::unique_ptr<hostsim::CanRig> rig;
   std::unique_ptr<hostsim::CandumpLogger> can_logger;
   std::FILE* can_log = nullptr;
   std::int64_t t_ns = 0;  // bus time of the next SYNC
-  if (!opt.direct) {
-    rr.path = "can";
-    rig = std::make_unique<hostsim::CanRig>(hostsim::exampleForceCalibration());
-    if (!opt.can_log.empty()) {
-      can_log = std::fopen(opt.can_log.c_str(), "w");
-      if (!can_log) {
-        rr.error = "cannot write CAN log " + opt.can_log;
-        rr.result = "io_error";
-        if (log) std::fclose(log);
-        return rr;
-      }
-      can_logger = std::make_unique<hostsim::CandumpLogger>(can_log);
-      rig->setSink(can_logger.get());
-    }
-  }
   const JointVec<6> hand0 = JointVec<6>::Zero();
+  std::unique_ptr<JointServo<6>> servo;
+  std::chrono::steady_clock::time_point wall0;
+  SimFault fault = SimFault::kNone;
+  Vec6 settle_mean = Vec6::Zero();
+  bool have_settle_mean = false;
+  bool biased = false;
+  Vec6 bias = Vec6::Zero();
+  std::unique_ptr<Gcmsc> prim;
+  // Per primitive.
+  int ticks_per_cycle = 1;
+  Transform tr_nom = Transform::Identity(), tr_force = Transform::Identity();
+  Transform force0 = Transform::Identity(), nom0 = Transform::Identity();
+  std::size_t vel_window = 1;
+  std::deque<Vec3> trdel_hist;
+  GcmscOutputs out;
+  GcmscResult res = GcmscResult::kIdle;
+  double next_progress = 0.0;
+  std::uint64_t tick = 0;
+  bool timed_out = false;
+  bool cycle = false;  ///< the last tick() ran a Cartesian cycle
+
+  Impl(const taskfile::Task& t, const RunOptions& o) : task(t), opt(o) {
+    period =
+        opt.cartesian_period_s > 0.0 ? opt.cartesian_period_s : task.params.system.cartesianPeriod;
+  }
+  ~Impl() {
+    finishCanLog();
+    if (log) std::fclose(log);
+  }
+
   // Sensors of one servo cycle. CAN path: SYNC, devices sample the plant, drivers decode;
   // returns true when CanSupervisor reports a typed fault for this cycle.
-  auto sense = [&](double t_task, Sample& smp) -> bool {
+  bool sense(double t_task, Sample& smp) {
     const JointVec<6> hand_q = hand0 + task.operator_script.offsetAt(t_task);
     if (!rig) {
       smp.q = plant->measuredJoints();
@@ -244,10 +221,10 @@ RunResult runTask(const taskfile::Task& task, const RunOptions& opt) {
                   !f.has(can::kFaultHandControllerLost);
     smp.hand_age = delivery;
     return f.any();
-  };
+  }
   // Torque commands of this cycle. CAN path: RPDOs to the amplifiers (enable sequence in the
   // controlword), the bus runs to the next SYNC; returns the torques the amplifiers apply.
-  auto command = [&](const JointVec<6>& tau) -> JointVec<6> {
+  JointVec<6> command(const JointVec<6>& tau) {
     if (!rig) return tau;
     can::AmplifierCommand amps[6];
     for (int j = 0; j < 6; ++j) {
@@ -264,13 +241,83 @@ RunResult runTask(const taskfile::Task& task, const RunOptions& opt) {
     JointVec<6> applied;
     for (int j = 0; j < 6; ++j) applied(j) = a.joint_torque_nm[j];
     return applied;
-  };
-  auto finishCanLog = [&]() {
+  }
+  void finishCanLog() {
     if (can_logger) rr.can_frames = can_logger->lines();
     if (rig) rig->setSink(nullptr);
     if (can_log) std::fclose(can_log);
     can_log = nullptr;
-  };
+  }
+  /// Ends a failed setup or start: files closed, result.json written.
+  void failEarly() {
+    finishCanLog();
+    if (log) std::fclose(log);
+    log = nullptr;
+    writeResult(opt.out_dir, resultJson(task, rr, period));
+  }
+
+  bool setup();
+  ValidationError start(const GcmscParams& p);
+  void step();
+  RunResult finish();
+};
+
+bool SimRunner::Impl::setup() {
+  std::string err;
+  EnvOptions eo;
+  eo.task = task.name;
+  eo.gripper = task.gripper;
+  for (const auto& kv : task.scene) eo.scene[kv.first] = kv.second.value;
+  env = makeEnv(task.env, eo, &err);
+  if (!env) {
+    // A [scene] key the scene rejects is named with its place in the file.
+    const std::string pre = "scene.";
+    if (err.compare(0, pre.size(), pre) == 0) {
+      const std::string key = err.substr(pre.size(), err.find(':') - pre.size());
+      const auto it = task.scene.find(key);
+      if (it != task.scene.end()) {
+        err = task.file + ":" + std::to_string(it->second.line) + ":" +
+              std::to_string(it->second.column) + ": " + err;
+      }
+    }
+    rr.error = err;
+    rr.result = "env_unavailable";
+    return false;
+  }
+  plant = ArmPlant::create(arm, *env, defaultPlantSpec(), &err);
+  if (!plant) {
+    rr.error = err;
+    rr.result = "env_unavailable";
+    return false;
+  }
+  rr.env_unit = env->envUnit();
+
+  if (!opt.out_dir.empty()) {
+    if (!makeDirs(opt.out_dir)) {
+      rr.error = "cannot create output directory " + opt.out_dir;
+      rr.result = "io_error";
+      return false;
+    }
+    log = std::fopen((opt.out_dir + "/log.csv").c_str(), "w");
+  }
+
+  // CAN path: the rig (buses, drivers, device emulators) and the optional candump log.
+  if (!opt.direct) {
+    rr.path = "can";
+    rig = std::make_unique<hostsim::CanRig>(hostsim::exampleForceCalibration());
+    if (!opt.can_log.empty()) {
+      can_log = std::fopen(opt.can_log.c_str(), "w");
+      if (!can_log) {
+        rr.error = "cannot write CAN log " + opt.can_log;
+        rr.result = "io_error";
+        if (log) std::fclose(log);
+        log = nullptr;
+        return false;
+      }
+      can_logger = std::make_unique<hostsim::CandumpLogger>(can_log);
+      rig->setSink(can_logger.get());
+    }
+  }
   // CAN path: the amplifiers go through the CiA 402 enable sequence with the brakes on (the
   // plant does not move) until every node reports and no typed fault remains.
   if (rig) {
@@ -288,10 +335,8 @@ RunResult runTask(const taskfile::Task& task, const RunOptions& opt) {
       rr.error = "CAN: the devices did not become ready (" + rr.can_fault + ")";
       rr.result = toString(GcmscResult::kSensorFault);
       rr.code = GcmscResult::kSensorFault;
-      finishCanLog();
-      if (log) std::fclose(log);
-      writeResult(opt.out_dir, resultJson(task, rr, period));
-      return rr;
+      failEarly();
+      return false;
     }
   }
 
@@ -299,23 +344,21 @@ RunResult runTask(const taskfile::Task& task, const RunOptions& opt) {
       servoGainsForBandwidth(arm, env->startJoints(), kServoBandwidthHz, 0.8);
   const ArmModel<6> loaded =
       withPayload(arm, env->loadMass(arm) + 0.3, env->loadCom(arm));  // + sensor body
-  JointServo<6> servo(loaded, gains, kServoPeriod);
-  servo.reset(plant->measuredJoints());
+  servo = std::make_unique<JointServo<6>>(loaded, gains, kServoPeriod);
+  servo->reset(plant->measuredJoints());
 
   MujocoSim& sim = plant->sim();
-  const int grasp = sim.equalityId("grasp");
-  const auto wall0 = std::chrono::steady_clock::now();
+  wall0 = std::chrono::steady_clock::now();
 
   // Settle with the grasp closed and the environment held still; then bias the F/T sensor so
   // that its reading minus massProp's weight is zero (an operator biases the sensor before a
-  // task). Biasing with the grasp open would leave the gripper's weight, which the grasped
-  // object then carries, as an apparent contact force.
-  (void)grasp;
+  // task; start() does it with the first primitive's massProp). Biasing with the grasp open
+  // would leave the gripper's weight, which the grasped object then carries, as an apparent
+  // contact force.
   env->beginHold(sim);
   const int settle_ticks = static_cast<int>(std::lround(opt.settle_s / kServoPeriod));
   Vec6 sum = Vec6::Zero();
   int nsum = 0;
-  SimFault fault = SimFault::kNone;
   bool settle_can_fault = false;
   for (int k = 0; k < settle_ticks && fault == SimFault::kNone; ++k) {
     Sample smp;
@@ -324,7 +367,7 @@ RunResult runTask(const taskfile::Task& task, const RunOptions& opt) {
       break;
     }
     JointVec<6> tau;
-    (void)servo.step(smp.q, tau);
+    (void)servo->step(smp.q, tau);
     fault = plant->tick(command(tau));
     env->hold(sim);
     if (k >= settle_ticks * 3 / 5) {
@@ -339,74 +382,82 @@ RunResult runTask(const taskfile::Task& task, const RunOptions& opt) {
     rr.result = toString(GcmscResult::kSensorFault);
     rr.code = GcmscResult::kSensorFault;
     rr.sim_s = plant->time();
-    finishCanLog();
-    if (log) std::fclose(log);
-    writeResult(opt.out_dir, resultJson(task, rr, period));
-    return rr;
+    failEarly();
+    return false;
   }
-  Vec6 bias = Vec6::Zero();
   if (nsum > 0) {
-    bias = sum / nsum - loadWeightOnSensor(params.force.massProp.mass, params.force.massProp.com,
-                                           plant->sensorPose(), params.system.trSensor);
+    settle_mean = sum / nsum;
+    have_settle_mean = true;
   }
-
-  auto prim = std::make_unique<Gcmsc>(arm);
-  Sample smp0;
-  if (rig) {
-    smp0.q = JointVec<6>::Zero();
-    for (int j = 0; j < 6; ++j) smp0.q(j) = rig->master().encoder(j).angle_rad;
-  } else {
-    smp0.q = plant->measuredJoints();
-  }
-  const JointVec<6> q_start = smp0.q;
+  prim = std::make_unique<Gcmsc>(arm);
   rr.env_start = rr.env_min = rr.env_max = rr.env_final = plant->env();
-  if (fault == SimFault::kNone) {
-    const ValidationError ve = prim->start(params, q_start);
-    if (!ve.ok()) {
-      rr.error =
-          std::string("start rejected: ") + taskfile::keyFor(ve.field) + ": " + toString(ve.reason);
-      rr.result = toString(GcmscResult::kInvalidParameters);
-      rr.code = GcmscResult::kInvalidParameters;
-      finishCanLog();
-      if (log) std::fclose(log);
-      writeResult(opt.out_dir, resultJson(task, rr, period));
-      return rr;
-    }
-    rr.started = true;
-    env->start(sim);
+  ticks_per_cycle = std::max(1, static_cast<int>(std::lround(period / kServoPeriod)));
+  return true;
+}
+
+ValidationError SimRunner::Impl::start(const GcmscParams& p_in) {
+  GcmscParams params = p_in;
+  // System parameters describe the hardware: the F/T sensor's mounting comes from the plant,
+  // as a real system takes it from its configuration, whatever the task file says.
+  params.system.trSensor = plant->trSensor();
+  if (!biased && have_settle_mean) {
+    bias = settle_mean - loadWeightOnSensor(params.force.massProp.mass, params.force.massProp.com,
+                                            plant->sensorPose(), params.system.trSensor);
   }
-  if (log) {
+  JointVec<6> q_start;
+  if (rig) {
+    q_start = JointVec<6>::Zero();
+    for (int j = 0; j < 6; ++j) q_start(j) = rig->master().encoder(j).angle_rad;
+  } else {
+    q_start = plant->measuredJoints();
+  }
+  const ValidationError ve = prim->start(params, q_start);
+  if (!ve.ok()) return ve;
+  biased = true;
+  rr.started = true;
+  env->start(plant->sim());
+  period = params.system.cartesianPeriod;
+  ticks_per_cycle = std::max(1, static_cast<int>(std::lround(period / kServoPeriod)));
+  tr_nom = params.trajectory.trNom;
+  tr_force = params.force.trForce;
+  // Window for the force-driven speed: 50 ms whatever the period, so 1 ms and 10 ms agree.
+  vel_window = static_cast<std::size_t>(std::max(1, static_cast<int>(std::lround(0.05 / period))));
+  trdel_hist.clear();
+  rr.cycles = 0;
+  next_progress = 0.0;
+  tick = 0;
+  timed_out = false;
+  res = GcmscResult::kRunning;
+  if (log && !log_header) {
+    log_header = true;
     std::fprintf(log,
                  "t,segment,cmd_x,cmd_y,cmd_z,cmd_rx,cmd_ry,cmd_rz,meas_x,meas_y,meas_z,meas_rx,"
                  "meas_ry,meas_rz,trdel_x,trdel_y,trdel_z,trdel_rx,trdel_ry,trdel_rz,fx,fy,fz,mx,"
                  "my,mz,q1,q2,q3,q4,q5,q6,env,force_dx,force_dy,force_dz,nom_rot,force_rot\n");
   }
+  return ve;
+}
 
-  const int ticks_per_cycle = std::max(1, static_cast<int>(std::lround(period / kServoPeriod)));
-  const Transform tr_nom = params.trajectory.trNom;
-  const Transform tr_force = params.force.trForce;
-  Transform force0 = Transform::Identity(), nom0 = Transform::Identity();
-  // Window for the force-driven speed: 50 ms whatever the period, so 1 ms and 10 ms agree.
-  const std::size_t vel_window =
-      static_cast<std::size_t>(std::max(1, static_cast<int>(std::lround(0.05 / period))));
-  std::deque<Vec3> trdel_hist;
-  GcmscOutputs out;
-  GcmscResult res = fault == SimFault::kNone ? GcmscResult::kRunning : GcmscResult::kIdle;
-  double next_progress = 0.0;
-  std::uint64_t tick = 0;
-  while (fault == SimFault::kNone && res == GcmscResult::kRunning) {
-    Sample smp;
-    const double t_task = prim->status().time;
-    if (sense(t_task, smp)) {
-      // A typed CAN fault ends the primitive within this servo cycle (issue 5, item 8).
-      rr.can_fault_bits = rig->faults().bits;
-      rr.can_fault = canFaultNames(rr.can_fault_bits);
-      rr.error = "CAN fault: " + rr.can_fault;
-      prim->abort(GcmscResult::kSensorFault);
-      res = prim->result();
-      break;
-    }
-    if (tick % static_cast<std::uint64_t>(ticks_per_cycle) == 0) {
+// One servo tick. While a primitive runs, it steps on its Cartesian period boundaries; when it
+// has ended (or before the first start), the servo holds its last setpoint.
+void SimRunner::Impl::step() {
+  cycle = false;
+  if (fault != SimFault::kNone) return;
+  const bool running = res == GcmscResult::kRunning;
+  Sample smp;
+  const double t_task = prim->status().time;
+  if (sense(t_task, smp) && running) {
+    // A typed CAN fault ends the primitive within this servo cycle (issue 5, item 8).
+    rr.can_fault_bits = rig->faults().bits;
+    rr.can_fault = canFaultNames(rr.can_fault_bits);
+    rr.error = "CAN fault: " + rr.can_fault;
+    prim->abort(GcmscResult::kSensorFault);
+    res = prim->result();
+    return;
+  }
+  if (tick % static_cast<std::uint64_t>(ticks_per_cycle) == 0) {
+    cycle = true;
+    if (running) {
       GcmscInputs in;
       in.q = smp.q;
       in.wrench = smp.ft - bias;
@@ -463,23 +514,28 @@ RunResult runTask(const taskfile::Task& task, const RunOptions& opt) {
                      out.contact_force.head<3>().norm());
         next_progress += 1.0;
       }
-      if (res != GcmscResult::kRunning) break;
-      servo.setTarget(out.q_cmd, period);
+      if (res != GcmscResult::kRunning) return;
+      servo->setTarget(out.q_cmd, period);
       if (st.time > opt.max_sim_time_s) {
         rr.result = "sim_timeout";
-        break;
+        timed_out = true;
+        return;
       }
     }
-    JointVec<6> tau;
-    (void)servo.step(smp.q, tau);
-    const JointVec<6> applied = command(tau);
-    if (opt.on_tick) opt.on_tick(*plant, plant->time());
-    fault = plant->tick(applied);
-    ++tick;
   }
+  JointVec<6> tau;
+  (void)servo->step(smp.q, tau);
+  const JointVec<6> applied = command(tau);
+  if (opt.on_tick) opt.on_tick(*plant, plant->time());
+  fault = plant->tick(applied);
+  ++tick;
+}
+
+RunResult SimRunner::Impl::finish() {
   if (opt.progress) std::fprintf(stderr, "\n");
   finishCanLog();
   if (log) std::fclose(log);
+  log = nullptr;
   rr.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   rr.sim_s = plant->time();
   rr.status = prim->status();
@@ -495,6 +551,67 @@ RunResult runTask(const taskfile::Task& task, const RunOptions& opt) {
   }
   writeResult(opt.out_dir, resultJson(task, rr, period));
   return rr;
+}
+
+SimRunner::SimRunner(const taskfile::Task& scene, const RunOptions& opt)
+    : impl_(std::make_unique<Impl>(scene, opt)) {}
+SimRunner::~SimRunner() = default;
+bool SimRunner::setup() {
+  return impl_->setup();
+}
+ValidationError SimRunner::start(const GcmscParams& p) {
+  return impl_->start(p);
+}
+void SimRunner::abort(GcmscResult cause) {
+  impl_->prim->abort(cause);
+  impl_->res = impl_->prim->result();
+}
+bool SimRunner::tick() {
+  impl_->step();
+  return impl_->cycle;
+}
+bool SimRunner::running() const {
+  return impl_->fault == SimFault::kNone && impl_->res == GcmscResult::kRunning &&
+         !impl_->timed_out;
+}
+bool SimRunner::faulted() const {
+  return impl_->fault != SimFault::kNone;
+}
+double SimRunner::time() const {
+  return impl_->plant->time();
+}
+const Gcmsc& SimRunner::primitive() const {
+  return *impl_->prim;
+}
+const GcmscStatus& SimRunner::status() const {
+  return impl_->prim->status();
+}
+const RunResult& SimRunner::progress() const {
+  return impl_->rr;
+}
+RunResult SimRunner::finish() {
+  return impl_->finish();
+}
+
+RunResult runTask(const taskfile::Task& task, const RunOptions& opt) {
+  SimRunner r(task, opt);
+  if (!r.setup()) return r.progress();
+  GcmscParams params = task.params;
+  if (opt.cartesian_period_s > 0.0) params.system.cartesianPeriod = opt.cartesian_period_s;
+  if (!r.faulted()) {
+    const ValidationError ve = r.start(params);
+    if (!ve.ok()) {
+      SimRunner::Impl& s = *r.impl_;
+      s.rr.error =
+          std::string("start rejected: ") + taskfile::keyFor(ve.field) + ": " + toString(ve.reason);
+      s.rr.result = toString(GcmscResult::kInvalidParameters);
+      s.rr.code = GcmscResult::kInvalidParameters;
+      s.failEarly();
+      return s.rr;
+    }
+  }
+  while (r.running()) (void)r.tick();
+  return r.finish();
 }
 
 }  // namespace gcmsc::sim

@@ -67,6 +67,51 @@ struct RunResult {
 /// "bus_off+encoder_stale"-style names of a can::FaultSet::bits value ("" for 0).
 std::string canFaultNames(std::uint32_t bits);
 
+/// The simulated arm of gcmsc-sim, stepped one servo period (1 ms) at a time: the scene, the
+/// MuJoCo plant, the CAN rig (or the direct path), the joint servo and one gcmsc::Gcmsc. Several
+/// primitives may run one after the other on the same plant (gcmsc-sim --remote, gcmsc-umi
+/// simulate); between them the servo holds the last setpoint. runTask() is setup(), start(),
+/// tick() until !running(), finish().
+class SimRunner {
+ public:
+  /// scene: the task file whose env, [scene], gripper and [operator] script the plant uses
+  /// (kept by the caller for the runner's lifetime); its params only name the period of the
+  /// Cartesian cycles before the first start() (opt.cartesian_period_s overrides it).
+  SimRunner(const taskfile::Task& scene, const RunOptions& opt);
+  ~SimRunner();
+  SimRunner(const SimRunner&) = delete;
+  SimRunner& operator=(const SimRunner&) = delete;
+
+  /// Builds the scene and plant, enables the CAN devices, settles the arm 0.5 s. False: the
+  /// reason is in progress().error / .result (env_unavailable, io_error, sensor_fault).
+  bool setup();
+  /// Starts p from the current measured joints (Gcmsc::start; trSensor from the plant). The
+  /// first successful start biases the F/T sensor with p's massProp. Error: nothing moved.
+  [[nodiscard]] ValidationError start(const GcmscParams& p);
+  /// Ends the running primitive with cause (Gcmsc::abort).
+  void abort(GcmscResult cause);
+  /// One servo period. True if it was a Cartesian cycle (the primitive stepped, or would
+  /// have while none runs): the moment for a remote site's tick().
+  bool tick();
+  /// A primitive is running (and the plant has not diverged, nor hit max_sim_time_s).
+  [[nodiscard]] bool running() const;
+  /// The plant diverged (sim_diverged): nothing more can run.
+  [[nodiscard]] bool faulted() const;
+  /// Plant time [s], settle included.
+  [[nodiscard]] double time() const;
+  [[nodiscard]] const Gcmsc& primitive() const;
+  [[nodiscard]] const GcmscStatus& status() const;
+  /// The statistics so far (of the current or last primitive), and the setup failure.
+  [[nodiscard]] const RunResult& progress() const;
+  /// Closes the files and returns the result of the last primitive (result.json written).
+  RunResult finish();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  friend RunResult runTask(const taskfile::Task& task, const RunOptions& opt);
+};
+
 /// Runs a loaded task. Files are written to opt.out_dir when it is set (log.csv as the loop
 /// goes, result.json at the end, also after a simulator fault).
 RunResult runTask(const taskfile::Task& task, const RunOptions& opt);
