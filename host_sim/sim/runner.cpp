@@ -9,6 +9,7 @@
 #include "core/arm/kinematics.hpp"
 #include "core/arm/puma560.hpp"
 #include "core/geometry/geometry.hpp"
+#include "core/gcmsc/hand_controller.hpp"
 #include "core/servo/joint_servo.hpp"
 #include "drivers/devices/can_master.hpp"
 #include "host_sim/can/can_rig.hpp"
@@ -149,7 +150,8 @@ struct SimRunner::Impl {
   std::unique_ptr<hostsim::CandumpLogger> can_logger;
   std::FILE* can_log = nullptr;
   std::int64_t t_ns = 0;  // bus time of the next SYNC
-  const JointVec<6> hand0 = JointVec<6>::Zero();
+  // The scripted operator moves the hand controller from its home posture (tasks/README.md).
+  const JointVec<6> hand0 = handControllerHome();
   std::unique_ptr<JointServo<6>> servo;
   std::chrono::steady_clock::time_point wall0;
   SimFault fault = SimFault::kNone;
