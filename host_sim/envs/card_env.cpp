@@ -37,9 +37,9 @@ struct CardSpec {
   double armature_kg = 0.3;     ///< slide armature (numerical: keeps the stick spring stable)
   /// Play of the card in its guides (clearance plus the board's flex), about the card's centre:
   /// spring-dampers across the slot and in rotation.
-  double play_k_n_m = 5000.0;       ///< across the slot (T6 x, y)
+  double play_k_n_m = 5000.0;  ///< across the slot (T6 x, y)
   double play_c_ns_m = 30.0;
-  double play_k_nm_rad = 20.0;      ///< rotations (T6 x, y, z)
+  double play_k_nm_rad = 20.0;  ///< rotations (T6 x, y, z)
   double play_c_nms_rad = 0.08;
   double grip_k_n_m = 10000.0;  ///< grasp compliance of the tool across and along the card
   double initial_depth_m = 0.01;
@@ -93,16 +93,16 @@ class CardEnv : public TaskEnv {
     }
     for (int a = 0; a < 3; ++a) {
       w << "      <joint name=\"card_play_r" << a << "\" type=\"hinge\" pos=\"" << centre
-        << "\" axis=\"" << ax[a] << "\" stiffness=\"" << num(spec_.play_k_nm_rad)
-        << "\" damping=\"" << num(spec_.play_c_nms_rad) << "\"/>\n";
+        << "\" axis=\"" << ax[a] << "\" stiffness=\"" << num(spec_.play_k_nm_rad) << "\" damping=\""
+        << num(spec_.play_c_nms_rad) << "\"/>\n";
     }
-    w
-      << "      <inertial pos=\"0 0 " << num(spec_.grip_z_m + 0.5 * spec_.depth_m) << "\" mass=\""
+    w << "      <inertial pos=\"0 0 " << num(spec_.grip_z_m + 0.5 * spec_.depth_m) << "\" mass=\""
       << num(spec_.card_mass_kg) << "\" diaginertia=\"1.25e-4 4.45e-4 3.2e-4\"/>\n"
-      << "      <geom type=\"box\" size=\"0.08 0.0008 " << num(0.5 * spec_.depth_m) << "\" pos=\"0 0 "
-      << num(spec_.grip_z_m + 0.5 * spec_.depth_m)
+      << "      <geom type=\"box\" size=\"0.08 0.0008 " << num(0.5 * spec_.depth_m)
+      << "\" pos=\"0 0 " << num(spec_.grip_z_m + 0.5 * spec_.depth_m)
       << "\" mass=\"0\" contype=\"0\" conaffinity=\"0\" rgba=\"0.1 0.5 0.2 1\"/>\n"
-      << "      <site name=\"card_edge\" pos=\"0 0 " << num(lead) << "\" size=\"0.005\"/>\n"
+      << "      <site name=\"card_edge\" pos=\"0 0 " << num(lead)
+      << "\" size=\"0.005\"/>\n"
       // The grasped handle at the gripper's pose (see the door: a weld's force acts at body2's
       // origin, so the anchor must be at the gripper).
       << "      <body name=\"card_handle\" pos=\"0 0 " << num(kSensorOffset) << "\">\n"
@@ -122,7 +122,8 @@ class CardEnv : public TaskEnv {
          "1\"/>\n"
       << "    </body>\n"
       << "    <body name=\"backplane\" " << posQuat(backplane) << ">\n"
-      << "      <geom type=\"box\" size=\"0.1 0.1 0.005\" mass=\"0\" contype=\"0\" conaffinity=\"0\""
+      << "      <geom type=\"box\" size=\"0.1 0.1 0.005\" mass=\"0\" contype=\"0\" "
+         "conaffinity=\"0\""
       << " rgba=\"0.3 0.25 0.2 1\"/>\n"
       << "    </body>\n";
     s.worldbody_xml = w.str();

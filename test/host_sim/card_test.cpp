@@ -70,8 +70,12 @@ void expectSlide(const RunResult& r) {
   EXPECT_NEAR(r.final_force_z_n, -15.0, 2.0);
   EXPECT_LT(r.max_abs_force_z_n, 20.0);
 }
-TEST(CardPaperOutcomes, SlideStopsAtTheBackplaneAt15NAt10ms) { expectSlide(runCard("card_slide", 0.010)); }
-TEST(CardPaperOutcomes, SlideStopsAtTheBackplaneAt15NAt1ms) { expectSlide(runCard("card_slide", 0.001)); }
+TEST(CardPaperOutcomes, SlideStopsAtTheBackplaneAt15NAt10ms) {
+  expectSlide(runCard("card_slide", 0.010));
+}
+TEST(CardPaperOutcomes, SlideStopsAtTheBackplaneAt15NAt1ms) {
+  expectSlide(runCard("card_slide", 0.001));
+}
 
 // Fig. 7: -60 N pushes the card through the connector's pin friction and seating detent (55.8 N)
 // onto the backplane (100 mm), where it rests under 60 N.
@@ -82,8 +86,12 @@ void expectSeat(const RunResult& r) {
   EXPECT_GT(r.env_final, 99.9);  // seated
   EXPECT_NEAR(r.final_force_z_n, -60.0, 5.0);
 }
-TEST(CardPaperOutcomes, SeatPushesTheCardHomeAt60NAt10ms) { expectSeat(runCard("card_seat", 0.010)); }
-TEST(CardPaperOutcomes, SeatPushesTheCardHomeAt60NAt1ms) { expectSeat(runCard("card_seat", 0.001)); }
+TEST(CardPaperOutcomes, SeatPushesTheCardHomeAt60NAt10ms) {
+  expectSeat(runCard("card_seat", 0.010));
+}
+TEST(CardPaperOutcomes, SeatPushesTheCardHomeAt60NAt1ms) {
+  expectSeat(runCard("card_seat", 0.001));
+}
 
 // Fig. 8: +60 N builds up until the seating detent lets go (break-free near 60 N, below the
 // setpoint); from then the force drops and the pull-out runs at maxForceVel 2.5 mm/s until
