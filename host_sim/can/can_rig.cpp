@@ -68,7 +68,7 @@ void CanRig::runTo(std::int64_t t_ns) noexcept {
     // Skip to the first step of the grid (now_ + k kStepNs, capped at t_ns) at which a device
     // can act: a frame completes (lower bound: SimBus::nextEventNs) or a heartbeat is due. The
     // steps in between would find every RX queue empty and no heartbeat due.
-    bool rx_pending = false;
+    bool rx_pending = !skip_idle_;
     for (const SimPort* port : device_ports_) rx_pending = rx_pending || port->rxPending() > 0;
     if (!rx_pending) {
       std::int64_t wake = devices_.heartbeatDueNs();

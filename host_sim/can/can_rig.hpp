@@ -46,6 +46,8 @@ class CanRig {
   /// Frames of every bus go to sink (the candump logger); nullptr to stop.
   void setSink(FrameSink* sink) noexcept;
   [[nodiscard]] std::int64_t now() const noexcept { return now_; }
+  /// false: take every kStepNs step (the reference the skipping is tested against).
+  void setSkipIdleSteps(bool skip) noexcept { skip_idle_ = skip; }
 
  private:
   void runTo(std::int64_t t_ns) noexcept;
@@ -61,6 +63,7 @@ class CanRig {
   CanPlantState plant_;
   std::int64_t now_ = 0;
   std::int64_t cycle_start_ = 0;
+  bool skip_idle_ = true;
 };
 
 /// Port numbers on each bus: 0 = master; joints' encoders 1..3 and amplifiers 4..6 on buses

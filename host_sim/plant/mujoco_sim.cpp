@@ -75,6 +75,15 @@ std::unique_ptr<MujocoSim> MujocoSim::fromXml(const std::string& xml, std::strin
     if (error) *error = std::string("MJCF rejected by MuJoCo: ") + err;
     return nullptr;
   }
+  // No geom can ever touch another (every contype/conaffinity 0, no explicit pair; the arm's
+  // scenes so far): collision detection would find nothing each step, so it is switched off.
+  // Same state, fewer cycles (host_sim/sim/README.md, speed).
+  int contype = 0, conaffinity = 0;
+  for (int g = 0; g < m->ngeom; ++g) {
+    contype |= m->geom_contype[g];
+    conaffinity |= m->geom_conaffinity[g];
+  }
+  if (m->npair == 0 && (contype == 0 || conaffinity == 0)) m->opt.disableflags |= mjDSBL_CONTACT;
   std::unique_ptr<MujocoSim> s(new MujocoSim());
   s->impl_ = new Impl{m, mj_makeData(m)};
   mj_forward(m, s->impl_->d);

@@ -167,3 +167,39 @@ TEST(Codec, DecoderGivenAnotherMessagesEntryRejectsIt) {
   EXPECT_EQ(decodeEmcy(f, sync, e), DecodeStatus::kWrongId);
   EXPECT_EQ(decodeEncoder(f, sync, s), DecodeStatus::kWrongId);
 }
+
+// extractRaw / insertRaw work a byte at a time: they must agree bit for bit with the plain
+// definition (bit i of the value is payload bit start_bit + i) for every placement and length.
+TEST(RawBits, ByteWiseAccessAgreesWithBitByBit) {
+  std::uint64_t seed = 0x9E3779B97F4A7C15ull;
+  auto next = [&seed]() {
+    seed ^= seed << 13;
+    seed ^= seed >> 7;
+    seed ^= seed << 17;
+    return seed;
+  };
+  for (std::uint16_t start = 0; start < 72; ++start) {
+    for (std::uint8_t len = 1; len <= 64; ++len) {
+      const p::Signal s{"x", start, len, false, 1.0, 0.0, 0.0, 1.0, ""};
+      std::uint8_t data[kMaxFdLen];
+      for (auto& b : data) b = static_cast<std::uint8_t>(next());
+      std::uint64_t want = 0;
+      for (std::uint32_t i = 0; i < len; ++i) {
+        const std::uint32_t bit = start + i;
+        if ((data[bit / 8] >> (bit % 8)) & 1u) want |= std::uint64_t{1} << i;
+      }
+      ASSERT_EQ(extractRaw(data, s), want) << start << " " << int(len);
+      const std::uint64_t v = next();
+      std::uint8_t ref[kMaxFdLen];
+      std::memcpy(ref, data, sizeof data);
+      for (std::uint32_t i = 0; i < len; ++i) {
+        const std::uint32_t bit = start + i;
+        const auto mask = static_cast<std::uint8_t>(1u << (bit % 8));
+        ref[bit / 8] = ((v >> i) & 1u) ? static_cast<std::uint8_t>(ref[bit / 8] | mask)
+                                       : static_cast<std::uint8_t>(ref[bit / 8] & ~mask);
+      }
+      insertRaw(data, s, v);
+      ASSERT_EQ(0, std::memcmp(data, ref, sizeof data)) << start << " " << int(len);
+    }
+  }
+}

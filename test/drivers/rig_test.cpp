@@ -7,6 +7,8 @@
 
 #include "host_sim/can/can_rig.hpp"
 
+#include <vector>
+
 using namespace gcmsc;
 using can::FaultBit;
 using hostsim::CanPlantState;
@@ -228,4 +230,52 @@ TEST(CanRig, BusOffOfTheMasterPortIsAFault) {
   EXPECT_EQ(f.bus_off, 1u << 1);
   EXPECT_TRUE(f.has(can::kFaultEncoderStale));  // joints 4-6 got no SYNC
   EXPECT_EQ(f.encoder_stale, 0x38u);
+}
+
+namespace {
+struct FrameRecord final : hostsim::FrameSink {
+  struct Entry {
+    int bus;
+    can::Frame f;
+  };
+  std::vector<Entry> frames;
+  void onFrame(int bus, const can::Frame& f) override { frames.push_back({bus, f}); }
+};
+
+// Frames on every bus over n cycles, with an amplifier fault, a muted encoder and a forced
+// bus-off of an amplifier port on the way (idle stretches, EMCY, heartbeats, bus-off).
+std::vector<FrameRecord::Entry> recordRun(bool skip, int n) {
+  Harness h;
+  FrameRecord rec;
+  h.rig.setSkipIdleSteps(skip);
+  h.rig.setSink(&rec);
+  for (int k = 0; k < n; ++k) {
+    if (k == 120) h.rig.devices().amplifier(2).injectFault(0x2310);
+    if (k == 150) h.rig.devices().encoder(4).faults.mute = true;
+    if (k == 170) {
+      hostsim::FaultRule r;
+      r.kind = hostsim::FaultKind::kBusOff;
+      r.port = hostsim::amplifierPortOf(1);
+      EXPECT_TRUE(h.rig.bus(p::kAmplifierBus[1]).addFault(r));
+    }
+    h.plant.q[0] += 1e-4;
+    h.cycle();
+  }
+  h.rig.setSink(nullptr);
+  return rec.frames;
+}
+}  // namespace
+
+TEST(CanRig, SkippingIdleStepsGivesTheSameFramesAtTheSameTimes) {
+  const auto ref = recordRun(false, 260);
+  const auto fast = recordRun(true, 260);
+  ASSERT_GT(ref.size(), 260u * 20u);  // ~24 frames a cycle
+  ASSERT_EQ(ref.size(), fast.size());
+  for (std::size_t i = 0; i < ref.size(); ++i) {
+    ASSERT_EQ(ref[i].bus, fast[i].bus) << i;
+    ASSERT_EQ(ref[i].f.id, fast[i].f.id) << i;
+    ASSERT_EQ(ref[i].f.timestamp_ns, fast[i].f.timestamp_ns) << i;
+    ASSERT_EQ(ref[i].f.len, fast[i].f.len) << i;
+    for (int b = 0; b < ref[i].f.len; ++b) ASSERT_EQ(ref[i].f.data[b], fast[i].f.data[b]) << i;
+  }
 }
