@@ -101,7 +101,9 @@ TEST(Runner, ADivergingSimulationStopsWithItsOwnCodeAndKeepsTheLog) {
 TEST(Runner, AnUnmodelledEnvironmentDoesNotStart) {
   const auto l = taskfile::loadFile("tasks/paper/oru_removal.toml");
   ASSERT_TRUE(l.ok());
-  const RunResult r = runTask(*l.task, RunOptions{});
+  taskfile::Task t = *l.task;
+  t.env = "free";  // a valid task-file environment that is not a scene
+  const RunResult r = runTask(t, RunOptions{});
   EXPECT_FALSE(r.started);
   EXPECT_EQ(r.result, "env_unavailable");
 }
