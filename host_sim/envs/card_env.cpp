@@ -168,7 +168,9 @@ class CardEnv : public TaskEnv {
   void applyForces(MujocoSim& sim) override {
     const double d = sim.qpos()[adr_];
     const double v = sim.qvel()[dof_];
-    sim.qfrcApplied()[dof_] = friction_.step(v, level(d), sim.timestep());
+    // The level is taken where the contact last slipped (d less the stick spring's deflection),
+    // so that the elastic give of a stuck card does not lower its own break-away level.
+    sim.qfrcApplied()[dof_] = friction_.step(v, level(d - friction_.z), sim.timestep());
   }
 
   double env(const MujocoSim& sim) const override {

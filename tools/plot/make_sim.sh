@@ -17,8 +17,10 @@ FIGS[door_open_auto]="11:rot 12:xyz";     PAPER[door_open_auto]="door opened 30 
 FIGS[door_open_auto_nosprings]="13:rot";  PAPER[door_open_auto_nosprings]="max 21.6 deg, sags after the nominal segment, stops on endTime"
 FIGS[door_close]="14:rot 15:xyz";         PAPER[door_close]="closes the 30 deg; stops on endTransVel/endAngVel"
 FIGS[door_open_teleop]="-:rot";           PAPER[door_open_teleop]="door follows the grip's 1-DOF rotation"
-FIGS[bolt_unscrew]="-:fz";                PAPER[bolt_unscrew]="stops at 90 deg on orientThreshold"
-FIGS[bolt_screw]="-:fz";                  PAPER[bolt_screw]="90 deg on orientThreshold, or on time"
+FIGS[card_insertion]="-:fz";              PAPER[card_insertion]="operator partially inserts the card (camera mode); zero-setpoint force control nulls the contact forces"
+FIGS[bolt_seating]="-:fz";                PAPER[bolt_seating]="operator puts the socket on the bolt (camera mode) while force control complies"
+FIGS[bolt_unscrew]="-:tz";                PAPER[bolt_unscrew]="stops at 90 deg on orientThreshold"
+FIGS[bolt_screw]="-:tz";                  PAPER[bolt_screw]="90 deg on orientThreshold, or on time"
 FIGS[dome_cleaning]="-:xyz";              PAPER[dome_cleaning]="about 20 N normal force while the operator moves; pad turns to the normal"
 report=$out/REPORT.md
 {

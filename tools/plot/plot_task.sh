@@ -5,13 +5,16 @@
 #   rot  motion of the FORCE frame (solid) and rotation of NOM (dashed) against time, deg
 #        (figs 11, 13, 14); the FORCE frame's motion is its rotation about NOM z (the hinge)
 #   xyz  forces along FORCE X (square), Y (circle), Z (triangle) against time (figs 12, 15)
+#   tz   torque (solid) and rotation (dashed) about FORCE Z against time (the bolt tasks; the
+#        paper has no figure): FORCE's rotation about NOM z, which is FORCE z where trNom and
+#        trForce do not turn (the bolt files)
 set -euo pipefail
 layout=$1 dir=$2 out=$3 title=$4
 csv=$dir/log.csv
 [ -s "$csv" ] || { echo "plot_task: no $csv" >&2; exit 1; }
 # Column numbers from the header, so the plot follows the log's layout.
 col() { head -1 "$csv" | tr ',' '\n' | grep -nx "$1" | cut -d: -f1; }
-t=$(col t); fz=$(col fz); fx=$(col fx); fy=$(col fy); dz=$(col force_dz)
+t=$(col t); fz=$(col fz); fx=$(col fx); fy=$(col fy); dz=$(col force_dz); mz=$(col mz)
 nom=$(col nom_rot); frot=$(col force_rot)
 n=$(($(wc -l <"$csv") - 1)); every=$(( n > 600 ? n / 300 : 1 ))
 common="set terminal pngcairo noenhanced size 900,560 font 'DejaVu Sans,11'; set output '$out';
@@ -27,6 +30,11 @@ case "$layout" in
     gnuplot -e "$common; set ylabel 'rotation (deg)';
       plot '$csv' every ::1 using $t:$frot with lines lw 2 lc rgb 'black' title 'motion of FORCE frame',
            '' every ::1 using $t:$nom with lines lw 2 dt 2 lc rgb 'blue' title 'rotation of NOM frame (hinge axis)'" ;;
+  tz)
+    gnuplot -e "$common; set ylabel 'torque about FORCE Z (N-mm)'; set y2label 'rotation about FORCE Z (deg)';
+      set ytics nomirror; set y2tics;
+      plot '$csv' every ::1 using $t:$mz with lines lw 2 lc rgb 'black' title 'torque (N-mm)',
+           '' every ::1 using $t:$frot axes x1y2 with lines lw 2 dt 2 lc rgb 'blue' title 'rotation (deg)'" ;;
   xyz)
     gnuplot -e "$common; set ylabel 'force (N)';
       plot '$csv' every $every::1 using $t:$fx with linespoints pt 4 ps 0.6 lc rgb 'black' title 'X',
