@@ -4,20 +4,81 @@
 // (host_sim/can); --direct bypasses them; --can-log writes every frame in candump log format.
 // Exit status: 0 the task ran (whatever its result code), 2 bad arguments or an invalid
 // task file (nothing simulated), 3 the simulation diverged (log kept), 4 it could not start.
+//
+// gcmsc-sim SCENE.toml --remote --key1 FILE [--key2 FILE] [--listen HOST:PORT] [--speed K]
+//     [--status-period S] [--link-timeout S] [--rto S] [--delay S] [--jitter S] [--loss P]
+//     [--seed N] [--exit-after S] [--direct] [--out DIR]
+// Remote mode (host_sim/sim/remote.cpp, docs/uplink.md): a remote site over UDP on this plant;
+// SCENE.toml gives the scene (env, [scene], gripper), the stations send the primitives.
 #include <cstdio>
 #include <cstdlib>
 #include <string>
 
+#include "host_sim/sim/remote.hpp"
 #include "host_sim/sim/runner.hpp"
 #include "tools/taskfile/taskfile.hpp"
 
 int main(int argc, char** argv) {
   std::string path, out, can_log;
-  bool direct = false;
+  bool direct = false, remote = false;
   double period_ms = 0.0;
+  gcmsc::sim::RemoteOptions ro;
+  bool remote_opt = false;  // a remote-mode option was given
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--out" && i + 1 < argc) {
+    // Remote-mode options.
+    auto text = [&](std::string& out) {
+      if (i + 1 >= argc) return false;
+      out = argv[++i];
+      return true;
+    };
+    auto num = [&](double& out) {
+      if (i + 1 >= argc) return false;
+      char* end = nullptr;
+      const char* v = argv[++i];
+      out = std::strtod(v, &end);
+      return end != v && *end == '\0';
+    };
+    double seed = 0;
+    bool ok = true, is_remote_opt = true;
+    if (a == "--listen")
+      ok = text(ro.listen);
+    else if (a == "--key1")
+      ok = text(ro.key1);
+    else if (a == "--key2")
+      ok = text(ro.key2);
+    else if (a == "--speed")
+      ok = num(ro.speed) && ro.speed > 0;
+    else if (a == "--status-period")
+      ok = num(ro.remote.status_period) && ro.remote.status_period > 0;
+    else if (a == "--link-timeout")
+      ok = num(ro.remote.link.link_timeout) && ro.remote.link.link_timeout > 0;
+    else if (a == "--rto")
+      ok = num(ro.remote.link.rto) && ro.remote.link.rto > 0;
+    else if (a == "--delay")
+      ok = num(ro.emu.delay);
+    else if (a == "--jitter")
+      ok = num(ro.emu.jitter);
+    else if (a == "--loss")
+      ok = num(ro.emu.loss);
+    else if (a == "--seed") {
+      ok = num(seed) && seed >= 0;
+      ro.emu.seed = static_cast<std::uint64_t>(seed);
+    } else if (a == "--exit-after")
+      ok = num(ro.exit_after) && ro.exit_after >= 0;
+    else
+      is_remote_opt = false;
+    if (is_remote_opt) {
+      remote_opt = true;
+      if (!ok) {
+        std::fprintf(stderr, "gcmsc-sim: %s: missing or bad value\n", a.c_str());
+        return 2;
+      }
+      continue;
+    }
+    if (a == "--remote") {
+      remote = true;
+    } else if (a == "--out" && i + 1 < argc) {
       out = argv[++i];
     } else if (a == "--cartesian-period-ms" && i + 1 < argc) {
       char* end = nullptr;
@@ -35,7 +96,11 @@ int main(int argc, char** argv) {
     } else if (a == "-h" || a == "--help") {
       std::printf(
           "usage: gcmsc-sim TASK.toml [--out DIR] [--cartesian-period-ms N] [--direct] "
-          "[--can-log FILE]\n");
+          "[--can-log FILE]\n"
+          "       gcmsc-sim SCENE.toml --remote --key1 FILE [--key2 FILE] [--listen HOST:PORT]\n"
+          "                 [--speed K] [--status-period S] [--link-timeout S] [--rto S]\n"
+          "                 [--delay S] [--jitter S] [--loss P] [--seed N] [--exit-after S]\n"
+          "                 [--direct] [--out DIR]\n");
       return 0;
     } else if (path.empty() && a.rfind("--", 0) != 0) {
       path = a;
@@ -55,6 +120,21 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s", loaded.errorText().c_str());
     std::fprintf(stderr, "gcmsc-sim: invalid task file, nothing simulated\n");
     return 2;
+  }
+  if (remote_opt && !remote) {
+    std::fprintf(stderr, "gcmsc-sim: --listen, --key1, --speed, ... need --remote\n");
+    return 2;
+  }
+  if (remote) {
+    if (!can_log.empty() || period_ms > 0) {
+      std::fprintf(stderr,
+                   "gcmsc-sim: --remote runs the stations' parameter sets: no --can-log or "
+                   "--cartesian-period-ms\n");
+      return 2;
+    }
+    ro.direct = direct;
+    ro.out_dir = out;
+    return gcmsc::sim::runRemote(*loaded.task, ro);
   }
   if (direct && !can_log.empty()) {
     std::fprintf(stderr, "gcmsc-sim: --can-log needs the CAN path, not --direct\n");

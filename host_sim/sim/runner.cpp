@@ -172,6 +172,10 @@ struct SimRunner::Impl {
   std::uint64_t tick = 0;
   bool timed_out = false;
   bool cycle = false;  ///< the last tick() ran a Cartesian cycle
+  /// The tick in which a primitive ended stopped after its sensing (runTask ends there); the
+  /// next step() or start() completes it (servo, bus cycle, plant step) with this sample.
+  bool pending = false;
+  Sample pending_smp;
 
   Impl(const taskfile::Task& t, const RunOptions& o) : task(t), opt(o) {
     period =
@@ -261,6 +265,12 @@ struct SimRunner::Impl {
   bool setup();
   ValidationError start(const GcmscParams& p);
   void step();
+  void actuate(const Sample& smp);
+  void completePending() {
+    if (!pending) return;
+    pending = false;
+    actuate(pending_smp);
+  }
   RunResult finish();
 };
 
@@ -398,6 +408,7 @@ bool SimRunner::Impl::setup() {
 }
 
 ValidationError SimRunner::Impl::start(const GcmscParams& p_in) {
+  completePending();
   GcmscParams params = p_in;
   // System parameters describe the hardware: the F/T sensor's mounting comes from the plant,
   // as a real system takes it from its configuration, whatever the task file says.
@@ -444,6 +455,7 @@ ValidationError SimRunner::Impl::start(const GcmscParams& p_in) {
 // has ended (or before the first start), the servo holds its last setpoint.
 void SimRunner::Impl::step() {
   cycle = false;
+  completePending();
   if (fault != SimFault::kNone) return;
   const bool running = res == GcmscResult::kRunning;
   Sample smp;
@@ -455,6 +467,8 @@ void SimRunner::Impl::step() {
     rr.error = "CAN fault: " + rr.can_fault;
     prim->abort(GcmscResult::kSensorFault);
     res = prim->result();
+    pending = true;
+    pending_smp = smp;
     return;
   }
   if (tick % static_cast<std::uint64_t>(ticks_per_cycle) == 0) {
@@ -516,7 +530,11 @@ void SimRunner::Impl::step() {
                      out.contact_force.head<3>().norm());
         next_progress += 1.0;
       }
-      if (res != GcmscResult::kRunning) return;
+      if (res != GcmscResult::kRunning) {
+        pending = true;
+        pending_smp = smp;
+        return;
+      }
       servo->setTarget(out.q_cmd, period);
       if (st.time > opt.max_sim_time_s) {
         rr.result = "sim_timeout";
@@ -525,6 +543,10 @@ void SimRunner::Impl::step() {
       }
     }
   }
+  actuate(smp);
+}
+
+void SimRunner::Impl::actuate(const Sample& smp) {
   JointVec<6> tau;
   (void)servo->step(smp.q, tau);
   const JointVec<6> applied = command(tau);
@@ -581,6 +603,9 @@ bool SimRunner::faulted() const {
 }
 double SimRunner::time() const {
   return impl_->plant->time();
+}
+double SimRunner::envValue() const {
+  return impl_->plant->env();
 }
 const Gcmsc& SimRunner::primitive() const {
   return *impl_->prim;

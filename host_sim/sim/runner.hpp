@@ -99,6 +99,8 @@ class SimRunner {
   [[nodiscard]] bool faulted() const;
   /// Plant time [s], settle included.
   [[nodiscard]] double time() const;
+  /// The environment's coordinate now (door angle [deg], ...; progress().env_unit).
+  [[nodiscard]] double envValue() const;
   [[nodiscard]] const Gcmsc& primitive() const;
   [[nodiscard]] const GcmscStatus& status() const;
   /// The statistics so far (of the current or last primitive), and the setup failure.

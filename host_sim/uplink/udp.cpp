@@ -88,12 +88,28 @@ long UdpSocket::recvFrom(std::uint8_t* buf, std::size_t cap, sockaddr_in& from, 
 }
 
 void UdpRemotePort::learn(std::uint8_t station, const sockaddr_in& from) {
-  if (station >= 1 && station <= kMaxStations) addr_[station - 1] = from;
+  if (station < 1 || station > kMaxStations) return;
+  addr_[station - 1] = from;
+  // What the remote sent while this station's address was unknown: the replies to the very
+  // frame that just authenticated (RemoteSite answers inside onDatagram, before the caller
+  // can learn the address).
+  auto& held = held_[station - 1];
+  for (const auto& d : held) s_.sendTo(from, d.data(), d.size());
+  held.clear();
 }
 
 void UdpRemotePort::send(std::uint8_t dst, const std::uint8_t* data, std::size_t len) {
-  if (dst < 1 || dst > kMaxStations || !addr_[dst - 1]) {
+  if (dst < 1 || dst > kMaxStations) {
     ++unroutable_;
+    return;
+  }
+  if (!addr_[dst - 1]) {
+    auto& held = held_[dst - 1];
+    if (held.size() >= kMaxHeld) {
+      ++unroutable_;
+      return;
+    }
+    held.emplace_back(data, data + len);
     return;
   }
   s_.sendTo(*addr_[dst - 1], data, len);

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/uplink/wire.hpp"
 
@@ -52,8 +53,11 @@ class UdpStationPort final : public DatagramPort {
 };
 
 /// The remote's transport: a station's address is known once one of its frames authenticated.
+/// Datagrams for a station whose address is not known yet are held (up to kMaxHeld) and sent
+/// when it is learned, so the replies to a station's first frame are not lost.
 class UdpRemotePort final : public DatagramPort {
  public:
+  static constexpr std::size_t kMaxHeld = 16;
   explicit UdpRemotePort(UdpSocket& s) : s_(s) {}
   void learn(std::uint8_t station, const sockaddr_in& from);
   void send(std::uint8_t dst, const std::uint8_t* data, std::size_t len) override;
@@ -62,6 +66,7 @@ class UdpRemotePort final : public DatagramPort {
  private:
   UdpSocket& s_;
   std::array<std::optional<sockaddr_in>, kMaxStations> addr_{};
+  std::array<std::vector<std::vector<std::uint8_t>>, kMaxStations> held_{};
   std::uint32_t unroutable_ = 0;
 };
 

@@ -1,12 +1,14 @@
 // gcmsc-umi, the operator station (the paper's User Macro Interface, local site).
 //
 //   gcmsc-umi check SEQ.toml                 load, expand macros, apply overrides, validate
-//   gcmsc-umi simulate SEQ.toml [--plant mujoco|kinematic]   predicted results before sending:
-//             mujoco (host_sim's runner) is not linked in yet and says so; kinematic runs the
-//             real core on host_sim/uplink's ideal kinematic plant (no contact forces)
+//   gcmsc-umi simulate SEQ.toml [--plant mujoco|kinematic] [--scene TASK.toml] [--direct]
+//             [--out DIR] [--no-plot]     predicted results before sending: mujoco (default)
+//             runs the sequence on host_sim's MuJoCo plant through gcmsc-sim's runner, as
+//             gcmsc-sim --remote does, with a plot; kinematic runs the real core on
+//             host_sim/uplink's ideal kinematic plant (no contact forces)
 //   gcmsc-umi send SEQ.toml --remote HOST:PORT --key KEYFILE [--station 1|2] [--log FILE]
 //             [--delay S] [--jitter S] [--loss P] [--dup P] [--reorder P] [--seed N]
-//             [--timeout S] [--bind HOST:PORT] [--quiet]
+//             [--timeout S] [--bind HOST:PORT] [--quiet] [--time-scale K]
 //   gcmsc-umi replay LOG [--verify]          print a session log back
 //   gcmsc-umi keygen KEYFILE                 a new pre-shared key (64 hex digits)
 // Exit codes: 0 ok; 1 a step ended with a result it did not accept; 2 bad arguments or files;
@@ -20,6 +22,7 @@
 #include <vector>
 
 #include "host_sim/uplink/sodium_mac.hpp"
+#include "tools/umi/predict.hpp"
 #include "tools/umi/session.hpp"
 #include "tools/umi/sequence.hpp"
 
@@ -32,10 +35,12 @@ int usage(const char* msg = nullptr) {
   std::fprintf(
       stderr,
       "usage: gcmsc-umi check SEQ.toml\n"
-      "       gcmsc-umi simulate SEQ.toml [--plant mujoco|kinematic]\n"
+      "       gcmsc-umi simulate SEQ.toml [--plant mujoco|kinematic] [--scene TASK.toml]\n"
+      "                 [--direct] [--out DIR] [--no-plot]\n"
       "       gcmsc-umi send SEQ.toml --remote HOST:PORT --key KEYFILE [--station 1|2]\n"
       "                 [--log FILE] [--delay S] [--jitter S] [--loss P] [--dup P]\n"
       "                 [--reorder P] [--seed N] [--timeout S] [--bind HOST:PORT] [--quiet]\n"
+      "                 [--time-scale K]\n"
       "       gcmsc-umi replay LOG [--verify]\n"
       "       gcmsc-umi keygen KEYFILE\n");
   return 2;
@@ -119,25 +124,28 @@ int main(int argc, char** argv) {
   }
   if (cmd == "simulate") {
     std::string plant = "mujoco";
+    umi::PredictOptions po;
     for (int i = 3; i < argc; ++i) {
       const std::string a = argv[i];
       if (a == "--plant" && i + 1 < argc)
         plant = argv[++i];
+      else if (a == "--scene" && i + 1 < argc)
+        po.scene_file = argv[++i];
+      else if (a == "--out" && i + 1 < argc)
+        po.out_dir = argv[++i];
+      else if (a == "--direct")
+        po.direct = true;
+      else if (a == "--no-plot")
+        po.plot = false;
       else
         return usage((std::string("unexpected argument ") + a).c_str());
     }
     if (plant != "mujoco" && plant != "kinematic") return usage("--plant is mujoco or kinematic");
+    if (plant == "kinematic" && (!po.scene_file.empty() || !po.out_dir.empty() || po.direct))
+      return usage("--scene, --out and --direct are for --plant mujoco");
     if (const int rc = load(file, seq)) return rc;
     printSequence(seq);
-    if (plant == "mujoco") {
-      // host_sim's MuJoCo runner (host_sim/sim, issue 4) is not linked into gcmsc-umi in this
-      // build: say so instead of printing predictions that were not computed.
-      std::fprintf(stderr,
-                   "gcmsc-umi simulate: NOT AVAILABLE in this build: host_sim's MuJoCo task runner "
-                   "is not linked into gcmsc-umi yet. Use --plant kinematic (the real core on an "
-                   "ideal plant without contact forces), or gcmsc-sim TASK.toml per task.\n");
-      return 5;
-    }
+    if (plant == "mujoco") return umi::simulateMujoco(seq, po);
     return umi::simulateKinematic(seq);
   }
   if (cmd == "send") {
@@ -193,6 +201,9 @@ int main(int argc, char** argv) {
         opt.emu.seed = static_cast<std::uint64_t>(x);
       } else if (a == "--timeout") {
         if (!numeric("--timeout", opt.timeout)) return 2;
+      } else if (a == "--time-scale") {
+        if (!numeric("--time-scale", opt.time_scale)) return 2;
+        if (!(opt.time_scale > 0)) return usage("--time-scale must be > 0");
       } else if (a == "--quiet") {
         opt.quiet = true;
       } else {

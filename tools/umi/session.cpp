@@ -157,7 +157,7 @@ int sendSequence(const Sequence& seq, const SendOptions& opt) {
   port.emu = emulate ? &up : nullptr;
 
   const double t0 = wallNow();
-  auto now = [&] { return wallNow() - t0; };
+  auto now = [&] { return (wallNow() - t0) * opt.time_scale; };
   auto say = [&](double t, const char* event, const std::string& extra, const std::string& text) {
     if (!opt.quiet) std::printf("[%8.2f s] %s\n", t, text.c_str());
     std::fflush(stdout);
@@ -371,7 +371,8 @@ int sendSequence(const Sequence& seq, const SendOptions& opt) {
   const auto& c = st->link().counters();
   std::ostringstream e;
   e << "\"tx_frames\":" << c.tx_frames << ",\"retransmissions\":" << c.retransmissions
-    << ",\"rx_rejected\":" << c.rx.rejected() << ",\"exit\":" << exit_code;
+    << ",\"rx_rejected\":" << c.rx.rejected() << ",\"emu_dropped_up\":" << up.counters().dropped
+    << ",\"emu_dropped_down\":" << down.counters().dropped << ",\"exit\":" << exit_code;
   say(now(), "end", e.str(),
       "end: exit " + std::to_string(exit_code) + ", " + std::to_string(c.tx_frames) +
           " frames sent, " + std::to_string(c.retransmissions) + " retransmissions, " +

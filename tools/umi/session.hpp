@@ -30,6 +30,9 @@ struct SendOptions {
   double timeout = 900.0;        ///< give up after this long [s]
   double progress_period = 1.0;  ///< one progress line per this many seconds [s]
   bool quiet = false;
+  /// Station seconds per wall-clock second: with a remote paced likewise (gcmsc-sim --remote
+  /// --speed K), delays, timeouts and the link's timers all run K times faster.
+  double time_scale = 1.0;
 };
 
 /// Runs a sequence on a remote site. Returns the process exit code: 0 every step ran and ended

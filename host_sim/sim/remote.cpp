@@ -1,0 +1,214 @@
+// gcmsc-sim --remote: the remote site of the uplink (docs/uplink.md) on host_sim's MuJoCo plant.
+// core's RemoteSite (the same object the board runs) drives a SimRunner: commands from the
+// stations start primitives with their parameter sets on one persistent plant, one after the
+// other; the remote ticks once per Cartesian cycle after the primitive's step, in lockstep with
+// the plant. Its clock is the plant's simulated time since the end of the settle; --speed K paces
+// it to K times the wall clock (the stations must run their clocks K times faster too:
+// gcmsc-umi send --time-scale K), so an 8 s round trip costs 8/K s of wall time.
+#include "host_sim/sim/remote.hpp"
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "core/uplink/remote_site.hpp"
+#include "host_sim/sim/runner.hpp"
+#include "host_sim/uplink/sodium_mac.hpp"
+#include "host_sim/uplink/udp.hpp"
+#include "tools/linkemu/link_emu.hpp"
+
+namespace gcmsc::sim {
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+void onSignal(int) {
+  g_stop = 1;
+}
+
+double wallNow() {
+  using namespace std::chrono;
+  return duration<double>(steady_clock::now().time_since_epoch()).count();
+}
+
+using namespace gcmsc::uplink;
+
+/// The remote's PrimitiveHost: the runner's primitive on the MuJoCo plant.
+class RunnerHost final : public PrimitiveHost {
+ public:
+  explicit RunnerHost(SimRunner& r) : r_(r) {}
+  [[nodiscard]] ValidationError start(const GcmscParams& p) override {
+    // The previous primitive's final status, for the result line printed after this tick.
+    prev_ = r_.status();
+    started_ = true;
+    return r_.start(p);
+  }
+  void abort(GcmscResult cause) override { r_.abort(cause); }
+  [[nodiscard]] const GcmscStatus& status() const override { return r_.status(); }
+  /// The status of the primitive that ended last: the one before a start() during the tick
+  /// (then cleared), else the current one.
+  const GcmscStatus& ended() const { return started_ ? prev_ : r_.status(); }
+  void clearStarted() { started_ = false; }
+
+ private:
+  SimRunner& r_;
+  GcmscStatus prev_;
+  bool started_ = false;
+};
+
+/// Downlink: to the stations directly, or through a link emulator per station.
+struct DownPort final : DatagramPort {
+  host::UdpRemotePort& direct;
+  linkemu::LinkEmu* emu[kMaxStations] = {nullptr, nullptr};
+  double now = 0;
+  explicit DownPort(host::UdpRemotePort& d) : direct(d) {}
+  void send(std::uint8_t dst, const std::uint8_t* d, std::size_t n) override {
+    if (dst >= 1 && dst <= kMaxStations && emu[dst - 1])
+      emu[dst - 1]->push(now, d, n);
+    else
+      direct.send(dst, d, n);
+  }
+};
+
+int fail(const std::string& msg) {
+  std::fprintf(stderr, "gcmsc-sim --remote: %s\n", msg.c_str());
+  return 2;
+}
+
+}  // namespace
+
+int runRemote(const taskfile::Task& scene_task, const RemoteOptions& o) {
+  if (!(o.speed > 0)) return fail("--speed must be > 0");
+  if (const std::string e = linkemu::check(o.emu); !e.empty()) return fail(e);
+  if (o.key1.empty()) return fail("--key1 FILE is required");
+  std::string err;
+  if (!host::sodiumInit()) return fail("libsodium cannot be initialised");
+  const auto k1 = host::loadKeyFile(o.key1, err);
+  if (!k1) return fail(err);
+  // Without a second station key, station 2 gets a random key nobody knows (it cannot talk).
+  const std::optional<host::Key> k2 = o.key2.empty() ? std::optional<host::Key>(host::generateKey())
+                                                     : host::loadKeyFile(o.key2, err);
+  if (!k2) return fail(err);
+  const auto addr = host::parseAddress(o.listen, err);
+  host::UdpSocket sock;
+  if (!addr || !sock.open(*addr, err)) return fail(err);
+
+  // The scene of the remote site: the task file's env, [scene] and gripper. Its [operator]
+  // script is not used: a station's commands carry no hand-controller input, so the simulated
+  // hand controller stays at rest (dead man held).
+  taskfile::Task scene = scene_task;
+  scene.operator_script = taskfile::OperatorScript{};
+  RunOptions ro;
+  ro.direct = o.direct;
+  ro.out_dir = o.out_dir;
+  ro.max_sim_time_s = 1e12;  // the primitives' own time limits end them
+  SimRunner runner(scene, ro);
+  if (!runner.setup()) {
+    std::fprintf(stderr, "gcmsc-sim --remote: %s: %s\n", runner.progress().result.c_str(),
+                 runner.progress().error.c_str());
+    return 4;
+  }
+  RunnerHost host(runner);
+  host::SodiumMac m1(*k1), m2(*k2);
+  const auto first_packet =
+      static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::microseconds>(
+                                     std::chrono::system_clock::now().time_since_epoch())
+                                     .count());
+  auto remote = std::make_unique<RemoteSite>(m1, m2, o.remote, first_packet);
+  host::UdpRemotePort rport(sock);
+  DownPort port(rport);
+  linkemu::LinkEmuConfig e2 = o.emu;
+  e2.seed = o.emu.seed + 1;
+  linkemu::LinkEmu d1(o.emu), d2(e2);
+  const bool emulate = o.emu.delay > 0 || o.emu.jitter > 0 || o.emu.loss > 0 || o.emu.dup > 0 ||
+                       o.emu.reorder > 0 || o.emu.corrupt > 0;
+  if (emulate) {
+    port.emu[0] = &d1;
+    port.emu[1] = &d2;
+  }
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  std::printf(
+      "gcmsc-sim --remote: listening on %s (scene '%s' from %s, MuJoCo plant, %s path, speed "
+      "%gx real time)\n",
+      host::toString(*addr).c_str(), scene.env.c_str(), scene.file.c_str(),
+      o.direct ? "direct" : "CAN", o.speed);
+  std::fflush(stdout);
+
+  const double sim0 = runner.time();
+  const double wall0 = wallNow();
+  std::uint8_t buf[kMaxFrame + 64];
+  sockaddr_in from{};
+  std::vector<std::uint8_t> b;
+  RemoteState last_state = RemoteState::kIdle;
+  std::uint32_t running_id = 0, results_seen = 0;
+  int rc = 0;
+  auto receive = [&](double now, double timeout_wall) {
+    const long n = sock.recvFrom(buf, sizeof buf, from, timeout_wall);
+    if (n < 0) return false;
+    std::uint8_t src = 0;
+    port.now = now;
+    const DecodeStatus s =
+        remote->onDatagram(buf, static_cast<std::size_t>(n), now, host, port, src);
+    if (src) rport.learn(src, from);
+    if (s != DecodeStatus::kOk && s != DecodeStatus::kDuplicate)
+      std::printf("[%8.2f s] rejected datagram from %s: %s\n", now, host::toString(from).c_str(),
+                  toString(s));
+    return true;
+  };
+  while (!g_stop) {
+    if (!runner.tick()) continue;  // not a Cartesian cycle: the plant only
+    if (runner.faulted()) {
+      std::printf("gcmsc-sim --remote: the simulation diverged (%s); stopping\n",
+                  runner.finish().error.c_str());
+      rc = 3;
+      break;
+    }
+    const double now = runner.time() - sim0;
+    if (o.exit_after > 0 && now > o.exit_after) break;
+    // Pace: simulated time runs at `speed` times the wall clock; wait for datagrams meanwhile.
+    const double target = wall0 + now / o.speed;
+    for (;;) {
+      const double wait = target - wallNow();
+      if (!receive(now, wait > 0 ? wait : 0.0) && wait <= 0) break;
+    }
+    port.now = now;
+    for (int i = 0; i < kMaxStations; ++i) {
+      auto& e = i ? d2 : d1;
+      while (e.pop(now, b)) rport.send(static_cast<std::uint8_t>(i + 1), b.data(), b.size());
+    }
+    remote->tick(now, host, port);
+    if (remote->counters().results != results_seen) {
+      results_seen = remote->counters().results;
+      const GcmscStatus& st = host.ended();
+      std::printf("[%8.2f s] result #%u: %s after %.2f s (%u cycles), env %.3f %s\n", now,
+                  running_id, toString(st.result), st.time, unsigned(st.cycle), runner.envValue(),
+                  runner.progress().env_unit.c_str());
+    }
+    host.clearStarted();
+    if (remote->state() != last_state || remote->currentCommand() != running_id) {
+      last_state = remote->state();
+      running_id = remote->currentCommand();
+      std::printf("[%8.2f s] remote %s (command %u, authority %u, queue %zu)\n", now,
+                  toString(last_state), running_id, unsigned(remote->authority()),
+                  remote->queueDepth());
+    }
+    std::fflush(stdout);
+  }
+  const auto& c = remote->link(kStation1).counters();
+  std::printf(
+      "gcmsc-sim --remote: stopped at %.2f s simulated (%.2f s wall), env %.3f %s; station 1: "
+      "%u commands, %u frames rejected, %u retransmissions; %u primitives run, %u results, %u "
+      "flushed, %u link-loss stops\n",
+      runner.time() - sim0, wallNow() - wall0, runner.envValue(),
+      runner.progress().env_unit.c_str(), remote->counters().commands, c.rx.rejected(),
+      c.retransmissions, remote->counters().started, remote->counters().results,
+      remote->counters().flushed, remote->counters().link_loss_stops);
+  std::fflush(stdout);
+  return rc;
+}
+
+}  // namespace gcmsc::sim

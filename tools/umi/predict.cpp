@@ -1,0 +1,176 @@
+// Simulate before send on the MuJoCo plant (see predict.hpp).
+#include "tools/umi/predict.hpp"
+
+#include <sys/stat.h>
+
+#include <cstdio>
+#include <fstream>
+#include <optional>
+
+#include "core/uplink/messages.hpp"
+#include "host_sim/sim/runner.hpp"
+
+namespace gcmsc::umi {
+namespace {
+
+bool makeDirs(const std::string& dir) {
+  std::string cur;
+  for (std::size_t i = 0; i <= dir.size(); ++i) {
+    if (i == dir.size() || dir[i] == '/') {
+      if (!cur.empty()) ::mkdir(cur.c_str(), 0755);
+    }
+    if (i < dir.size()) cur += dir[i];
+  }
+  struct stat st;
+  return ::stat(dir.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
+}
+
+std::string quoteForGnuplot(const std::string& s) {
+  std::string o;
+  for (char c : s) o += (c == '\'' ? '"' : c);
+  return o;
+}
+
+/// predict.png: force in FORCE (top) and the accommodation's translation trDel (bottom)
+/// against sequence time, step boundaries marked. False if gnuplot failed.
+bool plot(const std::string& csv, const std::string& png, const std::string& title,
+          const std::vector<double>& boundaries) {
+  std::string arrows;
+  for (double t : boundaries)
+    arrows += "set arrow from " + std::to_string(t) + ", graph 0 to " + std::to_string(t) +
+              ", graph 1 nohead dt 3 lc rgb 'gray40'; ";
+  const std::string script =
+      "set terminal pngcairo noenhanced size 1000,760 font 'DejaVu Sans,10'; set output '" +
+      quoteForGnuplot(png) +
+      "'; set datafile separator ','; set grid; set key top left box opaque; "
+      "set multiplot layout 2,1 title 'predicted: " +
+      quoteForGnuplot(title) + " (gcmsc-umi simulate, MuJoCo plant)'; " + arrows +
+      "set ylabel 'contact force in FORCE (N)'; "
+      "plot '" +
+      quoteForGnuplot(csv) +
+      "' every ::1 using 1:4 with lines lw 2 title 'Fx', '' every ::1 using 1:5 with lines lw 2 "
+      "title 'Fy', '' every ::1 using 1:6 with lines lw 2 title 'Fz'; " +
+      arrows +
+      "set xlabel 'sequence time (s)'; set ylabel 'trDel translation (mm)'; "
+      "plot '" +
+      quoteForGnuplot(csv) +
+      "' every ::1 using 1:7 with lines lw 2 title 'x', '' every ::1 using 1:8 with lines lw 2 "
+      "title 'y', '' every ::1 using 1:9 with lines lw 2 title 'z'; unset multiplot";
+  const std::string cmd = "gnuplot -e \"" + script + "\" 2>&1";
+  std::FILE* p = ::popen(cmd.c_str(), "r");
+  if (!p) return false;
+  char line[512];
+  while (std::fgets(line, sizeof line, p)) std::fputs(line, stderr);
+  return ::pclose(p) == 0;
+}
+
+}  // namespace
+
+int simulateMujoco(const Sequence& seq, const PredictOptions& opt) {
+  std::optional<taskfile::Task> scene;
+  if (!opt.scene_file.empty()) {
+    const auto r = taskfile::loadFile(opt.scene_file);
+    if (!r.ok()) {
+      std::fprintf(stderr, "%sgcmsc-umi simulate: --scene: invalid task file\n",
+                   r.errorText().c_str());
+      return 2;
+    }
+    scene = *r.task;
+  } else if (!seq.steps.empty()) {
+    scene = seq.steps.front().task;
+  } else {
+    std::fprintf(stderr, "gcmsc-umi simulate: the sequence has no steps\n");
+    return 2;
+  }
+  // A remote site has one scene: every step must be a task of it.
+  for (std::size_t i = 0; i < seq.steps.size(); ++i) {
+    if (seq.steps[i].task.env != scene->env) {
+      std::fprintf(stderr,
+                   "gcmsc-umi simulate: step %zu (%s) is a task of env '%s', the scene is '%s' "
+                   "(%s): one remote site has one scene\n",
+                   i + 1, seq.steps[i].label.c_str(), seq.steps[i].task.env.c_str(),
+                   scene->env.c_str(), scene->file.c_str());
+      return 2;
+    }
+  }
+  // As gcmsc-sim --remote: the commands carry no hand-controller script.
+  scene->operator_script = taskfile::OperatorScript{};
+  const std::string out = opt.out_dir.empty() ? seq.name + "-predict" : opt.out_dir;
+  if (!makeDirs(out)) {
+    std::fprintf(stderr, "gcmsc-umi simulate: cannot create %s\n", out.c_str());
+    return 2;
+  }
+  const std::string csv = out + "/predict.csv", png = out + "/predict.png";
+  std::ofstream f(csv);
+  if (!f) {
+    std::fprintf(stderr, "gcmsc-umi simulate: cannot write %s\n", csv.c_str());
+    return 2;
+  }
+  f << "t,step,cycle,fx,fy,fz,trdel_x,trdel_y,trdel_z,env\n";
+
+  sim::RunOptions ro;
+  ro.direct = opt.direct;
+  ro.max_sim_time_s = 1e12;  // the primitives' own time limits end them
+  sim::SimRunner runner(*scene, ro);
+  std::printf("predict: scene '%s' from %s, MuJoCo plant, %s path\n", scene->env.c_str(),
+              scene->file.c_str(), opt.direct ? "direct" : "CAN");
+  if (!runner.setup()) {
+    std::printf("predict: the scene cannot be built: %s (%s)\n", runner.progress().result.c_str(),
+                runner.progress().error.c_str());
+    return 4;
+  }
+  const double t0 = runner.time();
+  std::vector<double> boundaries;
+  int exit_code = 0;
+  for (std::size_t i = 0; i < seq.steps.size(); ++i) {
+    const Step& s = seq.steps[i];
+    const double ts = runner.time() - t0;
+    if (i > 0) boundaries.push_back(ts);
+    const ValidationError e = runner.start(s.task.params);
+    if (!e.ok()) {
+      std::printf("predict %zu %s: start refused (%s: %s); the rest would be flushed\n", i + 1,
+                  s.label.c_str(), toString(e.field), toString(e.reason));
+      exit_code = 1;
+      break;
+    }
+    while (runner.running()) {
+      if (!runner.tick() || !runner.running()) continue;
+      const GcmscStatus& st = runner.status();
+      char line[256];
+      std::snprintf(line, sizeof line, "%.4f,%zu,%u,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n",
+                    runner.time() - t0, i + 1, unsigned(st.cycle), st.contact_force(0),
+                    st.contact_force(1), st.contact_force(2), st.trDel.translation().x() * 1e3,
+                    st.trDel.translation().y() * 1e3, st.trDel.translation().z() * 1e3,
+                    runner.progress().env_final);
+      f << line;
+    }
+    if (runner.faulted()) {
+      std::printf("predict %zu %s: the simulation diverged (%s)\n", i + 1, s.label.c_str(),
+                  runner.finish().error.c_str());
+      return 4;
+    }
+    const GcmscStatus& st = runner.status();
+    std::printf("predict %zu %s: %s after %.2f s (%u cycles), env %.3f %s\n", i + 1,
+                s.label.c_str(), toString(st.result), st.time, unsigned(st.cycle),
+                runner.progress().env_final, runner.progress().env_unit.c_str());
+    if (!(s.accept_mask & uplink::resultBit(st.result))) {
+      std::printf(
+          "predict: step %zu's result is not accepted: the remote would flush the rest and "
+          "hold\n",
+          i + 1);
+      exit_code = 1;
+      break;
+    }
+  }
+  f.close();
+  std::printf("predict: per-cycle force and translation in %s\n", csv.c_str());
+  if (opt.plot) {
+    if (plot(csv, png, seq.name, boundaries))
+      std::printf("predict: plot %s\n", png.c_str());
+    else
+      std::printf("predict: gnuplot failed; no plot (the predictions above stand)\n");
+  }
+  return exit_code;
+}
+
+}  // namespace gcmsc::umi

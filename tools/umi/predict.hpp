@@ -1,0 +1,26 @@
+// Simulate before send (gcmsc-umi simulate): the sequence run on host_sim's MuJoCo plant through
+// the same runner as gcmsc-sim (host_sim/sim SimRunner), one primitive after the other on one
+// persistent plant, as `gcmsc-sim SCENE.toml --remote` runs the commands it receives: the next
+// primitive starts from where the previous one left the arm and the environment. Prints the
+// predicted result code and duration of every step, writes the predicted force and translation
+// per Cartesian cycle (predict.csv) and a gnuplot PNG of them (predict.png).
+#pragma once
+
+#include <string>
+
+#include "tools/umi/sequence.hpp"
+
+namespace gcmsc::umi {
+
+struct PredictOptions {
+  std::string scene_file;  ///< task file of the remote's scene ("": the first step's task)
+  bool direct = false;     ///< as gcmsc-sim --direct (must match the remote)
+  std::string out_dir;     ///< predict.csv and predict.png ("": <sequence name>-predict)
+  bool plot = true;        ///< run gnuplot for predict.png
+};
+
+/// Exit code: 0 every step ended with an accepted result; 1 a step did not (the rest would be
+/// flushed); 2 bad scene or files; 4 the scene could not be built or the plant diverged.
+int simulateMujoco(const Sequence& seq, const PredictOptions& opt);
+
+}  // namespace gcmsc::umi
