@@ -34,10 +34,14 @@ A64_CORE_LIB := $(A64)/lib/libgcmsc_core.a
 A64_EXEC_LIB := $(A64)/lib/libgcmsc_executive.a
 A64_PORT_SRCS := $(sort $(wildcard board/linux/port/*.cpp))
 A64_PORT_LIB := $(A64)/lib/libgcmsc_linuxport.a
+# The CAN drivers (portable layer + the SocketCAN adapter) for the card.
+A64_CANDRV_SRCS := $(CANDRV_SRCS) $(SOCKETCAN_SRCS)
+A64_CANDRV_LIB := $(A64)/lib/libgcmsc_candrv.a
 $(A64_CORE_LIB): $(call a64_obj,$(CORE_SRCS))
 $(A64_EXEC_LIB): $(call a64_obj,$(EXEC_SRCS))
 $(A64_PORT_LIB): $(call a64_obj,$(A64_PORT_SRCS))
-$(A64_CORE_LIB) $(A64_EXEC_LIB) $(A64_PORT_LIB):
+$(A64_CANDRV_LIB): $(call a64_obj,$(A64_CANDRV_SRCS))
+$(A64_CORE_LIB) $(A64_EXEC_LIB) $(A64_PORT_LIB) $(A64_CANDRV_LIB):
 	@mkdir -p $(@D)
 	@echo "AR   $@"
 	@rm -f $@ && $(A64_AR) rcs $@ $^
@@ -76,18 +80,29 @@ $(A64)/obj/test/%.o: A64_CXXFLAGS += -isystem $(GTEST_SRC)/include
 A64_BOARD_SRCS := $(sort $(wildcard board/linux/*.cpp))
 A64_BOARD_BIN := $(A64)/bin/gcmsc-board
 ifneq ($(A64_BOARD_SRCS),)
-$(A64)/noheap/board-objs.o: $(call a64_obj,$(A64_BOARD_SRCS)) $(A64_EXEC_LIB) $(A64_CORE_LIB) $(A64_PORT_LIB)
+$(A64)/noheap/board-objs.o: $(call a64_obj,$(A64_BOARD_SRCS)) $(A64_EXEC_LIB) $(A64_CANDRV_LIB) $(A64_CORE_LIB) $(A64_PORT_LIB)
 	@mkdir -p $(@D)
-	@aarch64-linux-gnu-ld -r -o $@ $(call a64_obj,$(A64_BOARD_SRCS)) --whole-archive $(A64_EXEC_LIB) $(A64_PORT_LIB) --no-whole-archive $(A64_CORE_LIB)
+	@aarch64-linux-gnu-ld -r -o $@ $(call a64_obj,$(A64_BOARD_SRCS)) --whole-archive $(A64_EXEC_LIB) $(A64_PORT_LIB) $(A64_CANDRV_LIB) --no-whole-archive $(A64_CORE_LIB)
 	@$(NOHEAP_CHECK) --nm $(A64_NM) $@ $(NOHEAP_C_SYMS) $(NOHEAP_EXC_SYMS) $(NOHEAP_NEW_SYMS_A64)
-$(A64_BOARD_BIN): $(call a64_obj,$(A64_BOARD_SRCS)) $(A64_EXEC_LIB) $(A64_CORE_LIB) $(A64_PORT_LIB) $(A64)/noheap/board-objs.o
+$(A64_BOARD_BIN): $(call a64_obj,$(A64_BOARD_SRCS)) $(A64_EXEC_LIB) $(A64_CANDRV_LIB) $(A64_CORE_LIB) $(A64_PORT_LIB) $(A64)/noheap/board-objs.o
 	@mkdir -p $(@D)
 	@echo "LD   $@"
 	@$(A64_CXX) $(A64_LDFLAGS) $(call cross_wrap,$(NOHEAP_EXC_SYMS) $(NOHEAP_NEW_SYMS_A64)) -o $@ \
-	  $(call a64_obj,$(A64_BOARD_SRCS)) $(A64_EXEC_LIB) $(A64_CORE_LIB) $(A64_PORT_LIB)
+	  $(call a64_obj,$(A64_BOARD_SRCS)) $(A64_EXEC_LIB) $(A64_CANDRV_LIB) $(A64_CORE_LIB) $(A64_PORT_LIB)
 	@$(NOHEAP_CHECK) --nm $(A64_NM) $@ $(NOHEAP_EXC_SYMS) $(NOHEAP_NEW_SYMS_A64)
 CROSS_OUT += $(A64_BOARD_BIN)
 endif
+
+# The device emulators in front of a rigid-body plant (board/linux/emu/), the second aarch64
+# program in the emulated card's kernel (test/board/board_vcan_test.sh). Test equipment, not
+# card code: no no-heap proof.
+A64_EMU_SRCS := $(sort $(wildcard board/linux/emu/*.cpp)) board/linux/can_arm.cpp host_sim/can/devices.cpp
+A64_EMU_BIN := $(A64)/bin/gcmsc-can-emu
+$(A64_EMU_BIN): $(call a64_obj,$(A64_EMU_SRCS)) $(A64_CANDRV_LIB) $(A64_CORE_LIB) $(A64_PORT_LIB)
+	@mkdir -p $(@D)
+	@echo "LD   $@"
+	@$(A64_CXX) $(A64_LDFLAGS) -o $@ $(call a64_obj,$(A64_EMU_SRCS)) $(A64_CANDRV_LIB) $(A64_CORE_LIB) $(A64_PORT_LIB)
+CROSS_OUT += $(A64_EMU_BIN)
 
 .PHONY: cross
 cross: $(A64_TESTS) $(CROSS_OUT)

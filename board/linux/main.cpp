@@ -2,23 +2,27 @@
 // every object is a static instance here). Real-time set-up (mlockall, SCHED_FIFO, CPU affinity),
 // the minor frame paced by clock_nanosleep(TIMER_ABSTIME) on CLOCK_MONOTONIC, a UDP endpoint for
 // commands ("start", "stop", "clear") and telemetry (one status line per telemetry period to the
-// last command sender, or to --telemetry), and an optional SocketCAN raw socket (--can IFACE).
+// last command sender, or to --telemetry).
 //
-// PARTIAL (issue 6 item 2): the servo and Cartesian tasks run the firmware's all-sources scenario
-// on a perfect plant (measured = commanded) instead of the drivers' device ports, and the CAN
-// socket only sends a housekeeping heartbeat frame and counts received frames; the drivers' CAN
-// port replaces both when it is wired in here.
+// Two arms:
+//  - --can IF0,IF1,IF2: the arm over CAN (board/linux/can_arm.hpp): the three SocketCAN buses of
+//    the layout, the drivers' CanMaster/CanSupervisor; task "sync" sends SYNC at the frame start,
+//    task "servo" reads the encoders and the F/T sensor after the sensor window (45 % of the
+//    frame), supervises (a typed fault stops the arm: StopCause::kTaskFault with the FaultSet
+//    bits, primitive sensor_fault), runs the joint servo and sends the amplifier RPDOs (CiA 402
+//    enable sequence while the executive has the amplifiers enabled, Shutdown otherwise); the
+//    Cartesian task runs the card's guarded move (board/linux/move_task.hpp) on the encoders'
+//    angles and the calibrated wrench. Run against the device emulators (gcmsc-can-emu) on vcan
+//    under qemu-system-aarch64 by test/board/board_vcan_test.sh.
+//  - without --can: a perfect plant (measured = commanded) with the firmware's all-sources
+//    scenario (board/firmware/scenario.hpp), for qemu-user (no AF_CAN there).
 //
 //   gcmsc-board [--frames N] [--frame-us U] [--prio P] [--cpu C] [--no-rt]
-//               [--udp PORT] [--telemetry PORT] [--can IFACE] [--autostart]
+//               [--udp PORT] [--telemetry PORT] [--can IF0,IF1,IF2] [--autostart]
 #include <arpa/inet.h>
 #include <fcntl.h>
-#include <linux/can.h>
-#include <linux/can/raw.h>
-#include <net/if.h>
 #include <netinet/in.h>
 #include <sched.h>
-#include <sys/ioctl.h>
 #include <sys/mman.h>
 #include <sys/socket.h>
 #include <time.h>
@@ -32,7 +36,10 @@
 #include "board/executive/executive.hpp"
 #include "board/executive/primitive_stop.hpp"
 #include "board/firmware/scenario.hpp"
+#include "board/linux/can_arm.hpp"
+#include "board/linux/move_task.hpp"
 #include "board/linux/port/emergency.hpp"
+#include "core/arm/kinematics.hpp"
 #include "core/arm/puma560.hpp"
 #include "core/servo/joint_servo.hpp"
 
@@ -47,7 +54,8 @@ struct Options {
   bool rt = true;
   int udp_port = 0;
   int telemetry_port = 0;
-  const char* can = nullptr;
+  const char* can = nullptr;  // "IF0,IF1,IF2": the arm over CAN
+  char can_if[can::protocol::kBusCount][16] = {};
   bool autostart = false;
 };
 
@@ -71,8 +79,9 @@ class ClockTime final : public TimeSource {
 struct Arm final : ArmSafetyPort {
   bool enabled = false;
   double scale = 0.0;
+  bool hold = false;  // the servo task latches the measured angles as its setpoint
   void setAmplifiersEnabled(bool on) override { enabled = on; }
-  void holdPosition() override {}
+  void holdPosition() override { hold = true; }
   void setTorqueScale(double s) override { scale = s; }
 };
 
@@ -84,26 +93,38 @@ struct Udp {
   std::uint32_t rejected = 0;
 };
 
-struct Can {
-  int fd = -1;
-  std::uint32_t rx = 0;
-  std::uint32_t tx = 0;
-  std::uint32_t tx_errors = 0;
-};
+// CAN mode: frames after which --autostart starts the move (heartbeats seen, samples fresh).
+constexpr std::uint64_t kCanSettleFrames = 60;
+// CAN mode: sample age at the servo task (sampled at SYNC, read after the sensor window) [s].
+constexpr double kCanSampleAge = 0.00045;
+constexpr std::int64_t kProtocolCycleNs = std::int64_t{can::protocol::kCyclePeriodUs} * 1000;
 
 struct App {
   Options opt;
   ClockTime clock;
   Arm arm;
   Udp udp;
-  Can can;
+  CanArm can;
+  bool can_mode = false;
   ArmModel<6> model = puma560::model();
+  // CAN mode: the servo's gravity compensation includes the move's payload.
+  ArmModel<6> model_load =
+      withPayload(puma560::model(), move_task::kLoadMassKg, move_task::loadComTn());
   JointServo<6> servo{model, servoGainsForBandwidth(model, scenario::startQ(), 10.0, 1.0), 0.001};
+  JointServo<6> servo_load{
+      model_load, servoGainsForBandwidth(model_load, move_task::startQ(), 10.0, 1.0), 0.001};
   Gcmsc prim{model};
   JointVec<6> q = scenario::startQ();
   JointVec<6> tau = JointVec<6>::Zero();
   int step = 0;
   bool quit = false;
+  bool autostart_pending = false;
+  std::uint64_t frame = 0;
+  Transform tn_start = Transform::Identity();  // CAN mode: TN at the start of the move
+  Vec3 tn_end_mm = Vec3::Zero();  // ... and its displacement when the primitive ended [mm]
+  bool tn_end_set = false;
+  std::size_t servo_task = 0;  // task-table indices for the status line
+  std::size_t cart_task = 1;
   Executive* exec = nullptr;
 };
 
@@ -111,8 +132,67 @@ App g_app;  // the card's one application instance (static, no heap)
 
 void servoTask(void* p) {
   auto* a = static_cast<App*>(p);
+  if (a->arm.hold) {
+    a->servo.reset(a->q);
+    a->arm.hold = false;
+  }
   (void)a->servo.step(a->q, a->tau);
   a->tau *= a->arm.scale;
+}
+
+// ---- CAN mode tasks
+std::int64_t protocolTime(const App& a) {
+  return static_cast<std::int64_t>(a.frame) * kProtocolCycleNs;
+}
+
+void syncTask(void* p) {
+  auto* a = static_cast<App*>(p);
+  a->can.sync(protocolTime(*a));
+}
+
+// Sensors of this cycle, supervision, the joint servo and the amplifier commands.
+void canServoTask(void* p) {
+  auto* a = static_cast<App*>(p);
+  const can::FaultSet& f = a->can.sense(protocolTime(*a));
+  a->q = a->can.jointAngles();
+  const ExecState st = a->exec->state();
+  const bool active = st == ExecState::kRunning || st == ExecState::kStopping;
+  if (f.any() && active) a->exec->reportFault(StopCause::kTaskFault, f.bits);
+  if (a->arm.hold) {
+    a->servo_load.reset(a->q);
+    a->arm.hold = false;
+  }
+  a->tau.setZero();
+  if (active) {
+    (void)a->servo_load.step(a->q, a->tau);
+    a->tau *= a->arm.scale;
+  }
+  a->can.command(a->tau, a->arm.enabled);
+}
+
+void canCartesianTask(void* p) {
+  auto* a = static_cast<App*>(p);
+  if (!a->prim.running()) return;
+  GcmscInputs in;
+  in.q = a->q;
+  in.wrench = a->can.wrench();
+  in.wrench_valid = a->can.wrenchValid();
+  in.wrench_age = kCanSampleAge;
+  in.hand_valid = false;
+  in.sensor_fault = a->can.faults().any();
+  GcmscOutputs out;
+  const GcmscResult r = a->prim.step(in, out);
+  a->servo_load.setTarget(out.q_cmd, 0.001);
+  ++a->step;
+  if (!a->prim.running()) {
+    // Measured (encoders over CAN), in the start TN frame.
+    a->tn_end_mm =
+        1000.0 * (a->tn_start.inverse() * forwardKinematics(a->model, a->q).translation());
+    a->tn_end_set = true;
+  }
+  if (r != GcmscResult::kRunning) {
+    a->exec->reportFault(StopCause::kPrimitiveEnded, static_cast<std::uint32_t>(r));
+  }
 }
 
 void cartesianTask(void* p) {
@@ -134,8 +214,14 @@ void cartesianTask(void* p) {
 void startMotion(App* a) {
   if (a->exec->state() != ExecState::kIdle) return;
   a->step = 0;
-  a->servo.reset(a->q);
-  if (!a->prim.start(scenario::params(), a->q).ok()) {
+  if (a->can_mode) {
+    a->servo_load.reset(a->q);
+    a->tn_start = forwardKinematics(a->model, a->q);
+  } else {
+    a->servo.reset(a->q);
+  }
+  const GcmscParams params = a->can_mode ? move_task::params() : scenario::params();
+  if (!a->prim.start(params, a->q).ok()) {
     ++a->udp.rejected;
     return;
   }
@@ -147,6 +233,10 @@ void startMotion(App* a) {
 
 void commandTask(void* p) {
   auto* a = static_cast<App*>(p);
+  if (a->autostart_pending && (!a->can_mode || a->frame >= kCanSettleFrames)) {
+    a->autostart_pending = false;
+    startMotion(a);
+  }
   if (a->udp.fd < 0) return;
   for (int i = 0; i < 4; ++i) {  // bounded: at most 4 commands per frame
     char buf[64];
@@ -207,24 +297,36 @@ const char* causeName(StopCause c) {
   return "?";
 }
 
+std::uint32_t misses(const Executive& e) {
+  std::uint32_t n = 0;
+  for (std::size_t i = 0; i < e.taskCount(); ++i) n += e.stats(i).deadline_misses;
+  return n;
+}
+
 int statusLine(const App& a, char* buf, std::size_t n) {
   const Executive& e = *a.exec;
   return std::snprintf(
       buf, n,
       "state=%s cause=%s primitive=%s step=%d frames=%llu skipped=%llu servo_max_ns=%u "
       "cart_max_ns=%u frame_busy_max_ns=%u misses=%u amps=%d commands=%u rejected=%u "
-      "can_rx=%u can_tx=%u\n",
+      "can_rx=%u can_tx=%u can_cycles=%u can_fault_cycles=%u can_first_fault=0x%X "
+      "can_enabled_cycles=%u can_accepted=%u can_stale=%u can_bad=%u\n",
       stateName(e.state()), causeName(e.stopCause()), toString(a.prim.result()), a.step,
       static_cast<unsigned long long>(e.framesRun()),
-      static_cast<unsigned long long>(e.framesSkipped()), e.stats(0).max_ns, e.stats(1).max_ns,
-      e.maxFrameBusyNs(), e.stats(0).deadline_misses + e.stats(1).deadline_misses,
-      a.arm.enabled ? 1 : 0, a.udp.commands, a.udp.rejected, a.can.rx, a.can.tx);
+      static_cast<unsigned long long>(e.framesSkipped()), e.stats(a.servo_task).max_ns,
+      e.stats(a.cart_task).max_ns, e.maxFrameBusyNs(), misses(e), a.arm.enabled ? 1 : 0,
+      a.udp.commands, a.udp.rejected, a.can.rxFrames(), a.can.txFrames(), a.can.counters().cycles,
+      a.can.counters().fault_cycles, a.can.counters().first_fault, a.can.counters().enabled_cycles,
+      a.can.master().counters().accepted, a.can.master().counters().stale,
+      a.can.master().counters().wrong_length + a.can.master().counters().wrong_format +
+          a.can.master().counters().out_of_range + a.can.master().counters().unknown_id +
+          a.can.master().counters().tx_failures);
 }
 
 void telemetryTask(void* p) {
   auto* a = static_cast<App*>(p);
   if (a->udp.fd < 0 || !a->udp.have_peer) return;
-  char buf[384];
+  char buf[512];
   const int n = statusLine(*a, buf, sizeof buf);
   if (n > 0) {
     (void)sendto(a->udp.fd, buf, static_cast<std::size_t>(n), MSG_DONTWAIT,
@@ -232,22 +334,16 @@ void telemetryTask(void* p) {
   }
 }
 
+// CAN mode: a bus that went bus-off is restarted here, only while the arm is not moving
+// (idle or fault); a moving arm has already been stopped by the kFaultBusOff fault.
 void housekeepingTask(void* p) {
   auto* a = static_cast<App*>(p);
-  if (a->can.fd < 0) return;
-  can_frame f{};
-  for (int i = 0; i < 16; ++i) {  // drain, bounded
-    if (read(a->can.fd, &f, sizeof f) != static_cast<ssize_t>(sizeof f)) break;
-    ++a->can.rx;
-  }
-  f = can_frame{};
-  f.can_id = 0x700;  // heartbeat of the card (CANopen NMT heartbeat id range, node 0)
-  f.len = 1;
-  f.data[0] = static_cast<std::uint8_t>(a->exec->state());
-  if (write(a->can.fd, &f, sizeof f) == static_cast<ssize_t>(sizeof f)) {
-    ++a->can.tx;
-  } else {
-    ++a->can.tx_errors;
+  if (!a->can_mode) return;
+  const ExecState st = a->exec->state();
+  if (st != ExecState::kIdle && st != ExecState::kFault) return;
+  for (int b = 0; b < can::protocol::kBusCount; ++b) {
+    can::Bus& bus = a->can.master().bus(b);
+    if (bus.state() == can::BusState::kBusOff) (void)bus.restart();
   }
 }
 
@@ -257,6 +353,13 @@ bool ampsDisabledBeforeStart(void* p) {
 bool primitiveArmed(void* p) {
   return static_cast<App*>(p)->prim.running();
 }
+// CAN mode: every device answered this cycle without a typed fault, and every amplifier is
+// disabled and not in fault (so the enable sequence starts from a known state).
+bool canHealthy(void* p) {
+  const App* a = static_cast<App*>(p);
+  return !a->can_mode ||
+         (a->can.counters().cycles > 0 && !a->can.faults().any() && a->can.allDisabledNoFault());
+}
 
 void emergencyOff(void* p) {
   static_cast<App*>(p)->arm.setAmplifiersEnabled(false);
@@ -264,6 +367,20 @@ void emergencyOff(void* p) {
 
 constexpr std::uint32_t kUs = 1000;
 // Budgets/deadlines for the 1 ms frame; scaled with --frame-us by main().
+// CAN mode: SYNC at the frame start, the servo after a 450 us sensor window (the devices answer
+// within it; host_sim's CanRig polls at 600 us), the Cartesian cycle right after it. The servo
+// task's budget holds its ~25 socket calls (drain three buses, seven RPDOs): about 145,000
+// instructions of an emulated Cortex-A53 including the kernel's CAN stack (qemu -icount).
+TaskSpec g_can_tasks[] = {
+    {"sync", 1, 0, 0, 60 * kUs, 100 * kUs, kAlwaysStates, syncTask, &g_app},
+    {"servo", 1, 0, 450 * kUs, 250 * kUs, 750 * kUs, kAlwaysStates, canServoTask, &g_app},
+    {"cartesian", 1, 0, 750 * kUs, 150 * kUs, 920 * kUs, stateBit(ExecState::kRunning),
+     canCartesianTask, &g_app},
+    {"command", 1, 0, 920 * kUs, 20 * kUs, 950 * kUs, kAlwaysStates, commandTask, &g_app},
+    {"telemetry", 10, 0, 950 * kUs, 25 * kUs, 1000 * kUs, kAlwaysStates, telemetryTask, &g_app},
+    {"housekeeping", 100, 5, 950 * kUs, 25 * kUs, 1000 * kUs, kAlwaysStates, housekeepingTask,
+     &g_app},
+};
 TaskSpec g_tasks[] = {
     {"servo", 1, 0, 0, 150 * kUs, 200 * kUs, kActiveStates, servoTask, &g_app},
     {"cartesian", 1, 0, 200 * kUs, 400 * kUs, 700 * kUs, stateBit(ExecState::kRunning),
@@ -276,7 +393,26 @@ TaskSpec g_tasks[] = {
 const StartCheck g_checks[] = {
     {"amplifiers disabled before start", ampsDisabledBeforeStart, &g_app},
     {"primitive started with a valid parameter set", primitiveArmed, &g_app},
+    {"CAN devices fresh, no typed fault, amplifiers disabled", canHealthy, &g_app},
 };
+
+// "IF0,IF1,IF2" -> opt.can_if; false unless exactly three names of 1..15 characters.
+bool splitCanInterfaces(Options& o) {
+  const char* s = o.can;
+  for (int b = 0; b < can::protocol::kBusCount; ++b) {
+    std::size_t n = 0;
+    while (s[n] != '\0' && s[n] != ',') ++n;
+    if (n == 0 || n >= sizeof o.can_if[b]) return false;
+    std::memcpy(o.can_if[b], s, n);
+    o.can_if[b][n] = '\0';
+    s += n;
+    if (b + 1 < can::protocol::kBusCount) {
+      if (*s != ',') return false;
+      ++s;
+    }
+  }
+  return *s == '\0';
+}
 
 bool parseArgs(int argc, char** argv, Options& o) {
   for (int i = 1; i < argc; ++i) {
@@ -304,6 +440,10 @@ bool parseArgs(int argc, char** argv, Options& o) {
       std::fprintf(stderr, "gcmsc-board: unknown or incomplete option '%s'\n", a);
       return false;
     }
+  }
+  if (o.can != nullptr && !splitCanInterfaces(o)) {
+    std::fprintf(stderr, "gcmsc-board: --can takes three interface names: IF0,IF1,IF2\n");
+    return false;
   }
   if (o.frames < 0 || o.frame_us < 1000 || o.frame_us > 100000 || o.prio < 1 || o.prio > 99 ||
       o.udp_port < 0 || o.udp_port > 65535 || o.telemetry_port < 0 || o.telemetry_port > 65535) {
@@ -361,30 +501,29 @@ bool openUdp(App& a) {
 
 bool openCan(App& a) {
   if (a.opt.can == nullptr) return true;
-  a.can.fd = socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK, CAN_RAW);
-  if (a.can.fd < 0) {
-    std::fprintf(stderr, "gcmsc-board: SocketCAN: %s\n", std::strerror(errno));
-    return false;
-  }
-  ifreq ifr{};
-  std::strncpy(ifr.ifr_name, a.opt.can, IFNAMSIZ - 1);
-  if (ioctl(a.can.fd, SIOCGIFINDEX, &ifr) != 0) {
-    std::fprintf(stderr, "gcmsc-board: CAN interface %s: %s\n", a.opt.can, std::strerror(errno));
-    return false;
-  }
-  sockaddr_can addr{};
-  addr.can_family = AF_CAN;
-  addr.can_ifindex = ifr.ifr_ifindex;
-  if (bind(a.can.fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
-    std::fprintf(stderr, "gcmsc-board: bind %s: %s\n", a.opt.can, std::strerror(errno));
-    return false;
-  }
-  return true;
+  const char* const names[can::protocol::kBusCount] = {a.opt.can_if[0], a.opt.can_if[1],
+                                                       a.opt.can_if[2]};
+  return a.can.open(names);
 }
 
 // Runs the servo and one primitive cycle once before the first frame (then resets them), so
 // that first-touch page faults and (under qemu) code translation do not land in frame 0.
 void warmUp(App& a) {
+  if (a.can_mode) {  // the same for the CAN tasks' servo and parameter set
+    a.q = move_task::startQ();
+    a.servo_load.reset(a.q);
+    (void)a.servo_load.step(a.q, a.tau);
+    if (a.prim.start(move_task::params(), a.q).ok()) {
+      GcmscInputs in;
+      in.q = a.q;
+      in.wrench_valid = true;
+      GcmscOutputs out;
+      (void)a.prim.step(in, out);
+      a.prim.abort(GcmscResult::kAborted);
+    }
+    a.tau.setZero();  // a.q is replaced by the encoders' angles from the first cycle on
+    return;
+  }
   a.servo.reset(a.q);
   (void)a.servo.step(a.q, a.tau);
   if (a.prim.start(scenario::params(), a.q).ok()) {
@@ -408,15 +547,22 @@ int main(int argc, char** argv) {
   App& a = g_app;
   if (!parseArgs(argc, argv, a.opt)) return 2;
   const auto scale = static_cast<std::uint32_t>(a.opt.frame_us);  // us per frame / 1000 us
-  for (TaskSpec& t : g_tasks) {
+  gcmsc::board::ExecConfig cfg = kDefaultExecConfig;
+  cfg.frame_ns = static_cast<std::uint32_t>(a.opt.frame_us) * 1000u;
+  cfg.watchdog_timeout_ns = 3u * cfg.frame_ns;
+  a.can_mode = a.opt.can != nullptr;
+  TaskSpec* tasks = a.can_mode ? g_can_tasks : g_tasks;
+  const std::size_t n_tasks =
+      a.can_mode ? sizeof g_can_tasks / sizeof g_can_tasks[0] : sizeof g_tasks / sizeof g_tasks[0];
+  for (std::size_t i = 0; i < n_tasks; ++i) {
+    TaskSpec& t = tasks[i];
     t.offset_ns = t.offset_ns / 1000u * scale;
     t.budget_ns = t.budget_ns / 1000u * scale;
     t.deadline_ns = t.deadline_ns / 1000u * scale;
   }
-  gcmsc::board::ExecConfig cfg = kDefaultExecConfig;
-  cfg.frame_ns = static_cast<std::uint32_t>(a.opt.frame_us) * 1000u;
-  cfg.watchdog_timeout_ns = 3u * cfg.frame_ns;
-  static Executive exec{cfg, g_tasks, 5, g_checks, 2, a.clock, a.arm, nullptr};
+  static Executive exec{cfg, tasks, n_tasks, g_checks, 3, a.clock, a.arm, nullptr};
+  a.servo_task = a.can_mode ? 1 : 0;
+  a.cart_task = a.can_mode ? 2 : 1;
   a.exec = &exec;
   exec.setStopHook(abortPrimitiveOnStop, &a.prim);
   setEmergencyStop(emergencyOff, &a);
@@ -427,18 +573,31 @@ int main(int argc, char** argv) {
   }
   if (!realtimeSetup(a.opt) || !openUdp(a) || !openCan(a)) return 1;
   warmUp(a);
-  if (a.opt.autostart) startMotion(&a);
+  a.autostart_pending = a.opt.autostart;
   std::fflush(stdout);
   const std::uint64_t t0 = a.clock.nowNs() + cfg.frame_ns;
   std::uint64_t frame = 0;
   while (!a.quit && (a.opt.frames == 0 || frame < static_cast<std::uint64_t>(a.opt.frames))) {
     const std::uint64_t start = t0 + frame * cfg.frame_ns;
     a.clock.waitUntilNs(start);
+    a.frame = frame;
     exec.runFrame(frame, start);
     ++frame;
   }
   a.arm.setAmplifiersEnabled(false);
-  char buf[384];
+  if (a.can_mode) a.can.command(gcmsc::JointVec<6>::Zero(), false);  // Shutdown to every amplifier
+  char buf[512];
   if (statusLine(a, buf, sizeof buf) > 0) std::fputs(buf, stdout);
+  if (a.can_mode && a.tn_end_set) {
+    std::printf("move: tn_end_mm=%.3f,%.3f,%.3f (encoders, start TN frame)\n", a.tn_end_mm.x(),
+                a.tn_end_mm.y(), a.tn_end_mm.z());
+  }
+  for (std::size_t i = 0; i < n_tasks; ++i) {
+    const TaskStats& st = exec.stats(i);
+    std::printf("task %s runs %u max_ns %u mean_ns %llu late_max_ns %u overruns %u misses %u\n",
+                tasks[i].name, st.runs, st.max_ns,
+                static_cast<unsigned long long>(st.runs > 0 ? st.total_ns / st.runs : 0),
+                st.max_release_lateness_ns, st.overruns, st.deadline_misses);
+  }
   return 0;
 }

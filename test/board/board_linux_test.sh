@@ -49,7 +49,9 @@ out, _ = p.communicate(timeout=60)
 print("TELEMETRY", len(lines))
 print("RUNNING_SEEN", any("state=running" in l for l in lines))
 print("RC", p.returncode)
-print("FINAL", out.strip().splitlines()[-1] if out.strip() else "")
+finals = [l for l in out.splitlines() if l.startswith("state=")]
+print("FINAL", finals[-1] if finals else "")
+print("TASKLINES", sum(1 for l in out.splitlines() if l.startswith("task ")))
 PY
 )
 echo "$res"

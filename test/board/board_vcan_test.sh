@@ -1,0 +1,170 @@
+#!/usr/bin/env bash
+# The card binary on an emulated card: Debian's arm64 kernel under qemu-system-aarch64 (-M virt,
+# Cortex-A53, TCG) with vcan0..2, gcmsc-board --can vcan0,vcan1,vcan2 (SCHED_FIFO, mlockall,
+# clock_nanosleep) against gcmsc-can-emu (host_sim's 14 device emulators in front of a
+# rigid-body plant, board/linux/emu/) as a second process. The board's tasks drive the CAN
+# drivers: SYNC, encoder/amplifier/F-T/hand-controller TPDOs, supervision, CiA 402 enable,
+# torque RPDOs, the plant moves. Two runs in one boot:
+#   move      the card's guarded move (board/linux/move_task.hpp) -> state idle, cause
+#             primitive_ended, primitive end_conditions_met, no CAN fault, every cycle's PDOs
+#             accepted, the plant's TN moved by the commanded 20/0/10 mm (within 1 mm)
+#   ampfault  the same with amplifier 2 faulting (EMCY 0x2310) mid-move -> controlled stop:
+#             state fault, cause task_fault, primitive sensor_fault, amplifier_fault in the
+#             first fault bits, amplifiers off
+# qemu runs with -icount shift=0,sleep=off: guest time is virtual (1 instruction = 1 ns, idle
+# time skipped), so the 1 ms frames keep their deadlines whatever the host's load, and the run
+# takes seconds. These are virtual-time deadlines of an emulated CPU, not the card's timing.
+# Facts: ../shared/notes/socketcan-under-qemu.md. The kernel and busybox .debs are fetched once
+# from the Debian archive (apt-get download, arm64 added as a foreign architecture if missing).
+# Prints "N passed, N failed".
+set -u
+here=$(cd "$(dirname "$0")/../.." && pwd)
+B=${GCMSC_BUILD:-build}
+case "$B" in /*) ;; *) B="$here/$B" ;; esac
+board=$B/aarch64/bin/gcmsc-board
+emu=$B/aarch64/bin/gcmsc-can-emu
+pass=0; fail=0
+ok() { pass=$((pass + 1)); echo "ok   $1"; }
+bad() { fail=$((fail + 1)); echo "FAIL $1"; }
+die() { echo "board-vcan: FAILED: $*"; echo "$pass passed, $((fail + 1)) failed"; exit 1; }
+for f in "$board" "$emu"; do [ -f "$f" ] || die "no $f (make cross)"; done
+for t in qemu-system-aarch64 cpio gzip dpkg-deb apt-get; do
+  command -v "$t" >/dev/null || die "'$t' missing (make deps)"
+done
+
+cache=/var/cache/gcmsc-can
+mkdir -p "$cache" 2>/dev/null && [ -w "$cache" ] || { cache="$B/qemu-board/cache"; mkdir -p "$cache"; }
+work=$B/qemu-board
+mkdir -p "$work"
+
+# ---- kernel and busybox for arm64, from the Debian archive
+if ! dpkg --print-foreign-architectures | grep -qx arm64; then
+  [ "$(id -u)" = 0 ] || die "arm64 is not a dpkg foreign architecture: run 'dpkg --add-architecture arm64 && apt-get update' as root"
+  dpkg --add-architecture arm64 && apt-get update -qq >"$cache/apt-update.log" 2>&1 \
+    || die "dpkg --add-architecture arm64 / apt-get update failed (see $cache/apt-update.log)"
+fi
+pkg=$(apt-cache depends linux-image-arm64:arm64 2>/dev/null | awk '/Depends: linux-image-[0-9]/{print $2; exit}')
+pkg=${pkg%:arm64}
+[ -n "$pkg" ] || die "apt-cache cannot resolve linux-image-arm64:arm64 (apt-get update?)"
+kdir=$cache/$pkg
+if [ ! -f "$kdir/Image" ] || [ ! -f "$kdir/busybox" ]; then
+  for want in "$pkg" busybox-static; do
+    ls "$cache"/"${want}"_*_arm64.deb >/dev/null 2>&1 && continue
+    (cd "$cache" && apt-get download "$want:arm64" >"$cache/download-$want.log" 2>&1) \
+      || die "apt-get download $want:arm64 failed (see $cache/download-$want.log)"
+  done
+  rm -rf "$kdir.tmp" && mkdir -p "$kdir.tmp/mods"
+  dpkg-deb -x "$(ls "$cache"/"${pkg}"_*_arm64.deb | head -1)" "$kdir.tmp/x" || die "dpkg-deb -x $pkg"
+  dpkg-deb -x "$(ls "$cache"/busybox-static_*_arm64.deb | head -1)" "$kdir.tmp/bb" || die "dpkg-deb -x busybox-static"
+  cp "$(ls "$kdir.tmp"/x/boot/vmlinuz-* | head -1)" "$kdir.tmp/Image"  # arm64: an uncompressed Image
+  cp "$kdir.tmp/bb/bin/busybox" "$kdir.tmp/busybox"
+  for m in net/can/can.ko net/can/can-raw.ko drivers/net/can/dev/can-dev.ko drivers/net/can/vcan.ko; do
+    f=$(ls "$kdir.tmp"/x/lib/modules/*/kernel/$m* 2>/dev/null | head -1)
+    [ -n "$f" ] || die "module $m not in $pkg"
+    case "$f" in *.xz) xz -dc "$f" >"$kdir.tmp/mods/$(basename "$m")" ;; *) cp "$f" "$kdir.tmp/mods/" ;; esac
+  done
+  rm -rf "$kdir.tmp/x" "$kdir.tmp/bb" "$kdir" && mv "$kdir.tmp" "$kdir"
+fi
+
+# ---- initramfs
+ird=$work/initramfs
+rm -rf "$ird" && mkdir -p "$ird"/{bin,dev,proc,sys,tmp,mods}
+cp "$kdir/busybox" "$ird/bin/busybox"
+for a in sh mount insmod ip sleep cat echo poweroff kill; do ln -s busybox "$ird/bin/$a"; done
+cp "$kdir"/mods/*.ko "$ird/mods/"
+cp "$board" "$ird/bin/gcmsc-board"
+cp "$emu" "$ird/bin/gcmsc-can-emu"
+cat >"$ird/init" <<'INIT'
+#!/bin/sh
+mount -t proc proc /proc; mount -t sysfs sys /sys; mount -t devtmpfs dev /dev 2>/dev/null
+for m in can can-raw can-dev vcan; do insmod /mods/$m.ko || echo "insmod $m failed"; done
+for i in 0 1 2; do ip link add dev vcan$i type vcan; ip link set vcan$i mtu 72; ip link set vcan$i up; done
+run() {  # name, emulator options
+  echo "== $1"
+  /bin/gcmsc-can-emu vcan0,vcan1,vcan2 60 --prio 70 $2 > /tmp/emu.out 2>&1 &
+  emu=$!
+  sleep 1
+  /bin/gcmsc-board --can vcan0,vcan1,vcan2 --autostart --frames 900 --prio 80 --cpu 0 > /tmp/board.out 2>&1
+  echo "board rc=$?"
+  kill $emu; wait $emu
+  cat /tmp/board.out /tmp/emu.out
+}
+run move ""
+run ampfault "--amp-fault-at 300"
+echo "GCMSC-GUEST-DONE"
+poweroff -f
+INIT
+chmod +x "$ird/init"
+(cd "$ird" && find . | cpio -o -H newc 2>/dev/null | gzip -1 >"$work/initrd.gz")
+
+# ---- boot (one retry on a hung boot)
+log=$work/console.log
+start=$(date +%s)
+for attempt in 1 2; do
+  timeout 300 qemu-system-aarch64 -M virt -cpu cortex-a53 -m 512 -smp 1 -nographic -no-reboot \
+    -net none -icount shift=0,sleep=off -kernel "$kdir/Image" -initrd "$work/initrd.gz" \
+    -append "console=ttyAMA0 quiet panic=-1" >"$log" 2>&1 </dev/null
+  grep -q GCMSC-GUEST-DONE "$log" && break
+  echo "board-vcan: attempt $attempt: no exit marker (hung or crashed boot); console in $log"
+  tail -5 "$log"
+  [ "$attempt" = 2 ] && die "guest did not finish twice; see $log"
+done
+echo "guest run: $(( $(date +%s) - start )) s wall"
+out=$(tr -d '\r' <"$log" | grep -vE '^\[ *[0-9]+\.[0-9]+\]' | sed -n '/== move/,/GCMSC-GUEST-DONE/p')
+echo "$out"
+section() { sed -n "/^== $1\$/,/^== \|GCMSC-GUEST-DONE/p" <<<"$out"; }
+field() { grep -oE "(^| )$2=[^ ]+" <<<"$1" | head -1 | sed 's/^ //; s/^[^=]*=//'; }
+
+# ---- move
+m=$(section move)
+final=$(grep '^state=' <<<"$m" | tail -1)
+em=$(grep '^emu: syncs=' <<<"$m" | tail -1)
+grep -q 'rt: mlockall, SCHED_FIFO 80, cpu 0' <<<"$m" && ok "move: real-time set-up in the guest" || bad "move: no rt set-up line"
+grep -q '^board rc=0' <<<"$m" && ok "move: gcmsc-board exits 0" || bad "move: board rc: $(grep '^board rc' <<<"$m")"
+if [ "$(field "$final" state)" = idle ] && [ "$(field "$final" cause)" = primitive_ended ] &&
+   [ "$(field "$final" primitive)" = end_conditions_met ] && [ "$(field "$final" amps)" = 0 ]; then
+  ok "move: result code end_conditions_met, orderly stop, amplifiers off"
+else
+  bad "move: final state: $final"
+fi
+cyc=$(field "$final" can_cycles); acc=$(field "$final" can_accepted)
+if [ "${cyc:-0}" -ge 900 ] && [ "$(field "$final" can_fault_cycles)" = 0 ] && [ "$(field "$final" can_bad)" = 0 ] &&
+   [ "$(field "$final" can_stale)" = 0 ] && [ "$(field "$final" misses)" = 0 ] && [ "${acc:-0}" -ge $((14 * (cyc - 1))) ]; then
+  ok "move: exchange: $cyc SYNC cycles, $acc PDOs accepted, no fault, no stale/bad frame, no deadline miss"
+else
+  bad "move: exchange: $final"
+fi
+en=$(field "$final" can_enabled_cycles)
+[ "${en:-0}" -ge 500 ] && ok "move: amplifiers enabled over CAN for $en cycles" || bad "move: enabled cycles ${en:-none}"
+near() {  # "x,y,z" tolerance: within tolerance of the commanded 20,0,10 mm
+  python3 -c "
+import sys; x, y, z = map(float, '$1'.split(','))
+sys.exit(0 if abs(x - 20) < $2 and abs(y) < $2 and abs(z - 10) < $2 else 1)" 2>/dev/null
+}
+end_mm=$(grep -oE 'tn_end_mm=[-0-9.,]+' <<<"$m" | cut -d= -f2)
+near "${end_mm:-x}" 1.0 && ok "move: TN at the primitive's end (encoders over CAN): $end_mm mm (commanded 20,0,10)" \
+  || bad "move: TN at the end '${end_mm:-none}' mm, commanded 20,0,10"
+# After the end the safe stop ramps the torque to 0 over 50 frames before the amplifiers are
+# disabled and the brakes hold: the plant sags a little under gravity (reported, loose bound).
+mv_mm=$(field "$em" tn_move_mm)
+near "${mv_mm:-x}" 3.0 && ok "move: the plant's TN moved $mv_mm mm (after the safe stop's torque ramp)" \
+  || bad "move: plant TN displacement '${mv_mm:-none}' mm, commanded 20,0,10 ($em)"
+
+# ---- ampfault
+f=$(section ampfault)
+final=$(grep '^state=' <<<"$f" | tail -1)
+ff=$(field "$final" can_first_fault)
+if grep -q 'amplifier 2 fault 0x2310 injected' <<<"$f" && [ "$(field "$final" state)" = fault ] &&
+   [ "$(field "$final" cause)" = task_fault ] && [ "$(field "$final" primitive)" = sensor_fault ] &&
+   [ "$(field "$final" amps)" = 0 ] && [ $(( ${ff:-0} & 4 )) = 4 ]; then
+  ok "ampfault: controlled stop: fault/task_fault/sensor_fault, first fault bits $ff (amplifier_fault)"
+else
+  bad "ampfault: final state: $final"
+fi
+# The fault is injected after SYNC 300; the move started at frame 60 (kCanSettleFrames), so 239
+# Cartesian cycles ran before the fault's cycle: the stop must come within 3 servo cycles.
+st=$(field "$final" step)
+[ "${st:-0}" -ge 237 ] && [ "${st:-0}" -le 242 ] && ok "ampfault: stopped after $st Cartesian cycles (fault at 240)" \
+  || bad "ampfault: stopped after ${st:-?} Cartesian cycles, expected 237..242"
+echo "$pass passed, $fail failed"
+[ "$fail" = 0 ]
