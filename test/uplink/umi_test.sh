@@ -75,6 +75,20 @@ check "session log has commands with payloads and telemetry" "grep -q payload_he
 $umi replay "$w/session.jsonl" --verify >"$w/replay" 2>&1; rrc=$?
 check "replay prints the session and verifies its commands" "[ $rrc = $src ] && grep -c 'verified: command' '$w/replay' | grep -qx 2"
 
+# re-send the saved session's commands (decoded from the log) to a fresh remote: same results
+$remote --listen 127.0.0.1:$((port + 1)) --key1 "$w/k1" --rto 0.5 >"$w/remote2.log" 2>&1 &
+r2pid=$!
+sleep 0.3
+timeout 60 $umi resend "$w/session.jsonl" --remote 127.0.0.1:$((port + 1)) --key "$w/k1" \
+  --delay 0.05 --loss 0.05 --seed 3 --log "$w/session2.jsonl" --quiet; rsrc=$?
+kill "$r2pid"; wait "$r2pid" 2>/dev/null
+grep '"event":"result"' "$w/session2.jsonl" | sed -E 's/.*"text":"result #[0-9]+ ([^:]+): ([a-z_]+) after .*\(([0-9]+) cycles\).*/\1 \2 \3/' >"$w/r2"
+check "resend of the session log: same exit code, results and cycle counts" "[ $rsrc = $src ] && [ -s '$w/r2' ] && diff '$w/r' '$w/r2' >/dev/null"
+check "resend sent the logged payloads unchanged" "diff <(grep -o 'payload_hex\":\"[0-9a-f]*' '$w/session.jsonl' | sed 's/^payload_hex...//') <(grep -o 'payload_hex\":\"[0-9a-f]*' '$w/session2.jsonl' | sed 's/^payload_hex...//') >/dev/null"
+printf '{"t":0,"event":"tx","type":"start","payload_hex":"00ff","text":"x"}\n' >"$w/badlog.jsonl"
+$umi resend "$w/badlog.jsonl" --remote 127.0.0.1:1 --key "$w/k1" 2>"$w/e"; brc=$?
+check "resend refuses a log whose command does not decode" "[ $brc = 2 ] && grep -q 'badlog.jsonl:1: logged command does not decode' '$w/e'"
+
 # a forged key: the remote rejects and counts, nothing runs, the station gives up
 $umi keygen "$w/k2" >/dev/null
 timeout 30 $umi send $ex/quick.toml --remote 127.0.0.1:$port --key "$w/k2" --timeout 1.5 --quiet; frc=$?

@@ -9,6 +9,8 @@
 //   gcmsc-umi send SEQ.toml --remote HOST:PORT --key KEYFILE [--station 1|2] [--log FILE]
 //             [--delay S] [--jitter S] [--loss P] [--dup P] [--reorder P] [--seed N]
 //             [--timeout S] [--bind HOST:PORT] [--quiet] [--time-scale K]
+//   gcmsc-umi resend LOG --remote HOST:PORT --key KEYFILE [send options]
+//             send the primitives a session log sent (its logged payloads) again
 //   gcmsc-umi replay LOG [--verify]          print a session log back
 //   gcmsc-umi keygen KEYFILE                 a new pre-shared key (64 hex digits)
 // Exit codes: 0 ok; 1 a step ended with a result it did not accept; 2 bad arguments or files;
@@ -41,6 +43,7 @@ int usage(const char* msg = nullptr) {
       "                 [--log FILE] [--delay S] [--jitter S] [--loss P] [--dup P]\n"
       "                 [--reorder P] [--seed N] [--timeout S] [--bind HOST:PORT] [--quiet]\n"
       "                 [--time-scale K]\n"
+      "       gcmsc-umi resend LOG --remote HOST:PORT --key KEYFILE [send options]\n"
       "       gcmsc-umi replay LOG [--verify]\n"
       "       gcmsc-umi keygen KEYFILE\n");
   return 2;
@@ -148,7 +151,7 @@ int main(int argc, char** argv) {
     if (plant == "mujoco") return umi::simulateMujoco(seq, po);
     return umi::simulateKinematic(seq);
   }
-  if (cmd == "send") {
+  if (cmd == "send" || cmd == "resend") {
     umi::SendOptions opt;
     for (int i = 3; i < argc; ++i) {
       const std::string a = argv[i];
@@ -211,6 +214,16 @@ int main(int argc, char** argv) {
       }
     }
     if (opt.key_file.empty()) return usage("send needs --key KEYFILE");
+    if (cmd == "resend") {
+      // The commands of a saved session, as they were logged, to a remote again.
+      std::string err;
+      if (!umi::loadLoggedSequence(file, seq, err)) {
+        std::fprintf(stderr, "gcmsc-umi: %s; nothing sent\n", err.c_str());
+        return 2;
+      }
+      printSequence(seq);
+      return umi::sendSequence(seq, opt);
+    }
     if (const int rc = load(file, seq)) return rc;
     return umi::sendSequence(seq, opt);
   }

@@ -408,6 +408,49 @@ int simulateKinematic(const Sequence& seq) {
   return 0;
 }
 
+/// The value of "key" in one session-log record (a JSON line written by Log): a string
+/// unescaped, or a number's text; "" if absent.
+static std::string logField(const std::string& l, const std::string& key) {
+  const std::string k = "\"" + key + "\":";
+  const auto p = l.find(k);
+  if (p == std::string::npos) return "";
+  std::size_t i = p + k.size();
+  if (i < l.size() && l[i] == '"') {
+    std::string out;
+    for (++i; i < l.size() && l[i] != '"'; ++i) {
+      if (l[i] == '\\' && i + 1 < l.size()) {
+        ++i;
+        out += l[i] == 'n' ? '\n' : l[i];
+      } else {
+        out += l[i];
+      }
+    }
+    return out;
+  }
+  const auto e = l.find_first_of(",}", i);
+  return l.substr(i, e - i);
+}
+
+/// A logged command's payload (hex) back to a PrimitiveCommand; false if it does not decode.
+static bool decodeLogged(const std::string& type, const std::string& ph, PrimitiveCommand& pc) {
+  Message m;
+  m.header.type = type == "start" ? MsgType::kStart : MsgType::kQueue;
+  const std::size_t n = ph.size() / 2;
+  if (n > kMaxPayload || ph.size() % 2 != 0) return false;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto hexval = [](char c) -> int {
+      if (c >= '0' && c <= '9') return c - '0';
+      if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+      return -1;
+    };
+    const int hi = hexval(ph[2 * i]), lo = hexval(ph[2 * i + 1]);
+    if (hi < 0 || lo < 0) return false;
+    m.payload[i] = static_cast<std::uint8_t>(hi * 16 + lo);
+  }
+  m.header.payload_len = static_cast<std::uint16_t>(n);
+  return decode(m, pc);
+}
+
 int replayLog(const std::string& path, bool verify) {
   std::ifstream f(path);
   if (!f) {
@@ -416,26 +459,7 @@ int replayLog(const std::string& path, bool verify) {
   }
   std::string line;
   int lineno = 0, exit_code = 0, bad = 0;
-  auto field = [](const std::string& l, const std::string& key) -> std::string {
-    const std::string k = "\"" + key + "\":";
-    const auto p = l.find(k);
-    if (p == std::string::npos) return "";
-    std::size_t i = p + k.size();
-    if (i < l.size() && l[i] == '"') {
-      std::string out;
-      for (++i; i < l.size() && l[i] != '"'; ++i) {
-        if (l[i] == '\\' && i + 1 < l.size()) {
-          ++i;
-          out += l[i] == 'n' ? '\n' : l[i];
-        } else {
-          out += l[i];
-        }
-      }
-      return out;
-    }
-    const auto e = l.find_first_of(",}", i);
-    return l.substr(i, e - i);
-  };
+  auto field = logField;
   while (std::getline(f, line)) {
     ++lineno;
     const std::string t = field(line, "t"), text = field(line, "text");
@@ -449,18 +473,8 @@ int replayLog(const std::string& path, bool verify) {
     const std::string ph = field(line, "payload_hex");
     if (verify && !ph.empty()) {
       // The logged command decodes and validates again: the log can be re-sent as it was.
-      Message m;
-      m.header.type = field(line, "type") == "start" ? MsgType::kStart : MsgType::kQueue;
-      const std::size_t n = ph.size() / 2;
-      if (n > kMaxPayload) {
-        ++bad;
-        continue;
-      }
-      for (std::size_t i = 0; i < n; ++i)
-        m.payload[i] = static_cast<std::uint8_t>(std::stoi(ph.substr(2 * i, 2), nullptr, 16));
-      m.header.payload_len = static_cast<std::uint16_t>(n);
       PrimitiveCommand pc;
-      if (!decode(m, pc) || !validate(pc.params).ok()) {
+      if (!decodeLogged(field(line, "type"), ph, pc) || !validate(pc.params).ok()) {
         std::fprintf(stderr, "%s:%d: logged command does not decode and validate\n", path.c_str(),
                      lineno);
         ++bad;
@@ -472,6 +486,51 @@ int replayLog(const std::string& path, bool verify) {
   }
   if (bad) return 2;
   return exit_code;
+}
+
+bool loadLoggedSequence(const std::string& path, Sequence& seq, std::string& err) {
+  std::ifstream f(path);
+  if (!f) {
+    err = "cannot open session log " + path;
+    return false;
+  }
+  seq = Sequence{};
+  seq.file = path;
+  std::string line;
+  int lineno = 0;
+  while (std::getline(f, line)) {
+    ++lineno;
+    const std::string ev = logField(line, "event");
+    if (ev == "session") {
+      seq.name = logField(line, "sequence") + " (re-sent from " + path + ")";
+      continue;
+    }
+    const std::string ph = logField(line, "payload_hex");
+    if (ev != "tx" || ph.empty()) continue;
+    PrimitiveCommand pc;
+    if (!decodeLogged(logField(line, "type"), ph, pc)) {
+      err = path + ":" + std::to_string(lineno) + ": logged command does not decode";
+      return false;
+    }
+    const ValidationError e = validate(pc.params);
+    if (!e.ok()) {
+      err = path + ":" + std::to_string(lineno) +
+            ": logged parameter set invalid: " + toString(e.field) + ": " + toString(e.reason);
+      return false;
+    }
+    Step s;
+    s.label = logField(line, "step");
+    if (s.label.empty()) s.label = "command " + std::to_string(pc.command_id);
+    s.task_path = path + ":" + std::to_string(lineno);
+    s.accept_mask = pc.accept_mask;
+    s.task.params = pc.params;
+    seq.steps.push_back(s);
+  }
+  if (seq.steps.empty()) {
+    err = path + ": no logged start or queue command to re-send";
+    return false;
+  }
+  return true;
 }
 
 }  // namespace gcmsc::umi

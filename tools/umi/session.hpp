@@ -45,6 +45,11 @@ int sendSequence(const Sequence& seq, const SendOptions& opt);
 /// ("predict N label: result after T s (C cycles)"). Exit code: 0 all accepted, 1 otherwise.
 int simulateKinematic(const Sequence& seq);
 
+/// The primitives a session log sent (its "tx" start/queue records, in order: parameter sets
+/// and accept masks decoded from the logged payloads and validated again) as a sequence that
+/// sendSequence() can send again. False and err (file:line) if the log has none or one is bad.
+bool loadLoggedSequence(const std::string& path, Sequence& seq, std::string& err);
+
 /// Prints a session log back (every record's text, with its time). Exit code as above.
 int replayLog(const std::string& path, bool verify);
 
