@@ -47,7 +47,7 @@ struct BoltSpec {
   double axial_c_ns_m = 150.0;
   double lateral_k_n_m = 20000.0;  ///< recess walls centring the socket on the head
   double lateral_c_ns_m = 150.0;
-  double tool_k_n_m = 10000.0;  ///< tool compliance in translation (the common 20 N/mm halved)
+  double tool_c_ns_m = 50.0;  ///< tool damping in translation (common tool: 300), see README
   double initial_angle_deg = 0.0;
   double initial_lift_m = 0.0;    ///< socket above its fully-on position at the start
   double initial_turn_deg = 0.0;  ///< socket turned from the hex flats at the start
@@ -107,7 +107,7 @@ class BoltEnv : public TaskEnv {
   SceneSpec scene(const ArmModel<6>& arm) const override {
     (void)arm;
     SceneSpec s = baseScene();
-    s.tool.k_trans_n_m = spec_.tool_k_n_m;
+    s.tool.c_trans_ns_m = spec_.tool_c_ns_m;
     // The socket tool (visual): shaft from FORCE (150 mm) to the mouth (200 mm), in SENSOR.
     const double sz = spec_.floor_z_m - kSensorOffset;
     s.tool.payload_xml = "      <geom type=\"cylinder\" size=\"0.011 0.025\" pos=\"0 0 " +

@@ -41,7 +41,7 @@ struct CardSpec {
   double play_c_ns_m = 30.0;
   double play_k_nm_rad = 20.0;  ///< rotations (T6 x, y, z)
   double play_c_nms_rad = 0.08;
-  double grip_k_n_m = 10000.0;  ///< grasp compliance of the tool across and along the card
+  double grip_c_ns_m = 50.0;  ///< grasp damping in translation (common tool: 300), see README
   double initial_depth_m = 0.01;
 };
 
@@ -75,7 +75,7 @@ class CardEnv : public TaskEnv {
   SceneSpec scene(const ArmModel<6>& arm) const override {
     (void)arm;
     SceneSpec s = baseScene();
-    s.tool.k_trans_n_m = spec_.grip_k_n_m;
+    s.tool.c_trans_ns_m = spec_.grip_c_ns_m;
     const Transform t6 = t6AtDepthZero(spec_);
     const double lead = spec_.grip_z_m + spec_.depth_m;  // leading edge along T6 z
     std::ostringstream w;

@@ -42,7 +42,7 @@ for f in "$tasks"/*.toml; do
   js=$dir/result.json; [ -s "$js" ] || js=$dir/stdout.json
   get() { grep -m1 "\"$1\"" "$js" 2>/dev/null | sed -E 's/.*: "?([^",]*)"?,?/\1/'; }
   result=$(get result); [ -n "$result" ] || result="not run (rc=$rc: $(tail -1 "$dir/stderr.txt"))"
-  key="t_end $(get t_end_s) s, env $(get env_start) -> $(get env_final) (min $(get env_min), max $(get env_max)) $(get env_unit), max force vel $(get max_force_vel_mm_s) mm/s, max abs Fz $(get max_abs_force_z_n) N"
+  key="t_end $(get t_end_s) s, env $(get env_start) -> $(get env_final) (min $(get env_min), max $(get env_max)) $(get env_unit), max force vel $(get max_force_vel_mm_s) mm/s, max abs Fz $(get max_abs_force_z_n) N, final Fz $(get final_force_z_n) N"
   [ "$(get started)" = "true" ] || key="$(get error)"
   figs=""
   for spec in ${FIGS[$name]:-"-:fz"}; do
