@@ -8,6 +8,8 @@ here=$(cd "$(dirname "$0")" && pwd)
 mkdir -p "$out"
 # task -> "figure layout" list and the paper's value (Sec. VIII).
 declare -A FIGS PAPER
+FIGS[compliant_grasp]="-:xyz -:fz";      PAPER[compliant_grasp]="force control levels the gripper on the lug and moves the arm as the fingers close; -10 N along Z"
+FIGS[compliant_ungrasp]="-:xyz";          PAPER[compliant_ungrasp]="gripper opens; force control nulls the contact forces, springs keep it from drifting"
 FIGS[oru_removal]="2:fz";                 PAPER[oru_removal]="stops on posThreshold 160 mm; force-driven speed capped at 30 mm/s, force stays below 15 N"
 FIGS[oru_insertion]="3:fz";               PAPER[oru_insertion]="ends on endTime; -15 N setpoint"
 FIGS[card_slide]="6:fz";                  PAPER[card_slide]="slides to the backplane at -15 N"
