@@ -64,6 +64,7 @@ class BoltEnv : public TaskEnv {
   explicit BoltEnv(const BoltSpec& s) : spec_(s) {
     friction_.k = s.stick_k_nm_rad;
     friction_.c = s.stick_c_nms_rad;
+    gripper_com_ = baseScene().tool.gripper_com_m;
   }
   const char* name() const override { return "bolt"; }
   const char* envUnit() const override { return "deg"; }
@@ -134,7 +135,6 @@ class BoltEnv : public TaskEnv {
       << " conaffinity=\"0\" rgba=\"0.5 0.5 0.55 1\"/>\n"
       << "    </body>\n";
     s.worldbody_xml = w.str();
-    gripper_com_ = s.tool.gripper_com_m;
     return s;
   }
 
@@ -233,7 +233,7 @@ class BoltEnv : public TaskEnv {
  private:
   BoltSpec spec_;
   DryFriction friction_;
-  mutable Vec3 gripper_com_ = Vec3(0.0, 0.0, 0.10);
+  Vec3 gripper_com_ = Vec3::Zero();  ///< in the gripper body (SENSOR) frame
   int adr_ = 0, dof_ = 0, gripper_ = -1;
   double held_ = 0.0;
   bool on_ = false;
