@@ -106,24 +106,32 @@ class DoorEnv : public TaskEnv {
     const double v = sim.qvel()[dof_];
     double tau = 0.0;
     if (q < 0.0) tau = -spec_.seal_stiffness_nm_rad * q - spec_.seal_damping_nms_rad * v;
-    sim.qfrcApplied()[dof_] = tau > 0.0 ? tau : 0.0;  // the seal pushes, never pulls
+    if (tau < 0.0) tau = 0.0;  // the seal pushes, never pulls
+    // While the runner settles the arm and biases the sensor, the door floats on its hinge with
+    // its weight cancelled: it follows the gripper's settling instead of storing it in the weld
+    // (and so in the bias), as a door held by nothing but the grasp would.
+    if (floating_) tau += sim.qfrcBias()[dof_];
+    sim.qfrcApplied()[dof_] = tau;
   }
 
   double env(const MujocoSim& sim) const override {
     return const_cast<MujocoSim&>(sim).qpos()[adr_] / kDeg;
   }
-  void hold(MujocoSim& sim) override {
-    sim.qpos()[adr_] = held_;
-    sim.qvel()[sim.jointDofAdr(hinge_)] = 0.0;
+  void beginHold(MujocoSim& sim) override {
+    (void)sim;
+    floating_ = true;
   }
-  void beginHold(MujocoSim& sim) override { held_ = sim.qpos()[adr_]; }
+  void start(MujocoSim& sim) override {
+    (void)sim;
+    floating_ = false;
+  }
 
  private:
   DoorSpec spec_;
   int hinge_ = -1;
   int adr_ = 0;
   int dof_ = 0;
-  double held_ = 0.0;
+  bool floating_ = false;
 };
 
 }  // namespace

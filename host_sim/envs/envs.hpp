@@ -27,9 +27,14 @@ inline constexpr double kDoorHingeOffset = 0.50;
 struct DoorSpec {
   double mass_kg = 3.0;        ///< panel
   double com_radius_m = 0.30;  ///< COM distance from the hinge axis
-  double tilt_deg = 9.0;       ///< hinge axis tilt from vertical
-  double friction_nm = 0.6;    ///< hinge dry friction
-  double damping_nms = 0.5;    ///< hinge viscous damping
+  /// Hinge axis tilt from vertical, hinge dry friction and viscous damping (a damped hinge):
+  /// chosen so that the paper's door outcomes hold together with its gains (why:
+  /// host_sim/envs/README.md, "Door"): a small load at rest (weight 0.67 N m at 30 deg, friction
+  /// 0.05 N m), because springs and force control leave trDel's angle proportional to it; a large
+  /// load while opening (2.6 N m of damping at 3 deg/s), so that without springs the door lags.
+  double tilt_deg = 5.0;
+  double friction_nm = 0.05;
+  double damping_nms = 50.0;
   double open_limit_deg = 100.0;
   /// Rubber seal of the closed stop: below 0 deg the door meets a spring-damper about the hinge
   /// (a rigid stop would let the paper's 2 deg of extra closing motion build up large forces);

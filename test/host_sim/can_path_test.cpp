@@ -50,11 +50,12 @@ TEST(CanPath, DoorOpenAutoEndsLikeTheDirectPath) {
   // Tolerance. Quantization on the wire (drivers/devices/protocol.hpp): encoder 2 pi / 2^20
   // rad (half LSB 3.0e-6 rad per joint; six joints at <= 1 m from the knob: <= 18 um at the
   // knob, 0.002 deg at the door's 0.5 m radius); F/T 1/32 N per count (half a count through
-  // the dense calibration: < 0.03 N; the run's compliance, 0.7 mm of trDel at 1.4 N, makes
+  // the dense calibration: < 0.03 N; the run's compliance, about 0.5 mm of trDel per N, makes
   // that < 0.015 mm, 0.002 deg); torque 0.01 N m (the servo's position error from 0.005 N m
   // is below the encoder LSB). Quantization alone thus justifies ~0.005 deg. The CAN path also
   // applies each torque one servo period later (CiA 402 cyclic synchronous torque), which is
-  // a dynamics change, not quantization; measured difference 0.02 deg (door 29.81 vs 29.79).
+  // a dynamics change, not quantization; measured difference 0.02 deg (door 29.81 vs 29.79,
+  // with the earlier door values).
   // 0.1 deg bounds both with margin and is 5x tighter than the 0.5 deg.
   EXPECT_NEAR(c.env_final, d.env_final, 0.1);
   EXPECT_NEAR(c.env_max, d.env_max, 0.1);

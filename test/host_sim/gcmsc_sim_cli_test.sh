@@ -36,7 +36,9 @@ check "result.json says path can" 'grep -q "\"path\": \"can\"" "$tmp/can/result.
 check "no CAN fault" 'grep -q "\"can_fault\": \"\"" "$tmp/can/result.json"'
 cycles=$(sed -n 's/.*"can_cycles": \([0-9]*\).*/\1/p' "$tmp/can/result.json")
 frames=$(sed -n 's/.*"can_frames": \([0-9]*\).*/\1/p' "$tmp/can/result.json")
-check "can_cycles covers the simulated time" '[ -n "$cycles" ] && [ "$cycles" -ge 30000 ]'
+sim_ms=$(sed -n 's/.*"sim_s": \([0-9]*\)\.\([0-9]*\).*/\1\2/p' "$tmp/can/result.json")
+check "can_cycles covers the simulated time (one per ms)" \
+  '[ -n "$cycles" ] && [ -n "$sim_ms" ] && [ "$sim_ms" -gt 10000 ] && [ "$cycles" -ge "$sim_ms" ]'
 check "every line in candump format" \
   '! grep -qvE "^\([0-9]+\.[0-9]{6}\) can[0-2] [0-9A-F]{3}#(#[0-9A-F])?([0-9A-F]{2})*$" "$tmp/can.log"'
 check "frame count = can_frames" '[ "$(wc -l <"$tmp/can.log")" = "$frames" ]'

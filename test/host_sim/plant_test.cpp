@@ -194,7 +194,8 @@ TEST(ServoOnPlant, StepWithoutResetGivesNoTorque) {
 }
 
 TEST(DoorScene, WeightClosesTheDoorWhenReleased) {
-  // Drop the grasp: the door, opened to 20 deg by hand, falls back onto its closed stop.
+  // Drop the grasp: the door, opened to 20 deg by hand, falls back onto its closed stop (its
+  // damped hinge lets it close at about 0.8 deg/s: 35 s of simulated time).
   auto env = makeDoorEnv();
   std::string err;
   auto plant = ArmPlant::create(puma560::model(), *env, defaultPlantSpec(), &err);
@@ -207,11 +208,14 @@ TEST(DoorScene, WeightClosesTheDoorWhenReleased) {
                     servoGainsForBandwidth(puma560::model(), env->startJoints(), 10, 0.8), 0.001);
   servo.reset(plant->measuredJoints());
   double min_env = 1e9;
-  for (int k = 0; k < 4000; ++k) {
+  for (int k = 0; k < 35000; ++k) {
     JointVec<6> tau;
     (void)servo.step(plant->measuredJoints(), tau);
     ASSERT_EQ(plant->tick(tau), SimFault::kNone);
     min_env = std::min(min_env, plant->env());
+    if (k == 5000) {
+      EXPECT_LT(plant->env(), 17.0);  // already closing after 5 s
+    }
   }
   EXPECT_NEAR(plant->env(), 0.0, 1.0);  // resting on the seal of the closed stop
   EXPECT_GT(min_env, -4.0);             // the seal's hard backstop holds

@@ -24,15 +24,22 @@ RunResult run(const std::string& task, double period_s, const std::string& out =
   return runTask(*l.task, o);
 }
 
-TEST(DoorPaperOutcomes, WithSpringsTheDoorOpens30Deg) {
-  const RunResult r = run("door_open_auto", 0.010);
+void expectSpringsOutcome(const RunResult& r) {
   ASSERT_TRUE(r.started) << r.error;
+  // Paper: the door opened 30 deg and the ending segment stopped on endAngErr 0.1 deg.
+  EXPECT_EQ(r.result, "end_conditions_met");
+  EXPECT_LT(r.t_end_s, 20.0);  // before endTime (20 s after the 10 s nominal segment)
   EXPECT_GT(r.env_final, 29.5);
   EXPECT_LT(r.env_max, 30.5);
-  // Known shortfall (see host_sim/README.md): the spring/force equilibrium leaves trDel's angle
-  // at about 0.13 deg, above endAngErr 0.1 deg, so the run ends on endTime, not on endAngErr.
-  EXPECT_TRUE(r.result == "end_conditions_met" || r.result == "end_time") << r.result;
-  EXPECT_LT(r.trdel_angle_deg, 0.3);
+  EXPECT_LT(r.trdel_angle_deg, 0.1);
+}
+
+TEST(DoorPaperOutcomes, WithSpringsTheDoorOpens30DegAndStopsOnEndAngErrAt10ms) {
+  expectSpringsOutcome(run("door_open_auto", 0.010));
+}
+
+TEST(DoorPaperOutcomes, WithSpringsTheDoorOpens30DegAndStopsOnEndAngErrAt1ms) {
+  expectSpringsOutcome(run("door_open_auto", 0.001));
 }
 
 void expectNoSpringsOutcome(const RunResult& r) {
