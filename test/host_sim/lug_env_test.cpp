@@ -19,11 +19,13 @@ struct LugRun {
   double finger_end_mm = -1.0;
 };
 
-LugRun run(const std::string& task, double period_s) {
+LugRun run(const std::string& task, double period_s, bool springs = true) {
   LugRun out;
   const auto l = taskfile::loadFile("tasks/paper/" + task + ".toml");
   EXPECT_TRUE(l.ok()) << l.errorText();
   if (!l.ok()) return out;
+  taskfile::Task t = *l.task;
+  t.params.fusion.springs = t.params.fusion.springs && springs;
   RunOptions o;
   o.cartesian_period_s = period_s;
   o.on_tick = [&out](ArmPlant& p, double t) {
@@ -33,7 +35,7 @@ LugRun run(const std::string& task, double period_s) {
     if (out.finger_start_mm < 0.0) out.finger_start_mm = q;
     out.finger_end_mm = q;
   };
-  out.r = runTask(*l.task, o);
+  out.r = runTask(t, o);
   return out;
 }
 
@@ -66,27 +68,34 @@ TEST(LugPaperOutcomes, CompliantGraspCentresAndLevelsOnTheLugAt1ms) {
   expectGrasp(run("compliant_grasp", 0.001));
 }
 
-// The fingers start closed on the lug and open fully; force control nulls the contact wrench
-// and the springs keep trDel near identity: the arm does not drift.
-void expectUngrasp(const LugRun& g) {
+// The fingers start closed on the lug and open fully; force control nulls the contact wrench.
+// The opening disturbs the arm a little (without springs trDel ends about 0.8 mm off, mostly
+// along the finger axis, a slow push whose source was not traced); the springs pull trDel
+// back, so the same run with springs ends several times closer.
+void expectUngrasp(double period_s) {
+  const LugRun g = run("compliant_ungrasp", period_s);
   const RunResult& r = g.r;
   ASSERT_TRUE(r.started) << r.error;
   EXPECT_EQ(r.result, "end_conditions_met");
   EXPECT_GT(g.finger_start_mm, 19.5);
   EXPECT_NEAR(g.finger_end_mm, 0.0, 0.2);  // fully open: 20 mm clear of the lug a side
-  EXPECT_LT(std::abs(r.env_final - r.env_start), 0.5);
-  EXPECT_LT(r.trdel_p_mm, 1.0);
+  EXPECT_LT(std::abs(r.env_final - r.env_start), 0.4);
+  EXPECT_LT(r.trdel_p_mm, 0.4);
   EXPECT_LT(r.trdel_angle_deg, 0.1);
   EXPECT_LT(r.max_abs_force_z_n, 2.0);
-  EXPECT_LT(r.status.contact_force.head<3>().norm(), 2.0);
+  EXPECT_LT(r.status.contact_force.head<3>().norm(), 1.0);
+  const LugRun free = run("compliant_ungrasp", period_s, false);  // springs off
+  ASSERT_TRUE(free.r.started) << free.r.error;
+  EXPECT_GT(free.r.trdel_p_mm, 2.0 * r.trdel_p_mm);
+  EXPECT_GT(free.r.trdel_p_mm, 0.6);
 }
 
-TEST(LugPaperOutcomes, CompliantUngraspOpensWithoutDriftAt10ms) {
-  expectUngrasp(run("compliant_ungrasp", 0.010));
+TEST(LugPaperOutcomes, CompliantUngraspOpensAndTheSpringsStopTheDriftAt10ms) {
+  expectUngrasp(0.010);
 }
 
-TEST(LugPaperOutcomes, CompliantUngraspOpensWithoutDriftAt1ms) {
-  expectUngrasp(run("compliant_ungrasp", 0.001));
+TEST(LugPaperOutcomes, CompliantUngraspOpensAndTheSpringsStopTheDriftAt1ms) {
+  expectUngrasp(0.001);
 }
 
 TEST(LugScene, RejectsBadSceneValues) {
