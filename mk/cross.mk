@@ -79,6 +79,8 @@ $(A64)/obj/test/%.o: A64_CXXFLAGS += -isystem $(GTEST_SRC)/include
 # exception allocator are wrapped and checked on the final static ELF as well.
 A64_BOARD_SRCS := $(sort $(wildcard board/linux/*.cpp))
 A64_BOARD_BIN := $(A64)/bin/gcmsc-board
+# The uplink's MAC on the card (board/linux/uplink.cpp): libsodium, Debian libsodium-dev:arm64.
+A64_SODIUM_LIB := /usr/lib/aarch64-linux-gnu/libsodium.a
 ifneq ($(A64_BOARD_SRCS),)
 $(A64)/noheap/board-objs.o: $(call a64_obj,$(A64_BOARD_SRCS)) $(A64_EXEC_LIB) $(A64_CANDRV_LIB) $(A64_CORE_LIB) $(A64_PORT_LIB)
 	@mkdir -p $(@D)
@@ -88,7 +90,7 @@ $(A64_BOARD_BIN): $(call a64_obj,$(A64_BOARD_SRCS)) $(A64_EXEC_LIB) $(A64_CANDRV
 	@mkdir -p $(@D)
 	@echo "LD   $@"
 	@$(A64_CXX) $(A64_LDFLAGS) $(call cross_wrap,$(NOHEAP_EXC_SYMS) $(NOHEAP_NEW_SYMS_A64)) -o $@ \
-	  $(call a64_obj,$(A64_BOARD_SRCS)) $(A64_EXEC_LIB) $(A64_CANDRV_LIB) $(A64_CORE_LIB) $(A64_PORT_LIB)
+	  $(call a64_obj,$(A64_BOARD_SRCS)) $(A64_EXEC_LIB) $(A64_CANDRV_LIB) $(A64_CORE_LIB) $(A64_PORT_LIB) $(A64_SODIUM_LIB)
 	@$(NOHEAP_CHECK) --nm $(A64_NM) $@ $(NOHEAP_EXC_SYMS) $(NOHEAP_NEW_SYMS_A64)
 CROSS_OUT += $(A64_BOARD_BIN)
 endif

@@ -17,8 +17,16 @@
 //  - without --can: a perfect plant (measured = commanded) with the firmware's all-sources
 //    scenario (board/firmware/scenario.hpp), for qemu-user (no AF_CAN there).
 //
+//  - --uplink PORT --key1 FILE [--key2 FILE] (without --can): the remote site of the uplink
+//    (board/linux/uplink.hpp, docs/uplink.md): core's RemoteSite, the same code as in
+//    gcmsc-sim --remote, serves the stations' authenticated commands in the command task; the
+//    primitives they start run on the perfect plant with a zero, valid wrench and a still hand
+//    controller from the kinematic plant's home posture (host_sim/uplink/kinematic_plant.hpp),
+//    each stepped once per its Cartesian period.
+//
 //   gcmsc-board [--frames N] [--frame-us U] [--prio P] [--cpu C] [--no-rt]
 //               [--udp PORT] [--telemetry PORT] [--can IF0,IF1,IF2] [--autostart]
+//               [--uplink PORT --key1 FILE [--key2 FILE]]
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <netinet/in.h>
@@ -38,6 +46,7 @@
 #include "board/firmware/scenario.hpp"
 #include "board/linux/can_arm.hpp"
 #include "board/linux/move_task.hpp"
+#include "board/linux/uplink.hpp"
 #include "board/linux/port/emergency.hpp"
 #include "core/arm/kinematics.hpp"
 #include "core/arm/puma560.hpp"
@@ -57,6 +66,9 @@ struct Options {
   const char* can = nullptr;  // "IF0,IF1,IF2": the arm over CAN
   char can_if[can::protocol::kBusCount][16] = {};
   bool autostart = false;
+  int uplink_port = 0;  // the uplink's remote site (needs --key1)
+  const char* key1 = nullptr;
+  const char* key2 = nullptr;
 };
 
 class ClockTime final : public TimeSource {
@@ -126,9 +138,23 @@ struct App {
   std::size_t servo_task = 0;  // task-table indices for the status line
   std::size_t cart_task = 1;
   Executive* exec = nullptr;
+  // Uplink mode (--uplink).
+  uplink::RemoteSite* remote = nullptr;
+  std::uint64_t uplink_t0_ns = 0;
 };
 
 App g_app;  // the card's one application instance (static, no heap)
+BoardMac g_mac1, g_mac2;
+BoardUdpPort g_uplink_port;
+BoardPrimitiveHost g_uplink_host{g_app.prim, g_app.q};
+
+// The kinematic plant's home posture (host_sim/uplink/kinematic_plant.hpp KinematicPlant::homeQ),
+// so that the card's results can be compared with gcmsc-umi simulate --plant kinematic.
+JointVec<6> uplinkHomeQ() {
+  JointVec<6> q;
+  q << 0.0, 0.7853981633974483, -3.141592653589793, 0.0, 0.7853981633974483, 0.0;
+  return q;
+}
 
 void servoTask(void* p) {
   auto* a = static_cast<App*>(p);
@@ -195,9 +221,34 @@ void canCartesianTask(void* p) {
   }
 }
 
+// Uplink mode: one Cartesian cycle per the primitive's period, on the perfect plant with a zero,
+// valid wrench and a still hand controller (as the kinematic plant).
+void uplinkCartesian(App* a) {
+  const double period_us = a->prim.params().system.cartesianPeriod * 1e6;
+  const long div = std::max(1L, std::lround(period_us / static_cast<double>(a->opt.frame_us)));
+  if (a->frame % static_cast<std::uint64_t>(div) != 0) return;
+  GcmscInputs in;
+  in.q = a->q;
+  in.wrench_valid = true;
+  in.hand_valid = true;
+  GcmscOutputs out;
+  const GcmscResult r = a->prim.step(in, out);
+  ++a->step;
+  if (r == GcmscResult::kRunning) {
+    a->servo.setTarget(out.q_cmd, period_us * 1e-6);
+    a->q = out.q_cmd;
+  } else {
+    a->exec->reportFault(StopCause::kPrimitiveEnded, static_cast<std::uint32_t>(r));
+  }
+}
+
 void cartesianTask(void* p) {
   auto* a = static_cast<App*>(p);
   if (!a->prim.running()) return;
+  if (a->remote != nullptr) {
+    uplinkCartesian(a);
+    return;
+  }
   GcmscInputs in;
   in.q = a->q;
   scenario::inputs(a->step < scenario::kSteps ? a->step : scenario::kSteps - 1, in);
@@ -231,8 +282,30 @@ void startMotion(App* a) {
   }
 }
 
+// Uplink mode: the remote site's datagrams (bounded per frame), then its tick, after the
+// Cartesian task of the frame.
+void uplinkCommands(App* a) {
+  const double now =
+      static_cast<double>(a->clock.nowNs() - a->uplink_t0_ns) * 1e-9;  // [s] since start-up
+  g_uplink_host.poll();
+  static std::uint8_t buf[uplink::kMaxFrame + 64];
+  for (int i = 0; i < 4; ++i) {
+    sockaddr_in from{};
+    socklen_t len = sizeof from;
+    const ssize_t n =
+        recvfrom(g_uplink_port.fd(), buf, sizeof buf, 0, reinterpret_cast<sockaddr*>(&from), &len);
+    if (n < 0) break;
+    std::uint8_t src = 0;
+    (void)a->remote->onDatagram(buf, static_cast<std::size_t>(n), now, g_uplink_host, g_uplink_port,
+                                src);
+    if (src != 0) g_uplink_port.learn(src, from);
+  }
+  a->remote->tick(now, g_uplink_host, g_uplink_port);
+}
+
 void commandTask(void* p) {
   auto* a = static_cast<App*>(p);
+  if (a->remote != nullptr) uplinkCommands(a);
   if (a->autostart_pending && (!a->can_mode || a->frame >= kCanSettleFrames)) {
     a->autostart_pending = false;
     startMotion(a);
@@ -434,6 +507,12 @@ bool parseArgs(int argc, char** argv, Options& o) {
       o.udp_port = static_cast<int>(std::strtol(argv[++i], nullptr, 10));
     } else if (has_val && std::strcmp(a, "--telemetry") == 0) {
       o.telemetry_port = static_cast<int>(std::strtol(argv[++i], nullptr, 10));
+    } else if (has_val && std::strcmp(a, "--uplink") == 0) {
+      o.uplink_port = static_cast<int>(std::strtol(argv[++i], nullptr, 10));
+    } else if (has_val && std::strcmp(a, "--key1") == 0) {
+      o.key1 = argv[++i];
+    } else if (has_val && std::strcmp(a, "--key2") == 0) {
+      o.key2 = argv[++i];
     } else if (has_val && std::strcmp(a, "--can") == 0) {
       o.can = argv[++i];
     } else {
@@ -445,8 +524,13 @@ bool parseArgs(int argc, char** argv, Options& o) {
     std::fprintf(stderr, "gcmsc-board: --can takes three interface names: IF0,IF1,IF2\n");
     return false;
   }
+  if (o.uplink_port != 0 && (o.key1 == nullptr || o.can != nullptr || o.autostart)) {
+    std::fprintf(stderr, "gcmsc-board: --uplink needs --key1, and not --can or --autostart\n");
+    return false;
+  }
   if (o.frames < 0 || o.frame_us < 1000 || o.frame_us > 100000 || o.prio < 1 || o.prio > 99 ||
-      o.udp_port < 0 || o.udp_port > 65535 || o.telemetry_port < 0 || o.telemetry_port > 65535) {
+      o.udp_port < 0 || o.udp_port > 65535 || o.telemetry_port < 0 || o.telemetry_port > 65535 ||
+      o.uplink_port < 0 || o.uplink_port > 65535) {
     std::fprintf(stderr,
                  "gcmsc-board: out of range (frames >= 0, 1000 <= frame-us <= 100000, "
                  "1 <= prio <= 99, ports 0..65535)\n");
@@ -574,6 +658,49 @@ int main(int argc, char** argv) {
   if (!realtimeSetup(a.opt) || !openUdp(a) || !openCan(a)) return 1;
   warmUp(a);
   a.autostart_pending = a.opt.autostart;
+  if (a.opt.uplink_port != 0) {
+    // The remote site (about 200 kB, static). Packet numbers start above anything sent before
+    // under the same keys: the wall clock in microseconds (docs/uplink.md, "Known limit").
+    const char* why = "";
+    if (!sodiumReady()) {
+      std::fprintf(stderr, "gcmsc-board: libsodium cannot be initialised\n");
+      return 1;
+    }
+    if (!g_mac1.loadKeyFile(a.opt.key1, &why)) {
+      std::fprintf(stderr, "gcmsc-board: --key1 %s: %s\n", a.opt.key1, why);
+      return 1;
+    }
+    if (a.opt.key2 == nullptr) {
+      g_mac2.randomKey();  // station 2 cannot talk
+    } else if (!g_mac2.loadKeyFile(a.opt.key2, &why)) {
+      std::fprintf(stderr, "gcmsc-board: --key2 %s: %s\n", a.opt.key2, why);
+      return 1;
+    }
+    if (!g_uplink_port.open(a.opt.uplink_port)) {
+      std::fprintf(stderr, "gcmsc-board: uplink port %d: %s\n", a.opt.uplink_port,
+                   std::strerror(errno));
+      return 1;
+    }
+    timespec rt{};
+    clock_gettime(CLOCK_REALTIME, &rt);
+    const std::uint64_t first_packet = static_cast<std::uint64_t>(rt.tv_sec) * 1000000u +
+                                       static_cast<std::uint64_t>(rt.tv_nsec / 1000);
+    static const gcmsc::uplink::RemoteConfig rc{};
+    static gcmsc::uplink::RemoteSite remote{g_mac1, g_mac2, rc, first_packet};
+    a.remote = &remote;
+    a.uplink_t0_ns = a.clock.nowNs();
+    a.q = uplinkHomeQ();
+    a.servo.reset(a.q);
+    g_uplink_host.setExecutive(&exec);
+    // Warm-up outside the frames (as warmUp()): the MAC over a full frame and one tick, so that
+    // first-touch page faults (and code translation under qemu) do not land in a frame.
+    static std::uint8_t probe[gcmsc::uplink::kMaxFrame] = {};
+    std::uint8_t tag[gcmsc::uplink::kMacSize];
+    g_mac1.compute(probe, sizeof probe, tag);
+    (void)g_mac1.verify(probe, sizeof probe, tag);
+    remote.tick(0.0, g_uplink_host, g_uplink_port);
+    std::printf("uplink: remote site on 127.0.0.1:%d\n", a.opt.uplink_port);
+  }
   std::fflush(stdout);
   const std::uint64_t t0 = a.clock.nowNs() + cfg.frame_ns;
   std::uint64_t frame = 0;
@@ -588,6 +715,15 @@ int main(int argc, char** argv) {
   if (a.can_mode) a.can.command(gcmsc::JointVec<6>::Zero(), false);  // Shutdown to every amplifier
   char buf[512];
   if (statusLine(a, buf, sizeof buf) > 0) std::fputs(buf, stdout);
+  if (a.remote != nullptr) {
+    const gcmsc::uplink::RemoteCounters& c = a.remote->counters();
+    std::printf(
+        "uplink: %u commands, %u primitives run, %u results, %u flushed, %u link-loss stops, "
+        "%u refused by the executive, station 1: %u frames rejected\n",
+        c.commands, c.started, c.results, c.flushed, c.link_loss_stops,
+        g_uplink_host.refusedStarts(),
+        a.remote->link(gcmsc::uplink::kStation1).counters().rx.rejected());
+  }
   if (a.can_mode && a.tn_end_set) {
     std::printf("move: tn_end_mm=%.3f,%.3f,%.3f (encoders, start TN frame)\n", a.tn_end_mm.x(),
                 a.tn_end_mm.y(), a.tn_end_mm.z());
