@@ -143,6 +143,21 @@ firmware: $(FW_ELF)
 test: cross firmware
 
 # ---------------------------------------------------------------- WCET harness (tools/wcet)
+# aarch64 instruction counts: gcmsc-wcet-a64 under qemu-aarch64 with the plugin.
+WCET_A64_BIN := $(A64)/bin/gcmsc-wcet-a64
+WCET_A64_SRCS := tools/wcet/a64_wcet_main.cpp
+$(A64)/gen/paper_params.inc: $(WCET_PARAMS_GEN) $(sort $(wildcard tasks/paper/*.toml))
+	@mkdir -p $(@D)
+	@$(WCET_PARAMS_GEN) $(sort $(wildcard tasks/paper/*.toml)) >$@.tmp && mv $@.tmp $@
+$(call a64_obj,$(WCET_A64_SRCS)): A64_CXXFLAGS += -I$(A64)/gen
+$(call a64_obj,$(WCET_A64_SRCS)): $(A64)/gen/paper_params.inc
+$(WCET_A64_BIN): $(call a64_obj,$(WCET_A64_SRCS)) $(A64_EXEC_LIB) $(A64_CORE_LIB) $(A64_PORT_LIB)
+	@mkdir -p $(@D)
+	@echo "LD   $@"
+	@$(A64_CXX) $(A64_LDFLAGS) -o $@ $^
+
 .PHONY: wcet
-wcet: $(FW_ELF)
+wcet: $(FW_ELF) $(WCET_HOST_BIN) $(WCET_A64_BIN) $(WCET_PLUGIN)
 	@bash tools/wcet/wcet.sh $(O)
+# wcet_test.sh (make test) runs tools/wcet/wcet.sh: it needs the wcet programs too.
+test: $(WCET_HOST_BIN) $(WCET_A64_BIN) $(WCET_PLUGIN)

@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
-# Deterministic budgets from the WCET harness (tools/wcet/wcet.sh on the Cortex-M7 firmware):
-# the counts repeat exactly, the worst 1 ms frame is at most 50,000 instructions, every task's
-# worst-case stack is at most 8 KiB; and the stack analysis rejects a planted recursion and a
-# planted unbounded (alloca) frame. Instructions, not cycles; timings are never asserted.
+# Deterministic budgets from the WCET harness (tools/wcet/wcet.sh): on the Cortex-M7 firmware and
+# on aarch64 (qemu-aarch64 + the instruction-count plugin, every scenario) the counts repeat
+# exactly and the worst 1 ms frame is at most 50,000 instructions; every task's worst-case stack
+# (Cortex-M7) is at most 8 KiB; the stack analysis rejects a planted recursion and a planted
+# unbounded (alloca) frame. Instructions, not cycles. The host timing part runs briefly (50
+# frames per scenario, plain only) and only its report's shape is checked: timings are never
+# asserted.
 # Prints "N passed, N failed".
 set -u
 here=$(cd "$(dirname "$0")/../.." && pwd)
@@ -10,7 +13,7 @@ B=${GCMSC_BUILD:-build}
 pass=0; fail=0
 ok() { pass=$((pass + 1)); echo "ok   $1"; }
 bad() { fail=$((fail + 1)); echo "FAIL $1"; }
-if ! bash "$here/tools/wcet/wcet.sh" "$B" >"$B/wcet-test.log" 2>&1; then
+if ! WCET_HOST_FRAMES=50 WCET_HOST_CONDITIONS=plain bash "$here/tools/wcet/wcet.sh" "$B" >"$B/wcet-test.log" 2>&1; then
   bad "wcet harness failed"; tail -30 "$B/wcet-test.log"
 fi
 rep=$B/wcet/report.json
@@ -26,11 +29,35 @@ if r["worst_frame_instructions_cm7"] <= 0: errs.append("worst frame not measured
 names = {t["task"] for t in r["tasks"]}
 if not {"servo", "cartesian", "command", "telemetry", "housekeeping"} <= names:
     errs.append(f"tasks missing: {names}")
+A = r["aarch64"]
+if not A["counts_repeat_exactly"]: errs.append("aarch64 instruction counts differ between runs")
+if not A["worst_frame_instructions"] or A["worst_frame_instructions"] > 50000:
+    errs.append(f"aarch64 worst frame {A['worst_frame_instructions']} > 50000 instructions (or none)")
+if len(A["scenarios"]) < 3 + 16: errs.append(f"aarch64: only {len(A['scenarios'])} scenarios")
+measured = [sc for sc in A["scenarios"] if not sc["not_started"]]
+if len(measured) < 3 + 12: errs.append(f"aarch64: only {len(measured)} scenarios measured")
+for sc in measured:
+    if not sc["frame"] or sc["frame"]["n"] != 200: errs.append(f"aarch64 {sc['scenario']}: frames not counted")
+    if sc["start_failures"]: errs.append(f"aarch64 {sc['scenario']}: primitive failed to restart")
+for must in ("worst_path", "worst_path_singular", "card_move"):
+    if must not in [sc["scenario"] for sc in measured]: errs.append(f"aarch64: {must} not measured")
+h = r["host_timing"]
+if not h or [c["condition"] for c in h["conditions"]] != ["plain"]:
+    errs.append("host timing missing")
+else:
+    for c in h["conditions"]:
+        if len(c["scenarios"]) < 17: errs.append("host timing: scenarios missing")
+        if sum(1 for x in c["scenarios"] if not x["not_started"]) < 13: errs.append("host timing: too few measured")
+        for name, st in c["all_scenarios"].items():
+            if not st or st["n"] <= 0 or sum(st["histogram"]) != st["n"] or not (
+                    st["min_ns"] <= st["median_ns"] <= st["p99_ns"] <= st["p999_ns"] <= st["max_ns"]):
+                errs.append(f"host timing {name}: malformed {st}")
 for t in r["tasks"]:
     if t["stack_bytes_task"] is None or t["stack_bytes_task"] > 8192:
         errs.append(f"task {t['task']} stack {t['stack_bytes_task']} > 8192")
     if t["deadline_misses"]: errs.append(f"task {t['task']} missed deadlines")
-print(f"worst frame {r['worst_frame_instructions_cm7']} instructions; stacks " +
+print(f"worst frame {r['worst_frame_instructions_cm7']} instructions (CM7), "
+      f"{A['worst_frame_instructions']} (aarch64); stacks " +
       ", ".join(f"{t['task']} {t['stack_bytes_task']} B" for t in r["tasks"]))
 for e in errs: print("  " + e)
 sys.exit(1 if errs else 0)

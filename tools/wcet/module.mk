@@ -1,0 +1,14 @@
+# tools/wcet: gcmsc-wcet-host, the host execution-time distributions of the executive's tasks
+# (make wcet; tools/wcet/wcet.sh merges them into build/wcet/report.md and report.json).
+WCET_HOST_BIN := $(HOST)/bin/gcmsc-wcet-host
+$(eval $(call host_prog,$(WCET_HOST_BIN),tools/wcet/host_timing.cpp,$(EXEC_LIB) $(TASKFILE_LIB) $(CORE_LIB) $(HOSTPORT_LIB),$(TOML_LIBS) -pthread))
+HOST_BINS += $(WCET_HOST_BIN)
+# The paper tasks' parameter sets as raw bytes for the aarch64 instruction-count program.
+WCET_PARAMS_GEN := $(HOST)/bin/gcmsc-wcet-params
+$(eval $(call host_prog,$(WCET_PARAMS_GEN),tools/wcet/gen_params.cpp,$(TASKFILE_LIB) $(CORE_LIB) $(HOSTPORT_LIB),$(TOML_LIBS)))
+# The qemu TCG plugin that counts instructions between marker addresses (host shared object).
+WCET_PLUGIN := $(HOST)/lib/gcmsc_insn_plugin.so
+$(WCET_PLUGIN): tools/wcet/insn_plugin.c
+	@mkdir -p $(@D)
+	@echo "CC   $@"
+	@gcc -std=c11 -O2 -Wall -Wextra -Werror -shared -fPIC -o $@ $<
