@@ -198,6 +198,7 @@ int runRemote(const taskfile::Task& scene_task, const RemoteOptions& o) {
     }
     std::fflush(stdout);
   }
+  if (rc == 0 && !o.out_dir.empty()) (void)runner.finish();  // result.json of the last primitive
   const auto& c = remote->link(kStation1).counters();
   std::printf(
       "gcmsc-sim --remote: stopped at %.2f s simulated (%.2f s wall), env %.3f %s; station 1: "

@@ -32,6 +32,18 @@ seq=tools/umi/examples/door.toml
 scene=tasks/paper/door_open_auto.toml
 $umi keygen "$w/k" >/dev/null
 
+# 0. bad remote-mode arguments: refused before anything runs
+$sim $scene --listen 127.0.0.1:1 --key1 "$w/k" >/dev/null 2>"$w/e"; rc=$?
+check "remote options without --remote refused" "[ $rc = 2 ] && grep -q 'need --remote' '$w/e'"
+$sim $scene --remote >/dev/null 2>"$w/e"; rc=$?
+check "--remote without --key1 refused" "[ $rc = 2 ] && grep -q 'key1' '$w/e'"
+$sim $scene --remote --key1 "$w/nokey" >/dev/null 2>"$w/e"; rc=$?
+check "--remote with a missing key file refused" "[ $rc = 2 ]"
+$sim $scene --remote --key1 "$w/k" --speed 0 >/dev/null 2>"$w/e"; rc=$?
+check "--speed 0 refused" "[ $rc = 2 ]"
+$umi simulate tools/umi/examples/oru_changeout.toml --out "$w/x" >/dev/null 2>"$w/e"; rc=$?
+check "simulate refuses a sequence over two scenes (one remote, one scene)" "[ $rc = 2 ] && grep -q 'one remote site has one scene' '$w/e'"
+
 # 1. prediction on the MuJoCo plant, with its plot
 $umi simulate $seq --out "$w/pred" >"$w/pred.txt" 2>&1; prc=$?
 cat "$w/pred.txt"
