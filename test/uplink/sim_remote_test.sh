@@ -44,6 +44,17 @@ check "--speed 0 refused" "[ $rc = 2 ]"
 $umi simulate tools/umi/examples/oru_changeout.toml --out "$w/x" >/dev/null 2>"$w/e"; rc=$?
 check "simulate refuses a sequence over two scenes (one remote, one scene)" "[ $rc = 2 ] && grep -q 'one remote site has one scene' '$w/e'"
 
+cat >"$w/noaccept.toml" <<T
+[sequence]
+name = "noaccept"
+task_dir = "$PWD/tasks/paper"
+[[step]]
+task = "door_open_auto.toml"
+accept = ["pos_threshold"]
+T
+$umi send "$w/noaccept.toml" --remote 127.0.0.1:9 --key "$w/k" --predict --out "$w/na" --quiet >/dev/null 2>"$w/e"; rc=$?
+check "send --predict: a step predicted not accepted: nothing sent (exit 1)" "[ $rc = 1 ] && grep -q 'nothing sent' '$w/e'"
+
 # 1. prediction on the MuJoCo plant, with its plot
 $umi simulate $seq --out "$w/pred" >"$w/pred.txt" 2>&1; prc=$?
 cat "$w/pred.txt"
@@ -58,7 +69,7 @@ rpid=$!
 waitfor "$w/remote.log" listening
 start=$(date +%s.%N)
 timeout 120 $umi send $seq --remote 127.0.0.1:$port --key "$w/k" --delay 4 --loss 0.05 --seed 11 \
-  --time-scale $SPEED --timeout 600 --log "$w/session.jsonl" --quiet; src=$?
+  --time-scale $SPEED --timeout 600 --log "$w/session.jsonl" --quiet --predict --out "$w/pred2" >"$w/send.txt"; src=$?
 wall=$(echo "$(date +%s.%N) - $start" | bc)
 kill -TERM "$rpid"; wait "$rpid" 2>/dev/null; rpid=""
 cat "$w/remote.log"
@@ -66,6 +77,7 @@ grep '"event":"result"' "$w/session.jsonl" | sed -E 's/.*"text":"result #[0-9]+ 
 echo "predicted:"; cat "$w/p"; echo "remote:"; cat "$w/r"
 echo "send took ${wall} s wall at ${SPEED}x"
 check "send over 8 s RTT, 5 % loss ends with the predicted exit code ($prc)" "[ $src = $prc ]"
+check "send --predict predicted first, as simulate" "diff <(grep '^predict [0-9]' '$w/pred.txt') <(grep '^predict [0-9]' '$w/send.txt')"
 check "remote result codes equal the prediction" "[ -s '$w/p' ] && diff '$w/p' '$w/r'"
 check "the remote ran both primitives on the MuJoCo plant" "grep -q 'MuJoCo plant' '$w/remote.log' && grep -q '2 primitives run, 2 results' '$w/remote.log'"
 drops=$(sed -nE 's/.*"emu_dropped_up":([0-9]+),"emu_dropped_down":([0-9]+).*/\1 + \2/p' "$w/session.jsonl" | bc)

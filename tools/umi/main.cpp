@@ -9,6 +9,8 @@
 //   gcmsc-umi send SEQ.toml --remote HOST:PORT --key KEYFILE [--station 1|2] [--log FILE]
 //             [--delay S] [--jitter S] [--loss P] [--dup P] [--reorder P] [--seed N]
 //             [--timeout S] [--bind HOST:PORT] [--quiet] [--time-scale K]
+//             [--predict [--scene TASK.toml] [--direct] [--out DIR]]   simulate first (as
+//             simulate); nothing is sent unless every step is predicted to be accepted
 //   gcmsc-umi resend LOG --remote HOST:PORT --key KEYFILE [send options]
 //             send the primitives a session log sent (its logged payloads) again
 //   gcmsc-umi replay LOG [--verify]          print a session log back
@@ -42,7 +44,7 @@ int usage(const char* msg = nullptr) {
       "       gcmsc-umi send SEQ.toml --remote HOST:PORT --key KEYFILE [--station 1|2]\n"
       "                 [--log FILE] [--delay S] [--jitter S] [--loss P] [--dup P]\n"
       "                 [--reorder P] [--seed N] [--timeout S] [--bind HOST:PORT] [--quiet]\n"
-      "                 [--time-scale K]\n"
+      "                 [--time-scale K] [--predict [--scene TASK.toml] [--direct] [--out DIR]]\n"
       "       gcmsc-umi resend LOG --remote HOST:PORT --key KEYFILE [send options]\n"
       "       gcmsc-umi replay LOG [--verify]\n"
       "       gcmsc-umi keygen KEYFILE\n");
@@ -153,6 +155,8 @@ int main(int argc, char** argv) {
   }
   if (cmd == "send" || cmd == "resend") {
     umi::SendOptions opt;
+    bool predict = false;
+    umi::PredictOptions po;
     for (int i = 3; i < argc; ++i) {
       const std::string a = argv[i];
       auto val = [&](const char* what) -> const char* {
@@ -209,6 +213,16 @@ int main(int argc, char** argv) {
         if (!(opt.time_scale > 0)) return usage("--time-scale must be > 0");
       } else if (a == "--quiet") {
         opt.quiet = true;
+      } else if (a == "--predict" && cmd == "send") {
+        predict = true;
+      } else if (a == "--scene" && cmd == "send") {
+        if (!(v = val("--scene"))) return 2;
+        po.scene_file = v;
+      } else if (a == "--direct" && cmd == "send") {
+        po.direct = true;
+      } else if (a == "--out" && cmd == "send") {
+        if (!(v = val("--out"))) return 2;
+        po.out_dir = v;
       } else {
         return usage((std::string("unexpected argument ") + a).c_str());
       }
@@ -225,6 +239,20 @@ int main(int argc, char** argv) {
       return umi::sendSequence(seq, opt);
     }
     if (const int rc = load(file, seq)) return rc;
+    if (!predict && (!po.scene_file.empty() || po.direct || !po.out_dir.empty()))
+      return usage("--scene, --direct and --out go with --predict");
+    if (predict) {
+      // Simulate before send: only a sequence whose every step is predicted to end with an
+      // accepted result is sent.
+      printSequence(seq);
+      if (const int rc = umi::simulateMujoco(seq, po)) {
+        std::fprintf(stderr,
+                     "gcmsc-umi send --predict: the prediction did not end with every step "
+                     "accepted (exit %d); nothing sent\n",
+                     rc);
+        return rc;
+      }
+    }
     return umi::sendSequence(seq, opt);
   }
   return usage((std::string("unknown command ") + cmd).c_str());
