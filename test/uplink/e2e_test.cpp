@@ -2,7 +2,8 @@
 // task-file loader) predicted locally and then sent over an 8 s round-trip link with 5 % loss to
 // a remote site running the real gcmsc::Gcmsc on the kinematic plant. The remote must finish
 // with the same result codes and the same cycle counts as the local prediction.
-// (host_sim's MuJoCo runner is not used here: see host_sim/uplink/kinematic_plant.hpp.)
+// (host_sim's MuJoCo runner is not used here: see host_sim/uplink/kinematic_plant.hpp; the
+// MuJoCo remote, gcmsc-sim --remote, is tested end to end over UDP by sim_remote_test.sh.)
 #include <gtest/gtest.h>
 
 #include <cstdio>

@@ -1,6 +1,8 @@
 # test/uplink/: uplink_tests (GoogleTest: wire codec, replay window, reliable link under the
 # link emulator in simulated time, remote site, UDP loopback), the libFuzzer target of the
-# message decoder (brief run in make test, long run in make fuzz-uplink) and shell tests.
+# message decoder (brief run in make test, long run in make fuzz-uplink) and shell tests
+# (umi_test.sh; sim_remote_test.sh against gcmsc-sim --remote; board_remote_test.sh against the
+# cross-built gcmsc-board under qemu-user, skipped without it).
 UPLINK_TEST_SRCS := $(sort $(wildcard test/uplink/*_test.cpp))
 UPLINK_TESTS := $(HOST)/test/uplink_tests
 $(eval $(call host_prog,$(UPLINK_TESTS),$(UPLINK_TEST_SRCS),$(TASKFILE_LIB) $(LINKEMU_LIB) $(UPLINK_HOST_LIB) $(CORE_LIB) $(HOSTPORT_LIB),$(TOML_LIBS) $(SODIUM_LIBS) $(GTEST_LIBS)))

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # End to end on real UDP loopback against host_sim's MuJoCo plant (issue 7, item 4):
-#  1. gcmsc-umi simulate predicts the door sequence (tools/umi/examples/door.toml: open the door
-#     30 deg, close it) on the MuJoCo plant through gcmsc-sim's runner;
-#  2. gcmsc-umi send sends it over an 8 s round trip (4 s each way) with 5 % loss in both
-#     directions (tools/linkemu inside gcmsc-umi) to `gcmsc-sim door_open_auto.toml --remote`;
+#  1. gcmsc-umi simulate predicts a sequence on the MuJoCo plant through gcmsc-sim's runner:
+#     the door (tools/umi/examples/door.toml: open the door 30 deg, close it) and the card
+#     (examples/card.toml: slide, seat, unseat);
+#  2. gcmsc-umi send --predict sends it over an 8 s round trip (4 s each way) with 5 % loss in
+#     both directions (tools/linkemu inside gcmsc-umi) to `gcmsc-sim SCENE.toml --remote`;
 #     the remote's result codes must equal the prediction's;
 #  3. link loss in the middle of a task: the station disappears while the door opens; the remote
 #     must end the primitive with link_loss, flush the queued close, hold, and keep the door
@@ -11,7 +12,8 @@
 # Both ends run K = $SPEED times faster than the wall clock (gcmsc-sim --speed, gcmsc-umi
 # --time-scale): the remote's clock is the plant's simulated time, so what is compared does not
 # depend on the machine's speed (a slow machine only makes the link look longer to the station).
-# Only door tasks: the other paper scenes report env_unavailable until they are built.
+# The door and card scenes each hold a whole sequence of paper tasks; the ORU change-out spans
+# two scenes (grapple_lug, oru), which one remote cannot have yet. About 30 s of wall time.
 set -u
 O=${TEST_LOG_DIR:-build/test-logs}
 O=${O%/test-logs}
@@ -28,7 +30,7 @@ w=$(mktemp -d)
 rpid=""
 cleanup() { [ -n "$rpid" ] && kill "$rpid" 2>/dev/null; rm -rf "$w"; }
 trap cleanup EXIT
-seq=tools/umi/examples/door.toml
+seq=tools/umi/examples/door.toml      # part 3
 scene=tasks/paper/door_open_auto.toml
 $umi keygen "$w/k" >/dev/null
 
@@ -55,34 +57,43 @@ T
 $umi send "$w/noaccept.toml" --remote 127.0.0.1:9 --key "$w/k" --predict --out "$w/na" --quiet >/dev/null 2>"$w/e"; rc=$?
 check "send --predict: a step predicted not accepted: nothing sent (exit 1)" "[ $rc = 1 ] && grep -q 'nothing sent' '$w/e'"
 
-# 1. prediction on the MuJoCo plant, with its plot
-$umi simulate $seq --out "$w/pred" >"$w/pred.txt" 2>&1; prc=$?
-cat "$w/pred.txt"
-check "prediction: two steps predicted" "grep -c '^predict [0-9]' '$w/pred.txt' | grep -qx 2"
-check "prediction: per-cycle csv and a PNG plot" "[ \$(wc -l <'$w/pred/predict.csv') -gt 1000 ] && file '$w/pred/predict.png' | grep -q PNG"
-sed -nE 's/^predict ([0-9]+) ([^:]+): ([a-z_]+) after .*/\2 \3/p' "$w/pred.txt" >"$w/p"
-
-# 2. the same sequence over an 8 s round trip with 5 % loss to gcmsc-sim --remote
+# 1.+2. for each sequence (file, scene, steps): the prediction on the MuJoCo plant with its plot,
+# then the same sequence over an 8 s round trip with 5 % loss to gcmsc-sim SCENE --remote
 port=$((21000 + $$ % 20000))
-$sim $scene --remote --listen 127.0.0.1:$port --key1 "$w/k" --speed $SPEED >"$w/remote.log" 2>&1 &
-rpid=$!
-waitfor "$w/remote.log" listening
-start=$(date +%s.%N)
-timeout 120 $umi send $seq --remote 127.0.0.1:$port --key "$w/k" --delay 4 --loss 0.05 --seed 11 \
-  --time-scale $SPEED --timeout 600 --log "$w/session.jsonl" --quiet --predict --out "$w/pred2" >"$w/send.txt"; src=$?
-wall=$(echo "$(date +%s.%N) - $start" | bc)
-kill -TERM "$rpid"; wait "$rpid" 2>/dev/null; rpid=""
-cat "$w/remote.log"
-grep '"event":"result"' "$w/session.jsonl" | sed -E 's/.*"text":"result #[0-9]+ ([^:]+): ([a-z_]+) after .*/\1 \2/' >"$w/r"
-echo "predicted:"; cat "$w/p"; echo "remote:"; cat "$w/r"
-echo "send took ${wall} s wall at ${SPEED}x"
-check "send over 8 s RTT, 5 % loss ends with the predicted exit code ($prc)" "[ $src = $prc ]"
-check "send --predict predicted first, as simulate" "diff <(grep '^predict [0-9]' '$w/pred.txt') <(grep '^predict [0-9]' '$w/send.txt')"
-check "remote result codes equal the prediction" "[ -s '$w/p' ] && diff '$w/p' '$w/r'"
-check "the remote ran both primitives on the MuJoCo plant" "grep -q 'MuJoCo plant' '$w/remote.log' && grep -q '2 primitives run, 2 results' '$w/remote.log'"
-drops=$(sed -nE 's/.*"emu_dropped_up":([0-9]+),"emu_dropped_down":([0-9]+).*/\1 + \2/p' "$w/session.jsonl" | bc)
-echo "the link emulation dropped ${drops:-?} datagrams"
-check "the link emulation dropped datagrams" "[ ${drops:-0} -gt 0 ]"
+run_sequence() {
+  local seq=$1 scene=$2 nsteps=$3 tag
+  tag=$(basename "$seq" .toml)
+  $umi simulate $seq --out "$w/pred-$tag" >"$w/pred-$tag.txt" 2>&1; prc=$?
+  cat "$w/pred-$tag.txt"
+  check "$tag prediction: $nsteps steps predicted" "grep -c '^predict [0-9]' '$w/pred-$tag.txt' | grep -qx $nsteps"
+  check "$tag prediction: per-cycle csv and a PNG plot" "[ \$(wc -l <'$w/pred-$tag/predict.csv') -gt 500 ] && file '$w/pred-$tag/predict.png' | grep -q PNG"
+  sed -nE 's/^predict ([0-9]+) ([^:]+): ([a-z_]+) after .*/\2 \3/p' "$w/pred-$tag.txt" >"$w/p-$tag"
+  port=$((port + 1))
+  $sim $scene --remote --listen 127.0.0.1:$port --key1 "$w/k" --speed $SPEED >"$w/remote-$tag.log" 2>&1 &
+  rpid=$!
+  waitfor "$w/remote-$tag.log" listening
+  local start wall
+  start=$(date +%s.%N)
+  timeout 120 $umi send $seq --remote 127.0.0.1:$port --key "$w/k" --delay 4 --loss 0.05 --seed 11 \
+    --time-scale $SPEED --timeout 600 --log "$w/session-$tag.jsonl" --quiet --predict \
+    --out "$w/pred2-$tag" >"$w/send-$tag.txt"; src=$?
+  wall=$(echo "$(date +%s.%N) - $start" | bc)
+  kill -TERM "$rpid"; wait "$rpid" 2>/dev/null; rpid=""
+  cat "$w/remote-$tag.log"
+  grep '"event":"result"' "$w/session-$tag.jsonl" | sed -E 's/.*"text":"result #[0-9]+ ([^:]+): ([a-z_]+) after .*/\1 \2/' >"$w/r-$tag"
+  echo "predicted:"; cat "$w/p-$tag"; echo "remote:"; cat "$w/r-$tag"
+  echo "$tag: send took ${wall} s wall at ${SPEED}x"
+  check "$tag: send over 8 s RTT, 5 % loss ends with the predicted exit code ($prc)" "[ $src = $prc ]"
+  check "$tag: send --predict predicted first, as simulate" "diff <(grep '^predict [0-9]' '$w/pred-$tag.txt') <(grep '^predict [0-9]' '$w/send-$tag.txt')"
+  check "$tag: remote result codes equal the prediction" "[ -s '$w/p-$tag' ] && diff '$w/p-$tag' '$w/r-$tag'"
+  check "$tag: the remote ran every primitive on the MuJoCo plant" "grep -q 'MuJoCo plant' '$w/remote-$tag.log' && grep -q '$nsteps primitives run, $nsteps results' '$w/remote-$tag.log'"
+  local drops
+  drops=$(sed -nE 's/.*"emu_dropped_up":([0-9]+),"emu_dropped_down":([0-9]+).*/\1 + \2/p' "$w/session-$tag.jsonl" | bc)
+  echo "$tag: the link emulation dropped ${drops:-?} datagrams"
+  check "$tag: the link emulation dropped datagrams" "[ ${drops:-0} -gt 0 ]"
+}
+run_sequence tools/umi/examples/door.toml tasks/paper/door_open_auto.toml 2
+run_sequence tools/umi/examples/card.toml tasks/paper/card_slide.toml 3
 
 # 3. link loss in the middle of the opening. The start reaches the remote about 12 s into the
 # session (authority 8 s round trip, then 4 s); the opening's trajectory takes 10 s. The station

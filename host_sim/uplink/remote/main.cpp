@@ -1,7 +1,7 @@
 // gcmsc-uplink-remote: a remote site over UDP for the uplink, running core's RemoteSite with the
 // real gcmsc::Gcmsc on the ideal kinematic plant (host_sim/uplink/kinematic_plant.hpp), paced by
-// the wall clock. It is the stand-in remote until `gcmsc-sim --remote` (host_sim's MuJoCo
-// runner) hosts the same RemoteSite; it is not a physics simulation.
+// the wall clock. It is not a physics simulation: `gcmsc-sim SCENE.toml --remote` hosts the same
+// RemoteSite on host_sim's MuJoCo plant.
 //
 //   gcmsc-uplink-remote --listen HOST:PORT --key1 FILE [--key2 FILE] [--status-period S]
 //       [--link-timeout S] [--delay S] [--jitter S] [--loss P] [--seed N] [--exit-after S]
