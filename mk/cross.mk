@@ -127,7 +127,12 @@ $(CM7)/gen/fw_expected.inc: $(FW_EXPECT_GEN)
 	@$(FW_EXPECT_GEN) >$@.tmp && mv $@.tmp $@
 $(call cm7_obj,board/firmware/selftest_main.cpp): $(CM7)/gen/fw_expected.inc
 
-FW_OBJS := $(call cm7_obj,$(FW_SRCS) $(EXEC_SRCS) $(FW_CORE_SRCS))
+# The CAN drivers (portable layer) talk through the firmware's loopback CAN port; host_sim's
+# device emulators are the loopback's far end in the self-test (test equipment).
+FW_CAN_SRCS := $(CANDRV_SRCS) host_sim/can/devices.cpp
+# ... compiled with core's real-time flags on the firmware (no Eigen heap path may link).
+$(call cm7_obj,host_sim/can/devices.cpp): FLAGS_host_sim += $(CORE_RT)
+FW_OBJS := $(call cm7_obj,$(FW_SRCS) $(EXEC_SRCS) $(FW_CORE_SRCS) $(FW_CAN_SRCS))
 $(FW_ELF): $(FW_OBJS) $(CM7_LDSCRIPT)
 	@mkdir -p $(@D)
 	@echo "LD   $@"

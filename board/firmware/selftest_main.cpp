@@ -1,6 +1,7 @@
 // Cortex-M7 firmware self-test, run on qemu-system-arm -M mps2-an500 by test/board/firmware_test.sh
 // and tools/wcet. Reports over semihosting; the exit code is the verdict:
-//   0 pass, 1 kinematics differ from the host's, 2 executive misbehaved, 3 assert, 4 fault.
+//   0 pass, 1 kinematics differ from the host's, 2 executive misbehaved, 3 assert, 4 fault,
+//   5 the CAN part failed (part 3, can_selftest.cpp: drivers through the loopback CAN port).
 // Part 1: core's forward kinematics and Jacobian against values the host build computed.
 // Part 2: the cyclic executive on the SysTick tick for kFrames 1 ms frames with the servo task
 //   (core's JointServo, gravity compensation), the Cartesian task (Gcmsc::step on the
@@ -8,11 +9,13 @@
 //   command, telemetry and housekeeping; then an orderly safe stop. Per-task maxima are
 //   printed: under -icount shift=0 the "ns" are instructions (resolution 40), not cycles.
 // Command line (qemu -append): "perturb" corrupts one expected value, to show part 1 can fail;
-// "miss" makes the Cartesian stand-in overrun its deadline once, to show part 2 can fail.
+// "miss" makes the Cartesian stand-in overrun its deadline once, to show part 2 can fail;
+// "canmute" silences one amplifier emulator, to show part 3 (CAN through the loopback) can fail.
 #include <cstring>
 
 #include "board/executive/executive.hpp"
 #include "board/executive/primitive_stop.hpp"
+#include "board/firmware/can_selftest.hpp"
 #include "board/firmware/emergency.hpp"
 #include "board/firmware/scenario.hpp"
 #include "board/firmware/selftest_cases.hpp"
@@ -292,6 +295,8 @@ int main() {
   semihost::write("kinematics: ok\n");
   const int rc = runExecutive(has(cmdline, "miss"));
   if (rc != 0) return rc;
+  const int can_rc = runCanSelfTest(has(cmdline, "canmute"));
+  if (can_rc != 0) return can_rc;
   semihost::write("self-test: PASS\n");
   return 0;
 }

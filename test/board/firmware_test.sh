@@ -8,6 +8,10 @@
 #   "perturb"     -> 1 (one expected value moved by 1e-9: the comparison can fail)
 #   "miss"        -> 2, a deadline miss by the Cartesian task, and the primitive ended with
 #                    deadline_missed (the stop path works on target)
+#   plain run, part 3 -> "can: ok": the executive's CAN tasks (SYNC, device answers, drain +
+#                    supervise + servo + RPDOs) through the firmware's loopback CAN port (mps2 has
+#                    no CAN controller), amplifiers enabled over CAN, encoders and wrench as sent
+#   "canmute"     -> 5 (amplifier 2's emulator silent: never all enabled, typed faults)
 # Prints "N passed, N failed".
 set -u
 elf=${GCMSC_BUILD:-build}/cortex-m7/bin/gcmsc-fw-selftest.elf
@@ -25,8 +29,9 @@ check() {  # name, expected rc, grep pattern, qemu -append text[, second pattern
 }
 if [ ! -f "$elf" ]; then echo "no $elf (run make firmware)"; echo "0 passed, 1 failed"; exit 1; fi
 file "$elf" | grep -q 'ARM, EABI5' || { echo "$elf is not an ARM ELF"; echo "0 passed, 1 failed"; exit 1; }
-check selftest 0 'self-test: PASS' "" 'result mismatches 0'
+check selftest 0 'self-test: PASS' "" 'can: ok'
 check perturbed-expectation 1 'kinematics: FAIL' "perturb"
 check planted-deadline-miss 2 'deadline missed by task 1' "miss" 'primitive: deadline_missed after 50 '
+check planted-can-mute 5 'can: FAIL' "canmute" 'amplifiers enabled at frame 0,'
 echo "$pass passed, $fail failed"
 [ "$fail" = 0 ]
