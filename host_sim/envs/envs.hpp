@@ -47,6 +47,32 @@ struct DoorSpec {
 
 std::unique_ptr<TaskEnv> makeDoorEnv(const DoorSpec& spec = DoorSpec());
 
+/// Dome cleaning (fig 9): a polishing pad whose face centre (TELEOP = FORCE, the paper's
+/// trTeleop) is kDomePadZ along T6 z, pressed on a dome (a sphere with surface friction).
+/// env = the pad's angle from the local surface normal [deg].
+inline constexpr double kDomePadZ = 0.29;
+
+struct DomeSpec {
+  double radius_m = 0.25;              ///< dome (sphere) radius
+  double friction = 0.05;              ///< pad on the dome, sliding (a wet polishing pad)
+  double pad_half_m = 0.04;            ///< square pad, 80 mm
+  double pad_half_thick_m = 0.005;     ///< 10 mm thick
+  double pad_mass_kg = 0.2;            ///< pad and its holder
+  double pad_stiffness_n_m = 10000.0;  ///< foam: 2 mm at 20 N
+  double pad_damping_ns_m = 20.0;
+  /// The pad's mount (the common tool's grasp compliance, softer for this scene): the paper's
+  /// rotational gain 0.00012 deg/N-mm is 4-6x the other tasks'; with the common 20 N/mm and
+  /// 300 N m/rad the rotation loop locked into a 50 Hz limit cycle (README "Dome").
+  double grasp_k_trans_n_m = 5000.0;
+  double grasp_k_rot_nm_rad = 100.0;
+  double grasp_c_trans_ns_m = 50.0;
+  double grasp_c_rot_nms_rad = 0.5;
+  double pad_tilt_deg = 0.0;  ///< start: pad normal from the surface normal, about T6 x
+  double gap_m = 0.002;       ///< start: pad centre this far off the dome along the normal
+};
+
+std::unique_ptr<TaskEnv> makeDomeEnvFromSpec(const DomeSpec& spec = DomeSpec());
+
 /// What a task asks of its scene beyond the primitive: the task name, the gripper action
 /// ([task] gripper: "none", "close", "open") and the [scene] table (start state and scene
 /// parameters, each scene's keys in host_sim/envs/README.md). A scene rejects a key it does not

@@ -23,7 +23,7 @@ FIGS[card_insertion]="-:fz";              PAPER[card_insertion]="operator partia
 FIGS[bolt_seating]="-:fz";                PAPER[bolt_seating]="operator puts the socket on the bolt (camera mode) while force control complies"
 FIGS[bolt_unscrew]="-:tz";                PAPER[bolt_unscrew]="stops at 90 deg on orientThreshold"
 FIGS[bolt_screw]="-:tz";                  PAPER[bolt_screw]="90 deg on orientThreshold, or on time"
-FIGS[dome_cleaning]="-:xyz";              PAPER[dome_cleaning]="about 20 N normal force while the operator moves; pad turns to the normal"
+FIGS[dome_cleaning]="-:env -:xyz";        PAPER[dome_cleaning]="about 20 N normal force while the operator moves; pad turns to the normal"
 report=$out/REPORT.md
 {
   echo "# make sim: the paper's Sec. VIII tasks in simulation"

@@ -8,6 +8,9 @@
 #   tz   torque (solid) and rotation (dashed) about FORCE Z against time (the bolt tasks; the
 #        paper has no figure): FORCE's rotation about NOM z, which is FORCE z where trNom and
 #        trForce do not turn (the bolt files)
+#   env  force along FORCE Z (solid) and the environment coordinate `env` (dashed) against time
+#        (dome_cleaning: the normal force and the pad's angle from the surface normal, fig 9 has
+#        no plot in the paper)
 set -euo pipefail
 layout=$1 dir=$2 out=$3 title=$4
 csv=$dir/log.csv
@@ -35,6 +38,12 @@ case "$layout" in
       set ytics nomirror; set y2tics;
       plot '$csv' every ::1 using $t:$mz with lines lw 2 lc rgb 'black' title 'torque (N-mm)',
            '' every ::1 using $t:$frot axes x1y2 with lines lw 2 dt 2 lc rgb 'blue' title 'rotation (deg)'" ;;
+  env)
+    envc=$(col env)
+    gnuplot -e "$common; set ylabel 'force along FORCE Z (N)'; set y2label 'pad angle from the surface normal (deg)';
+      set ytics nomirror; set y2tics;
+      plot '$csv' every ::1 using $t:$fz with lines lw 2 lc rgb 'black' title 'normal force (N)',
+           '' every ::1 using $t:$envc axes x1y2 with lines lw 2 dt 2 lc rgb 'blue' title 'pad angle from normal (deg)'" ;;
   xyz)
     gnuplot -e "$common; set ylabel 'force (N)';
       plot '$csv' every $every::1 using $t:$fx with linespoints pt 4 ps 0.6 lc rgb 'black' title 'X',
