@@ -1,7 +1,8 @@
 # test/uplink/: uplink_tests (GoogleTest: wire codec, replay window, reliable link under the
 # link emulator in simulated time, remote site, UDP loopback), the libFuzzer target of the
 # message decoder (brief run in make test, long run in make fuzz-uplink) and shell tests
-# (umi_test.sh; sim_remote_test.sh against gcmsc-sim --remote; board_remote_test.sh against the
+# (umi_test.sh; sim_remote_test.sh against gcmsc-sim --remote; dual_station_test.sh, two
+# gcmsc-umi monitor stations on one gcmsc-sim --remote; board_remote_test.sh against the
 # cross-built gcmsc-board under qemu-user, skipped without it).
 UPLINK_TEST_SRCS := $(sort $(wildcard test/uplink/*_test.cpp))
 UPLINK_TESTS := $(HOST)/test/uplink_tests

@@ -13,6 +13,11 @@
 //             simulate); nothing is sent unless every step is predicted to be accepted
 //   gcmsc-umi resend LOG --remote HOST:PORT --key KEYFILE [send options]
 //             send the primitives a session log sent (its logged payloads) again
+//   gcmsc-umi monitor --remote HOST:PORT --key KEYFILE [--station 1|2] [--log FILE]
+//             [--timeout S] [--bind HOST:PORT] [--quiet] [--time-scale K]
+//             dual local sites: a console that shows the remote's telemetry without control
+//             authority (station 2 by default) and takes operator commands on stdin: request,
+//             release [1|2] (release, or hand over), send SEQ.toml, stop, abort, status, quit
 //   gcmsc-umi replay LOG [--verify]          print a session log back
 //   gcmsc-umi keygen KEYFILE                 a new pre-shared key (64 hex digits)
 // Exit codes: 0 ok; 1 a step ended with a result it did not accept; 2 bad arguments or files;
@@ -46,6 +51,10 @@ int usage(const char* msg = nullptr) {
       "                 [--reorder P] [--seed N] [--timeout S] [--bind HOST:PORT] [--quiet]\n"
       "                 [--time-scale K] [--predict [--scene TASK.toml] [--direct] [--out DIR]]\n"
       "       gcmsc-umi resend LOG --remote HOST:PORT --key KEYFILE [send options]\n"
+      "       gcmsc-umi monitor --remote HOST:PORT --key KEYFILE [--station 1|2] [--log FILE]\n"
+      "                 [--timeout S] [--bind HOST:PORT] [--quiet] [--time-scale K]\n"
+      "                 (stdin: request | release [1|2] | send SEQ.toml | stop | abort |\n"
+      "                  status | quit)\n"
       "       gcmsc-umi replay LOG [--verify]\n"
       "       gcmsc-umi keygen KEYFILE\n");
   return 2;
@@ -106,6 +115,49 @@ int main(int argc, char** argv) {
     chmod(argv[2], 0600);
     std::printf("wrote %s (share it with the remote site over a trusted channel)\n", argv[2]);
     return 0;
+  }
+  if (cmd == "monitor") {
+    umi::SendOptions opt;
+    opt.station = uplink::kStation2;
+    opt.timeout = 1e9;  // an operator's console: until quit
+    for (int i = 2; i < argc; ++i) {
+      const std::string a = argv[i];
+      if (i + 1 >= argc && a != "--quiet") {
+        std::fprintf(stderr, "gcmsc-umi: %s needs a value\n", a.c_str());
+        return 2;
+      }
+      double x = 0;
+      if (a == "--remote") {
+        opt.remote = argv[++i];
+      } else if (a == "--bind") {
+        opt.bind = argv[++i];
+      } else if (a == "--key") {
+        opt.key_file = argv[++i];
+      } else if (a == "--log") {
+        opt.log_file = argv[++i];
+      } else if (a == "--quiet") {
+        opt.quiet = true;
+      } else if (a == "--station" || a == "--timeout" || a == "--time-scale") {
+        const char* v = argv[++i];
+        if (!number(v, x)) {
+          std::fprintf(stderr, "gcmsc-umi: %s: not a number: '%s'\n", a.c_str(), v);
+          return 2;
+        }
+        if (a == "--station") {
+          if (x != 1 && x != 2) return usage("--station is 1 or 2");
+          opt.station = static_cast<std::uint8_t>(x);
+        } else if (a == "--timeout") {
+          opt.timeout = x;
+        } else {
+          if (!(x > 0)) return usage("--time-scale must be > 0");
+          opt.time_scale = x;
+        }
+      } else {
+        return usage((std::string("unexpected argument ") + a).c_str());
+      }
+    }
+    if (opt.key_file.empty()) return usage("monitor needs --key KEYFILE");
+    return umi::runConsole(opt);
   }
   if (argc < 3) return usage("missing file argument");
   const std::string file = argv[2];

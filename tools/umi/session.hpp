@@ -40,6 +40,16 @@ struct SendOptions {
 /// 3 the remote refused (authority, parameters); 4 timeout or link lost.
 int sendSequence(const Sequence& seq, const SendOptions& opt);
 
+/// The operator console for dual local sites (tools/umi/console.cpp): one station's session
+/// that shows the remote's telemetry, results and authority changes without holding control
+/// authority, and sends what the operator types on stdin (request, release [1|2] = release or
+/// hand over, send SEQ.toml, stop, abort, status, quit). A refusal is printed with its reply code
+/// (no_authority for a command from a station without authority). Uses remote, bind, key_file,
+/// station, log_file, timeout, progress_period, quiet (no status lines), time_scale; no link
+/// emulation. Returns 0 after quit or end of input (once everything sent is acknowledged),
+/// 2 bad options, 4 timeout.
+int runConsole(const SendOptions& opt);
+
 /// Runs the sequence in order on the kinematic plant (host_sim/uplink/kinematic_plant.hpp),
 /// chaining the arm's pose from step to step as the remote does, and prints one line per step
 /// ("predict N label: result after T s (C cycles)"). Exit code: 0 all accepted, 1 otherwise.
