@@ -38,6 +38,12 @@ enum class StopCause : std::uint8_t {
   kWatchdogExpired,  ///< no healthy frame completed within the watchdog timeout
   kTaskFault,        ///< a task or the driver fault supervisor reported a fault (detail: its code)
   kPrimitiveEnded,   ///< the primitive finished (its own result code is kept by its owner)
+  // Typed driver faults (can::FaultSet, mapped by driver_faults.hpp; detail: FaultSet::bits).
+  kSensorStale,         ///< an encoder, amplifier or F/T sample missed its servo cycle
+  kAmplifierFault,      ///< an amplifier reported a fault
+  kHeartbeatLost,       ///< a node's heartbeat is missing or it is not operational
+  kBusOff,              ///< a CAN controller is bus-off
+  kHandControllerLost,  ///< hand-controller samples are missing
 };
 
 /// Status of an executive call. An error changes nothing.

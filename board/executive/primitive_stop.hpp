@@ -17,6 +17,16 @@ constexpr GcmscResult primitiveResultFor(StopCause cause) {
       return GcmscResult::kOperatorStop;
     case StopCause::kTaskFault:
       return GcmscResult::kSensorFault;
+    case StopCause::kSensorStale:
+      return GcmscResult::kSensorStale;
+    case StopCause::kAmplifierFault:
+      return GcmscResult::kAmplifierFault;
+    case StopCause::kHeartbeatLost:
+      return GcmscResult::kHeartbeatLost;
+    case StopCause::kBusOff:
+      return GcmscResult::kBusOff;
+    case StopCause::kHandControllerLost:
+      return GcmscResult::kHandControllerLost;
     case StopCause::kPrimitiveEnded:
     case StopCause::kNone:
       break;

@@ -366,6 +366,16 @@ const char* causeName(StopCause c) {
       return "task_fault";
     case StopCause::kPrimitiveEnded:
       return "primitive_ended";
+    case StopCause::kSensorStale:
+      return "sensor_stale";
+    case StopCause::kAmplifierFault:
+      return "amplifier_fault";
+    case StopCause::kHeartbeatLost:
+      return "heartbeat_lost";
+    case StopCause::kBusOff:
+      return "bus_off";
+    case StopCause::kHandControllerLost:
+      return "hand_controller_lost";
   }
   return "?";
 }

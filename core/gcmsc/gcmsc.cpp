@@ -381,6 +381,16 @@ const char* toString(GcmscResult r) {
       return "link_loss";
     case GcmscResult::kAborted:
       return "aborted";
+    case GcmscResult::kSensorStale:
+      return "sensor_stale";
+    case GcmscResult::kAmplifierFault:
+      return "amplifier_fault";
+    case GcmscResult::kHeartbeatLost:
+      return "heartbeat_lost";
+    case GcmscResult::kBusOff:
+      return "bus_off";
+    case GcmscResult::kHandControllerLost:
+      return "hand_controller_lost";
   }
   return "unknown";
 }

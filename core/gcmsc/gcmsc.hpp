@@ -4,6 +4,8 @@
 // Interface stability: the executive, host_sim, gcmsc-replay and the uplink code against this
 // header. Changes are additive only and are listed here.
 //   v1 (2026-12-14) first version.
+//   v2 (2026-12-15) result codes for the executive's driver-fault stops, appended after
+//                   kAborted (kSensorStale .. kHandControllerLost); kLastGcmscResult.
 //
 // Use:
 //   static gcmsc::Gcmsc prim{gcmsc::puma560::model()};
@@ -41,7 +43,16 @@ enum class GcmscResult : std::uint8_t {
   kDeadlineMissed,     ///< set by the executive through abort()
   kLinkLoss,           ///< set by the executive/uplink through abort()
   kAborted,            ///< any other external abort
+  // Set by the executive through abort() when a typed driver fault stops the arm
+  // (board/executive/driver_faults.hpp maps can::FaultSet to these).
+  kSensorStale,         ///< an encoder, amplifier or F/T sample missed its servo cycle
+  kAmplifierFault,      ///< an amplifier reported a fault (statusword fault bit or EMCY)
+  kHeartbeatLost,       ///< a node's heartbeat missed its consumer time, or it left operational
+  kBusOff,              ///< a CAN controller went bus-off
+  kHandControllerLost,  ///< hand-controller samples missing (this cycle, or for 5 cycles)
 };
+/// The highest GcmscResult value (for range checks of decoded codes and loops over them).
+inline constexpr GcmscResult kLastGcmscResult = GcmscResult::kHandControllerLost;
 const char* toString(GcmscResult r);  ///< "pos_threshold", "end_conditions_met", ...
 
 enum class GcmscSegment : std::uint8_t { kIdle, kNominal, kEnding, kStopped };

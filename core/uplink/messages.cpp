@@ -168,7 +168,7 @@ bool readBlock(ByteReader& r, StatusBlock& s) {
   In in{r};
   visitBlock(in, s);
   if (static_cast<std::uint8_t>(s.segment) > static_cast<std::uint8_t>(GcmscSegment::kStopped) ||
-      static_cast<std::uint8_t>(s.result) > static_cast<std::uint8_t>(GcmscResult::kAborted) ||
+      static_cast<std::uint8_t>(s.result) > static_cast<std::uint8_t>(kLastGcmscResult) ||
       static_cast<std::uint8_t>(s.nearest_monitor) >
           static_cast<std::uint8_t>(GcmscMonitor::kJointSafetyLimit)) {
     r.fail();
@@ -244,8 +244,8 @@ bool decode(const Message& m, PrimitiveCommand& c) {
   PrimitiveCommand tmp;
   tmp.command_id = r.u32();
   tmp.accept_mask = r.u32();
-  // Only real result codes may be accepted (bits above kAborted are reserved).
-  if (tmp.accept_mask >> (static_cast<unsigned>(GcmscResult::kAborted) + 1)) return false;
+  // Only real result codes may be accepted (bits above kLastGcmscResult are reserved).
+  if (tmp.accept_mask >> (static_cast<unsigned>(kLastGcmscResult) + 1)) return false;
   if (!decodeParams(r, tmp.params) || !r.atEnd()) return false;
   c = tmp;
   return true;
@@ -373,7 +373,7 @@ bool decode(const Message& m, ResultReport& rr) {
   const std::uint8_t res = r.u8();
   readError(r, tmp.error);
   if (kind > static_cast<std::uint8_t>(ResultKind::kStartRefused) ||
-      res > static_cast<std::uint8_t>(GcmscResult::kAborted)) {
+      res > static_cast<std::uint8_t>(kLastGcmscResult)) {
     return false;
   }
   tmp.kind = static_cast<ResultKind>(kind);

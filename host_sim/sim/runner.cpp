@@ -11,6 +11,9 @@
 #include "core/geometry/geometry.hpp"
 #include "core/gcmsc/hand_controller.hpp"
 #include "core/servo/joint_servo.hpp"
+#include "board/executive/driver_faults.hpp"
+#include "board/executive/executive.hpp"
+#include "board/executive/primitive_stop.hpp"
 #include "drivers/devices/can_master.hpp"
 #include "host_sim/can/can_rig.hpp"
 #include "host_sim/can/candump_log.hpp"
@@ -27,6 +30,10 @@ constexpr double kServoBandwidthHz = 30.0;
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 // CAN path: cycles allowed for the CiA 402 enable sequence (with the brakes on, plant frozen).
 constexpr int kEnableCycles = 200;
+// The executive's minor frame = one servo tick; the sim's one task (sense, primitive, servo,
+// plant) must finish within it. Lockstep: the task takes no simulated time unless a test adds
+// some (RunOptions::extra_task_ns), so only a forced overrun misses the deadline.
+constexpr std::uint32_t kFrameNs = 1'000'000;
 
 /// One servo cycle's sensor samples, from the plant (direct) or the drivers (CAN).
 struct Sample {
@@ -112,7 +119,8 @@ std::string resultJson(const taskfile::Task& task, const RunResult& r, double pe
       "{\n  \"task\": \"%s\",\n  \"env\": \"%s\",\n  \"result\": \"%s\",\n"
       "  \"started\": %s,\n  \"error\": \"%s\",\n  \"path\": \"%s\",\n"
       "  \"can_fault\": \"%s\",\n  \"can_fault_bits\": %u,\n  \"can_frames\": %lu,\n"
-      "  \"can_cycles\": %u,\n  \"cartesian_period_ms\": %.0f,\n"
+      "  \"can_cycles\": %u,\n  \"exec_state\": \"%s\",\n  \"stop_cause\": \"%s\",\n"
+      "  \"stop_frame\": %llu,\n  \"cartesian_period_ms\": %.0f,\n"
       "  \"t_end_s\": %.3f,\n  \"env_unit\": \"%s\",\n  \"env_start\": %.4f,\n"
       "  \"env_final\": %.4f,\n  \"env_max\": %.4f,\n  \"env_min\": %.4f,\n"
       "  \"max_force_vel_mm_s\": %.4f,\n  \"max_abs_force_z_n\": %.4f,\n"
@@ -124,7 +132,8 @@ std::string resultJson(const taskfile::Task& task, const RunResult& r, double pe
       "%.1f\n}\n",
       task.name.c_str(), task.env.c_str(), r.result.c_str(), r.started ? "true" : "false",
       r.error.c_str(), r.path.c_str(), r.can_fault.c_str(), static_cast<unsigned>(r.can_fault_bits),
-      r.can_frames, static_cast<unsigned>(r.can_cycles), period_s * 1000.0, r.t_end_s,
+      r.can_frames, static_cast<unsigned>(r.can_cycles), r.exec_state.c_str(), r.stop_cause.c_str(),
+      static_cast<unsigned long long>(r.stop_frame), period_s * 1000.0, r.t_end_s,
       r.env_unit.c_str(), r.env_start, r.env_final, r.env_max, r.env_min, r.max_force_vel_mm_s,
       r.max_abs_force_z_n, r.final_force_z_n, r.trdel_p_mm, r.trdel_angle_deg,
       s.contact_force.head<3>().norm(), s.contact_force.tail<3>().norm() * 1000.0,
@@ -133,6 +142,31 @@ std::string resultJson(const taskfile::Task& task, const RunResult& r, double pe
       r.wall_s > 0 ? r.sim_s / r.wall_s : 0.0);
   return b;
 }
+
+/// The executive's clock in simulated time: frame starts come from the frame number, a task's
+/// execution time is whatever a test hook adds.
+struct SimClock final : board::TimeSource {
+  std::uint64_t t = 0;
+  std::uint64_t nowNs() override { return t; }
+  void waitUntilNs(std::uint64_t t_ns) override {
+    if (t_ns > t) t = t_ns;
+  }
+};
+
+/// The executive's safety outputs in host_sim. holdPosition() freezes the servo's setpoint where
+/// it is (the arm comes to rest there). The torque scale and the amplifier switch are recorded,
+/// not applied: the plant has no brake model, so host_sim keeps the servo holding after the
+/// executive's safe stop where the real arm's brakes would hold it.
+struct SimSafety final : board::ArmSafetyPort {
+  JointServo<6>* servo = nullptr;
+  bool amps_enabled = false;
+  double torque_scale = 0.0;
+  void setAmplifiersEnabled(bool on) override { amps_enabled = on; }
+  void holdPosition() override {
+    if (servo) servo->setTarget(servo->reference(), kServoPeriod);
+  }
+  void setTorqueScale(double scale) override { torque_scale = scale; }
+};
 
 // The runner's state: everything runTask() kept in locals, so that the loop can be stepped one
 // servo tick at a time (gcmsc-sim --remote, gcmsc-umi simulate) as well as run to the end.
@@ -160,6 +194,13 @@ struct SimRunner::Impl {
   bool biased = false;
   Vec6 bias = Vec6::Zero();
   std::unique_ptr<Gcmsc> prim;
+  // The cyclic executive (board/executive, the board's code): one task per 1 ms frame; driver
+  // faults and deadline overruns stop the primitive through it.
+  SimClock clock;
+  SimSafety safety;
+  board::TaskSpec tasks[1] = {};
+  std::unique_ptr<board::Executive> exec;
+  std::uint64_t frame = 0;
   // Per primitive.
   int ticks_per_cycle = 1;
   Transform tr_nom = Transform::Identity(), tr_force = Transform::Identity();
@@ -271,6 +312,8 @@ struct SimRunner::Impl {
     pending = false;
     actuate(pending_smp);
   }
+  void frameTask();
+  static void servoTask(void* ctx) { static_cast<Impl*>(ctx)->frameTask(); }
   RunResult finish();
 };
 
@@ -402,6 +445,18 @@ bool SimRunner::Impl::setup() {
     have_settle_mean = true;
   }
   prim = std::make_unique<Gcmsc>(arm);
+  safety.servo = servo.get();
+  tasks[0] =
+      board::TaskSpec{"servo", 1, 0, 0, kFrameNs, kFrameNs, board::kAlwaysStates, &servoTask, this};
+  exec = std::make_unique<board::Executive>(board::kDefaultExecConfig, tasks, 1, nullptr, 0, clock,
+                                            safety, nullptr);
+  if (exec->init() != board::ExecStatus::kOk) {
+    rr.error = "executive configuration rejected";
+    rr.result = "io_error";
+    failEarly();
+    return false;
+  }
+  exec->setStopHook(board::abortPrimitiveOnStop, prim.get());
   rr.env_start = rr.env_min = rr.env_max = rr.env_final = plant->env();
   ticks_per_cycle = std::max(1, static_cast<int>(std::lround(period / kServoPeriod)));
   return true;
@@ -426,6 +481,12 @@ ValidationError SimRunner::Impl::start(const GcmscParams& p_in) {
   }
   const ValidationError ve = prim->start(params, q_start);
   if (!ve.ok()) return ve;
+  // The executive runs the arm: after an earlier fault stop it is cleared, from idle it starts
+  // (holdPosition: the servo keeps its setpoint). Still stopping (within the 52 ms of a safe
+  // stop): it finishes that stop in fault; not handled here (host_sim runs one primitive per
+  // fault).
+  if (exec->state() == board::ExecState::kFault) (void)exec->clearFault();
+  if (exec->state() == board::ExecState::kIdle) (void)exec->requestStart();
   biased = true;
   rr.started = true;
   env->start(plant->sim());
@@ -451,25 +512,51 @@ ValidationError SimRunner::Impl::start(const GcmscParams& p_in) {
   return ve;
 }
 
-// One servo tick. While a primitive runs, it steps on its Cartesian period boundaries; when it
-// has ended (or before the first start), the servo holds its last setpoint.
+// One servo tick = one minor frame of the executive, which runs frameTask() and checks its
+// deadline (a miss stops the primitive with deadline_missed through the stop hook).
 void SimRunner::Impl::step() {
   cycle = false;
   completePending();
   if (fault != SimFault::kNone) return;
-  const bool running = res == GcmscResult::kRunning;
+  const std::uint64_t start = frame * kFrameNs;
+  if (clock.t < start) clock.t = start;
+  exec->runFrame(frame, start);
+  ++frame;
+  if (res == GcmscResult::kRunning && !prim->running()) {
+    res = prim->result();  // ended by the executive (deadline overrun) after its step
+    rr.stop_frame = frame;
+  }
+  rr.exec_state = board::toString(exec->state());
+  rr.stop_cause = board::toString(exec->stopCause());
+}
+
+// The frame's task. While a primitive runs, it steps on its Cartesian period boundaries; when it
+// has ended (or before the first start), the servo holds its last setpoint. In the frame where
+// the primitive stops, the servo, bus cycle and plant run at the start of the next tick
+// (completePending; runTask ends before it).
+void SimRunner::Impl::frameTask() {
+  if (opt.extra_task_ns) clock.t += opt.extra_task_ns(plant->time());
+  const bool running = res == GcmscResult::kRunning && prim->running();
   Sample smp;
   const double t_task = prim->status().time;
-  if (sense(t_task, smp) && running) {
-    // A typed CAN fault ends the primitive within this servo cycle (issue 5, item 8).
-    rr.can_fault_bits = rig->faults().bits;
-    rr.can_fault = canFaultNames(rr.can_fault_bits);
-    rr.error = "CAN fault: " + rr.can_fault;
-    prim->abort(GcmscResult::kSensorFault);
-    res = prim->result();
-    pending = true;
-    pending_smp = smp;
-    return;
+  if (sense(t_task, smp)) {
+    // A typed CAN fault goes to the executive, whose stop hook ends the primitive with the
+    // fault's own code in this servo cycle (board/executive/driver_faults.hpp).
+    const board::StopCause cause = board::reportDriverFaults(*exec, rig->faults());
+    if (running) {
+      // The executive was not running the arm (a restart during its safe stop): same code.
+      if (prim->running()) prim->abort(board::primitiveResultFor(cause));
+      rr.can_fault_bits = rig->faults().bits;
+      rr.can_fault = canFaultNames(rr.can_fault_bits);
+      rr.error = "CAN fault: " + rr.can_fault;
+      res = prim->result();
+      rr.stop_frame = frame + 1;
+      // The servo, bus cycle and plant of this frame run at the start of the next tick
+      // (completePending), so a run that ends here stops on this frame's state.
+      pending = true;
+      pending_smp = smp;
+      return;
+    }
   }
   if (tick % static_cast<std::uint64_t>(ticks_per_cycle) == 0) {
     cycle = true;
@@ -531,6 +618,7 @@ void SimRunner::Impl::step() {
         next_progress += 1.0;
       }
       if (res != GcmscResult::kRunning) {
+        rr.stop_frame = frame + 1;
         pending = true;
         pending_smp = smp;
         return;
@@ -612,6 +700,12 @@ const Gcmsc& SimRunner::primitive() const {
 }
 const GcmscStatus& SimRunner::status() const {
   return impl_->prim->status();
+}
+const JointVec<6>& SimRunner::servoReference() const {
+  return impl_->servo->reference();
+}
+std::uint64_t SimRunner::frames() const {
+  return impl_->frame;
 }
 const RunResult& SimRunner::progress() const {
   return impl_->rr;

@@ -7,8 +7,11 @@
 // the decoded samples, the torque commands go back over the bus to the amplifier emulators,
 // whose applied torques drive the plant (CiA 402 cyclic synchronous torque: a command sent in
 // cycle k is applied from SYNC k+1, one servo period later than on the direct path). Typed
-// faults of CanSupervisor abort the primitive with kSensorFault. Direct path (--direct): the
-// plant's outputs are copied into the core's inputs and the servo torques straight to the plant.
+// faults of CanSupervisor go to the cyclic executive (board/executive, one 1 ms frame per servo
+// tick), whose stop ends the primitive with the fault's own code (bus_off, amplifier_fault,
+// heartbeat_lost, sensor_stale, hand_controller_lost; a frame overrun: deadline_missed). Direct
+// path (--direct): the plant's outputs are copied into the core's inputs and the servo torques
+// straight to the plant.
 #pragma once
 
 #include <cstdint>
@@ -39,6 +42,9 @@ struct RunOptions {
   /// Test hook, CAN path: called every servo tick before the SYNC (e.g. to inject a bus fault
   /// with SimBus::addFault). t = plant time [s], settle included.
   std::function<void(hostsim::CanRig&, double t)> on_can_tick;
+  /// Test hook: simulated execution time [ns] the frame's task takes at plant time t (0 when
+  /// unset: lockstep). More than the 1 ms frame is a deadline overrun for the executive.
+  std::function<std::uint32_t(double t)> extra_task_ns;
 };
 
 struct RunResult {
@@ -62,6 +68,9 @@ struct RunResult {
   std::uint32_t can_fault_bits = 0;  ///< can::FaultSet::bits of that cycle
   unsigned long can_frames = 0;      ///< frames written to the candump log
   std::uint32_t can_cycles = 0;      ///< CAN path: servo cycles on the bus (one SYNC per bus each)
+  std::string exec_state = "init";   ///< the executive's state at the end (idle, running, ...)
+  std::string stop_cause = "none";   ///< the executive's latched stop cause (bus_off, ...)
+  std::uint64_t stop_frame = 0;      ///< executive frames run when the primitive ended (0: none)
 };
 
 /// "bus_off+encoder_stale"-style names of a can::FaultSet::bits value ("" for 0).
@@ -103,6 +112,10 @@ class SimRunner {
   [[nodiscard]] double envValue() const;
   [[nodiscard]] const Gcmsc& primitive() const;
   [[nodiscard]] const GcmscStatus& status() const;
+  /// The joint servo's current reference [rad] (what it holds after a stop).
+  [[nodiscard]] const JointVec<6>& servoReference() const;
+  /// Executive frames (servo ticks) run since setup.
+  [[nodiscard]] std::uint64_t frames() const;
   /// The statistics so far (of the current or last primitive), and the setup failure.
   [[nodiscard]] const RunResult& progress() const;
   /// Closes the files and returns the result of the last primitive (result.json written).

@@ -1,5 +1,6 @@
 // The executive's stop hook ends a running GCMSC primitive with the matching result code.
 #include "board/executive/primitive_stop.hpp"
+#include "board/executive/driver_faults.hpp"
 
 #include <gtest/gtest.h>
 
@@ -29,6 +30,37 @@ TEST(PrimitiveStop, EachCauseHasItsResultCode) {
   EXPECT_EQ(primitiveResultFor(StopCause::kWatchdogExpired), GcmscResult::kDeadlineMissed);
   EXPECT_EQ(primitiveResultFor(StopCause::kStopRequested), GcmscResult::kOperatorStop);
   EXPECT_EQ(primitiveResultFor(StopCause::kTaskFault), GcmscResult::kSensorFault);
+  EXPECT_EQ(primitiveResultFor(StopCause::kSensorStale), GcmscResult::kSensorStale);
+  EXPECT_EQ(primitiveResultFor(StopCause::kAmplifierFault), GcmscResult::kAmplifierFault);
+  EXPECT_EQ(primitiveResultFor(StopCause::kHeartbeatLost), GcmscResult::kHeartbeatLost);
+  EXPECT_EQ(primitiveResultFor(StopCause::kBusOff), GcmscResult::kBusOff);
+  EXPECT_EQ(primitiveResultFor(StopCause::kHandControllerLost), GcmscResult::kHandControllerLost);
+}
+
+// Each typed driver fault alone, and the root cause when a cycle reports several.
+TEST(DriverFaults, EachFaultBitHasItsStopCause) {
+  EXPECT_EQ(stopCauseForFaults(0), StopCause::kNone);
+  EXPECT_EQ(stopCauseForFaults(can::kFaultEncoderStale), StopCause::kSensorStale);
+  EXPECT_EQ(stopCauseForFaults(can::kFaultAmplifierStale), StopCause::kSensorStale);
+  EXPECT_EQ(stopCauseForFaults(can::kFaultForceStale), StopCause::kSensorStale);
+  EXPECT_EQ(stopCauseForFaults(can::kFaultAmplifierFault), StopCause::kAmplifierFault);
+  EXPECT_EQ(stopCauseForFaults(can::kFaultHeartbeatMissing), StopCause::kHeartbeatLost);
+  EXPECT_EQ(stopCauseForFaults(can::kFaultNodeNotOperational), StopCause::kHeartbeatLost);
+  EXPECT_EQ(stopCauseForFaults(can::kFaultBusOff), StopCause::kBusOff);
+  EXPECT_EQ(stopCauseForFaults(can::kFaultHandControllerStale), StopCause::kHandControllerLost);
+  EXPECT_EQ(stopCauseForFaults(can::kFaultHandControllerLost), StopCause::kHandControllerLost);
+  EXPECT_EQ(stopCauseForFaults(can::kFaultForceSaturated), StopCause::kTaskFault);
+  EXPECT_EQ(stopCauseForFaults(can::kFaultDeviceEmcy), StopCause::kTaskFault);
+  // A bus-off makes the bus's samples stale and its nodes silent: bus-off is the cause.
+  EXPECT_EQ(stopCauseForFaults(can::kFaultBusOff | can::kFaultEncoderStale |
+                               can::kFaultHeartbeatMissing | can::kFaultHandControllerStale),
+            StopCause::kBusOff);
+  EXPECT_EQ(stopCauseForFaults(can::kFaultAmplifierFault | can::kFaultAmplifierStale),
+            StopCause::kAmplifierFault);
+  EXPECT_EQ(stopCauseForFaults(can::kFaultEncoderStale | can::kFaultHandControllerStale),
+            StopCause::kSensorStale);
+  EXPECT_STREQ(toString(StopCause::kHandControllerLost), "hand_controller_lost");
+  EXPECT_STREQ(toString(ExecState::kStopping), "stopping");
 }
 
 TEST(PrimitiveStop, HookAbortsARunningPrimitiveWithDeadlineMissed) {

@@ -1,7 +1,6 @@
-// gcmsc-sim's CAN path (issue 5, items 3 and 8): the door task through device emulators,
-// simulated buses and drivers ends like the direct path, and typed CAN faults injected during
-// a run stop the primitive with kSensorFault within one servo cycle, keeping log.csv and
-// result.json complete.
+// gcmsc-sim's CAN path (issue 5, item 3): the door task through device emulators, simulated
+// buses and drivers ends like the direct path. Typed CAN faults injected during a run (issue 5
+// item 8, issue 6 item 6) are tested in fault_injection_test.cpp.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -23,11 +22,6 @@ taskfile::Task doorTask() {
   const auto l = taskfile::loadFile("tasks/paper/door_open_auto.toml");
   EXPECT_TRUE(l.ok()) << l.errorText();
   return l.ok() ? *l.task : taskfile::Task{};
-}
-
-std::string readAll(const std::string& path) {
-  std::ifstream f(path);
-  return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
 }
 
 TEST(CanPath, DoorOpenAutoEndsLikeTheDirectPath) {
@@ -61,66 +55,7 @@ TEST(CanPath, DoorOpenAutoEndsLikeTheDirectPath) {
   EXPECT_NEAR(c.env_max, d.env_max, 0.1);
 }
 
-/// Runs the door task with a fault injected at plant time t_fault; checks the controlled stop.
-void expectFaultStop(const std::string& name, const std::function<void(hostsim::CanRig&)>& inject,
-                     const std::string& fault_name) {
-  const taskfile::Task task = doorTask();
-  RunOptions o;
-  o.out_dir = ::testing::TempDir() + "gcmsc_can_" + name;
-  std::remove((o.out_dir + "/log.csv").c_str());
-  std::remove((o.out_dir + "/result.json").c_str());
-  const double t_fault = 2.0;  // plant time (0.5 s settle + 1.5 s of the primitive)
-  double t_injected = -1.0;
-  o.on_can_tick = [&](hostsim::CanRig& rig, double t) {
-    if (t >= t_fault && t_injected < 0.0) {
-      t_injected = t;
-      inject(rig);
-    }
-  };
-  const RunResult r = runTask(task, o);
-  ASSERT_TRUE(r.started) << r.error;
-  ASSERT_GE(t_injected, 0.0);
-  EXPECT_EQ(r.code, GcmscResult::kSensorFault);
-  EXPECT_EQ(r.result, "sensor_fault");
-  EXPECT_NE(r.can_fault.find(fault_name), std::string::npos) << r.can_fault;
-  // Within one servo cycle: the plant did not tick past the cycle of the injection.
-  EXPECT_LE(r.sim_s - t_injected, 0.001 + 1e-9);
-  EXPECT_NEAR(r.t_end_s, t_fault - 0.5, 0.011);
-  // Files complete: every log row has the header's columns, result.json names the fault.
-  std::ifstream log(o.out_dir + "/log.csv");
-  ASSERT_TRUE(log.good());
-  std::string header;
-  ASSERT_TRUE(static_cast<bool>(std::getline(log, header)));
-  const auto cols = std::count(header.begin(), header.end(), ',');
-  int rows = 0;
-  for (std::string s; std::getline(log, s); ++rows)
-    ASSERT_EQ(std::count(s.begin(), s.end(), ','), cols);
-  EXPECT_EQ(rows, static_cast<int>(r.cycles));
-  EXPECT_GE(rows, 149);  // 1.5 s at 10 ms
-  const std::string js = readAll(o.out_dir + "/result.json");
-  EXPECT_NE(js.find("\"result\": \"sensor_fault\""), std::string::npos) << js;
-  EXPECT_NE(js.find("\"path\": \"can\""), std::string::npos);
-  EXPECT_NE(js.find("\"can_fault\": \"" + r.can_fault + "\""), std::string::npos);
-  EXPECT_EQ(js.back(), '\n');
-}
-
-TEST(CanPath, ForcedBusOffStopsThePrimitiveWithSensorFault) {
-  expectFaultStop(
-      "busoff",
-      [](hostsim::CanRig& rig) {
-        hostsim::FaultRule f;
-        f.kind = hostsim::FaultKind::kBusOff;
-        f.port = 0;  // the controller's port on bus 0 (encoders and amplifiers of joints 1-3)
-        ASSERT_TRUE(rig.bus(0).addFault(f));
-      },
-      "bus_off");
-}
-
-TEST(CanPath, AmplifierFaultStopsThePrimitiveWithSensorFault) {
-  expectFaultStop(
-      "ampfault", [](hostsim::CanRig& rig) { rig.devices().amplifier(4).injectFault(0x2310); },
-      "amplifier_fault");
-}
+// Typed faults injected during a run: test/host_sim/fault_injection_test.cpp.
 
 TEST(CanPath, FaultNamesListEveryBit) {
   EXPECT_EQ(canFaultNames(0), "");

@@ -25,7 +25,7 @@ struct Outcome {
 std::uint32_t acceptAll() {
   std::uint32_t m = 0;
   for (int r = static_cast<int>(GcmscResult::kPosThreshold);
-       r <= static_cast<int>(GcmscResult::kAborted); ++r)
+       r <= static_cast<int>(kLastGcmscResult); ++r)
     m |= resultBit(static_cast<GcmscResult>(r));
   return m;
 }

@@ -26,7 +26,7 @@ std::uint32_t defaultAcceptMask() {
 
 bool resultFromName(const std::string& name, GcmscResult& out) {
   for (int r = static_cast<int>(GcmscResult::kPosThreshold);
-       r <= static_cast<int>(GcmscResult::kAborted); ++r) {
+       r <= static_cast<int>(kLastGcmscResult); ++r) {
     if (name == toString(static_cast<GcmscResult>(r))) {
       out = static_cast<GcmscResult>(r);
       return true;
@@ -37,7 +37,7 @@ bool resultFromName(const std::string& name, GcmscResult& out) {
 
 std::string acceptNames(std::uint32_t mask) {
   std::string s;
-  for (int r = 0; r <= static_cast<int>(GcmscResult::kAborted); ++r) {
+  for (int r = 0; r <= static_cast<int>(kLastGcmscResult); ++r) {
     if (mask & uplink::resultBit(static_cast<GcmscResult>(r))) {
       if (!s.empty()) s += ",";
       s += toString(static_cast<GcmscResult>(r));

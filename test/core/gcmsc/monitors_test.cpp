@@ -282,8 +282,16 @@ TEST(Results, OperatorStopSensorFaultAbortAndCodes) {
                              GcmscResult::kSensorFault,
                              GcmscResult::kDeadlineMissed,
                              GcmscResult::kLinkLoss,
-                             GcmscResult::kAborted};
+                             GcmscResult::kAborted,
+                             GcmscResult::kSensorStale,
+                             GcmscResult::kAmplifierFault,
+                             GcmscResult::kHeartbeatLost,
+                             GcmscResult::kBusOff,
+                             GcmscResult::kHandControllerLost};
+  static_assert(sizeof(all) / sizeof(all[0]) == static_cast<std::size_t>(kLastGcmscResult) + 1,
+                "every result code is listed");
   for (auto a : all) {
+    EXPECT_STRNE(toString(a), "unknown");
     for (auto b : all) {
       if (a != b) {
         EXPECT_STRNE(toString(a), toString(b));
