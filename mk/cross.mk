@@ -126,6 +126,13 @@ $(CM7)/gen/fw_expected.inc: $(FW_EXPECT_GEN)
 	@mkdir -p $(@D)
 	@$(FW_EXPECT_GEN) >$@.tmp && mv $@.tmp $@
 $(call cm7_obj,board/firmware/selftest_main.cpp): $(CM7)/gen/fw_expected.inc
+# Part 4: the door task's inputs recorded from host_sim (MuJoCo) and the host's outputs.
+FW_DOOR_GEN := $(HOST)/bin/gcmsc-fw-door-record
+$(eval $(call host_prog,$(FW_DOOR_GEN),board/firmware/gen/record_door.cpp,$(SIMRUN_LIB) $(HOST)/lib/libgcmsc_executive.a $(SIM_TASKFILE_LIB) $(HOST)/lib/libgcmsc_simenvs.a $(HOST)/lib/libgcmsc_simplant.a $(SIM_CAN_LIBS) $(CORE_LIB) $(HOSTPORT_LIB),-lmujoco -ltomlplusplus))
+$(CM7)/gen/door_recorded.inc: $(FW_DOOR_GEN) tasks/paper/door_open_auto.toml
+	@mkdir -p $(@D)
+	@$(FW_DOOR_GEN) tasks/paper/door_open_auto.toml >$@.tmp && mv $@.tmp $@
+$(call cm7_obj,board/firmware/door_selftest.cpp): $(CM7)/gen/door_recorded.inc
 
 # The CAN drivers (portable layer) talk through the firmware's loopback CAN port; host_sim's
 # device emulators are the loopback's far end in the self-test (test equipment).

@@ -1,7 +1,8 @@
 // Cortex-M7 firmware self-test, run on qemu-system-arm -M mps2-an500 by test/board/firmware_test.sh
 // and tools/wcet. Reports over semihosting; the exit code is the verdict:
 //   0 pass, 1 kinematics differ from the host's, 2 executive misbehaved, 3 assert, 4 fault,
-//   5 the CAN part failed (part 3, can_selftest.cpp: drivers through the loopback CAN port).
+//   5 the CAN part failed (part 3, can_selftest.cpp: drivers through the loopback CAN port),
+//   6 the door part failed (part 4, door_selftest.cpp: recorded host_sim door inputs).
 // Part 1: core's forward kinematics and Jacobian against values the host build computed.
 // Part 2: the cyclic executive on the SysTick tick for kFrames 1 ms frames with the servo task
 //   (core's JointServo, gravity compensation), the Cartesian task (Gcmsc::step on the
@@ -10,12 +11,14 @@
 //   printed: under -icount shift=0 the "ns" are instructions (resolution 40), not cycles.
 // Command line (qemu -append): "perturb" corrupts one expected value, to show part 1 can fail;
 // "miss" makes the Cartesian stand-in overrun its deadline once, to show part 2 can fail;
-// "canmute" silences one amplifier emulator, to show part 3 (CAN through the loopback) can fail.
+// "canmute" silences one amplifier emulator, to show part 3 (CAN through the loopback) can fail;
+// "doorgain" changes one force gain by 1 %, to show part 4 (recorded door inputs) can fail.
 #include <cstring>
 
 #include "board/executive/executive.hpp"
 #include "board/executive/primitive_stop.hpp"
 #include "board/firmware/can_selftest.hpp"
+#include "board/firmware/door_selftest.hpp"
 #include "board/firmware/emergency.hpp"
 #include "board/firmware/scenario.hpp"
 #include "board/firmware/selftest_cases.hpp"
@@ -297,6 +300,8 @@ int main() {
   if (rc != 0) return rc;
   const int can_rc = runCanSelfTest(has(cmdline, "canmute"));
   if (can_rc != 0) return can_rc;
+  const int door_rc = runDoorSelfTest(has(cmdline, "doorgain"));
+  if (door_rc != 0) return door_rc;
   semihost::write("self-test: PASS\n");
   return 0;
 }

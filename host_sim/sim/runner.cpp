@@ -487,6 +487,7 @@ ValidationError SimRunner::Impl::start(const GcmscParams& p_in) {
   // fault).
   if (exec->state() == board::ExecState::kFault) (void)exec->clearFault();
   if (exec->state() == board::ExecState::kIdle) (void)exec->requestStart();
+  if (opt.on_start) opt.on_start(params, q_start);
   biased = true;
   rr.started = true;
   env->start(plant->sim());
@@ -572,6 +573,7 @@ void SimRunner::Impl::frameTask() {
       in.operator_stop =
           task.operator_script.stop_time.has_value() && t_task >= *task.operator_script.stop_time;
       res = prim->step(in, out);
+      if (opt.on_cartesian) opt.on_cartesian(in, out, res);
       ++rr.cycles;
       const GcmscStatus& st = prim->status();
       const double envv = plant->env();

@@ -45,6 +45,11 @@ struct RunOptions {
   /// Test hook: simulated execution time [ns] the frame's task takes at plant time t (0 when
   /// unset: lockstep). More than the 1 ms frame is a deadline overrun for the executive.
   std::function<std::uint32_t(double t)> extra_task_ns;
+  /// Recording hooks (the firmware's door-task self-test records with them): the parameter set
+  /// and joints each start() passes to Gcmsc::start, and every Cartesian cycle's inputs,
+  /// outputs and result.
+  std::function<void(const GcmscParams&, const JointVec<6>& q_start)> on_start;
+  std::function<void(const GcmscInputs&, const GcmscOutputs&, GcmscResult)> on_cartesian;
 };
 
 struct RunResult {

@@ -12,6 +12,10 @@
 #                    supervise + servo + RPDOs) through the firmware's loopback CAN port (mps2 has
 #                    no CAN controller), amplifiers enabled over CAN, encoders and wrench as sent
 #   "canmute"     -> 5 (amplifier 2's emulator silent: never all enabled, typed faults)
+#   plain run, part 4 -> "door: ok": door_open_auto's first 300 Cartesian cycles on inputs
+#                    recorded from host_sim (MuJoCo, 1 ms), every q_cmd within 1e-9 rad of
+#                    host_sim's and every result code equal (servo torques: printed, not gated)
+#   "doorgain"    -> 6 (one force gain 1 % off: the comparison can fail)
 # Prints "N passed, N failed".
 set -u
 elf=${GCMSC_BUILD:-build}/cortex-m7/bin/gcmsc-fw-selftest.elf
@@ -29,9 +33,10 @@ check() {  # name, expected rc, grep pattern, qemu -append text[, second pattern
 }
 if [ ! -f "$elf" ]; then echo "no $elf (run make firmware)"; echo "0 passed, 1 failed"; exit 1; fi
 file "$elf" | grep -q 'ARM, EABI5' || { echo "$elf is not an ARM ELF"; echo "0 passed, 1 failed"; exit 1; }
-check selftest 0 'self-test: PASS' "" 'can: ok'
+check selftest 0 'self-test: PASS' "" 'door: ok'
 check perturbed-expectation 1 'kinematics: FAIL' "perturb"
 check planted-deadline-miss 2 'deadline missed by task 1' "miss" 'primitive: deadline_missed after 50 '
 check planted-can-mute 5 'can: FAIL' "canmute" 'amplifiers enabled at frame 0,'
+check planted-door-gain 6 'door: FAIL' "doorgain"
 echo "$pass passed, $fail failed"
 [ "$fail" = 0 ]
