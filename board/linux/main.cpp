@@ -8,8 +8,8 @@
 //  - --can IF0,IF1,IF2: the arm over CAN (board/linux/can_arm.hpp): the three SocketCAN buses of
 //    the layout, the drivers' CanMaster/CanSupervisor; task "sync" sends SYNC at the frame start,
 //    task "servo" reads the encoders and the F/T sensor after the sensor window (45 % of the
-//    frame), supervises (a typed fault stops the arm: StopCause::kTaskFault with the FaultSet
-//    bits, primitive sensor_fault), runs the joint servo and sends the amplifier RPDOs (CiA 402
+//    frame), supervises (a typed fault stops the arm with its own cause and the primitive with its
+//    own result code, board/executive/driver_faults.hpp), runs the joint servo and sends the amplifier RPDOs (CiA 402
 //    enable sequence while the executive has the amplifiers enabled, Shutdown otherwise); the
 //    Cartesian task runs the card's guarded move (board/linux/move_task.hpp) on the encoders'
 //    angles and the calibrated wrench. Run against the device emulators (gcmsc-can-emu) on vcan
@@ -41,6 +41,7 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "board/executive/driver_faults.hpp"
 #include "board/executive/executive.hpp"
 #include "board/executive/primitive_stop.hpp"
 #include "board/firmware/scenario.hpp"
@@ -183,7 +184,7 @@ void canServoTask(void* p) {
   a->q = a->can.jointAngles();
   const ExecState st = a->exec->state();
   const bool active = st == ExecState::kRunning || st == ExecState::kStopping;
-  if (f.any() && active) a->exec->reportFault(StopCause::kTaskFault, f.bits);
+  if (active) (void)reportDriverFaults(*a->exec, f);  // one cause per stop, the root cause
   if (a->arm.hold) {
     a->servo_load.reset(a->q);
     a->arm.hold = false;

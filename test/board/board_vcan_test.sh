@@ -9,8 +9,8 @@
 #             primitive_ended, primitive end_conditions_met, no CAN fault, every cycle's PDOs
 #             accepted, the plant's TN moved by the commanded 20/0/10 mm (within 1 mm)
 #   ampfault  the same with amplifier 2 faulting (EMCY 0x2310) mid-move -> controlled stop:
-#             state fault, cause task_fault, primitive sensor_fault, amplifier_fault in the
-#             first fault bits, amplifiers off
+#             state fault, cause amplifier_fault, primitive amplifier_fault (board/executive/
+#             driver_faults.hpp), amplifier_fault in the first fault bits, amplifiers off
 # qemu runs with -icount shift=0,sleep=off: guest time is virtual (1 instruction = 1 ns, idle
 # time skipped), so the 1 ms frames keep their deadlines whatever the host's load, and the run
 # takes seconds. These are virtual-time deadlines of an emulated CPU, not the card's timing.
@@ -155,9 +155,9 @@ f=$(section ampfault)
 final=$(grep '^state=' <<<"$f" | tail -1)
 ff=$(field "$final" can_first_fault)
 if grep -q 'amplifier 2 fault 0x2310 injected' <<<"$f" && [ "$(field "$final" state)" = fault ] &&
-   [ "$(field "$final" cause)" = task_fault ] && [ "$(field "$final" primitive)" = sensor_fault ] &&
+   [ "$(field "$final" cause)" = amplifier_fault ] && [ "$(field "$final" primitive)" = amplifier_fault ] &&
    [ "$(field "$final" amps)" = 0 ] && [ $(( ${ff:-0} & 4 )) = 4 ]; then
-  ok "ampfault: controlled stop: fault/task_fault/sensor_fault, first fault bits $ff (amplifier_fault)"
+  ok "ampfault: controlled stop: fault/amplifier_fault/amplifier_fault, first fault bits $ff"
 else
   bad "ampfault: final state: $final"
 fi
