@@ -9,11 +9,12 @@
 //    the layout, the drivers' CanMaster/CanSupervisor; task "sync" sends SYNC at the frame start,
 //    task "servo" reads the encoders and the F/T sensor after the sensor window (45 % of the
 //    frame), supervises (a typed fault stops the arm with its own cause and the primitive with its
-//    own result code, board/executive/driver_faults.hpp), runs the joint servo and sends the amplifier RPDOs (CiA 402
-//    enable sequence while the executive has the amplifiers enabled, Shutdown otherwise); the
-//    Cartesian task runs the card's guarded move (board/linux/move_task.hpp) on the encoders'
-//    angles and the calibrated wrench. Run against the device emulators (gcmsc-can-emu) on vcan
-//    under qemu-system-aarch64 by test/board/board_vcan_test.sh.
+//    own result code, board/executive/driver_faults.hpp), runs the joint servo and sends the
+//    amplifier RPDOs (CiA 402 enable sequence while the executive has the amplifiers enabled,
+//    Shutdown otherwise); the Cartesian task runs the card's guarded move
+//    (board/linux/move_task.hpp) on the encoders' angles and the calibrated wrench. Run against the
+//    device emulators (gcmsc-can-emu) on vcan under qemu-system-aarch64 by
+//    test/board/board_vcan_test.sh.
 //  - without --can: a perfect plant (measured = commanded) with the firmware's all-sources
 //    scenario (board/firmware/scenario.hpp), for qemu-user (no AF_CAN there).
 //
