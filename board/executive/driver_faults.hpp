@@ -82,8 +82,26 @@ constexpr StopCause stopCauseForFaults(std::uint32_t bits) {
   return StopCause::kTaskFault;
 }
 
+/// The faults that concern the running primitive. With teleoperation off nothing reads the hand
+/// controller (core checks its samples only when fusion.teleop is on), so its stale and lost
+/// samples and its node's heartbeat and NMT state are left out: the supervisor still counts them,
+/// but an operator unplugging the hand controller does not stop an autonomous task. Every other
+/// fault is kept.
+inline can::FaultSet relevantFaults(const can::FaultSet& f, bool hand_controller_in_use) {
+  if (hand_controller_in_use) return f;
+  can::FaultSet r = f;
+  const auto hc = static_cast<std::uint16_t>(1u << can::kHandNodeIndex);
+  r.heartbeat_missing = static_cast<std::uint16_t>(r.heartbeat_missing & ~hc);
+  r.not_operational = static_cast<std::uint16_t>(r.not_operational & ~hc);
+  r.bits &= ~(can::kFaultHandControllerStale | can::kFaultHandControllerLost |
+              can::kFaultHeartbeatMissing | can::kFaultNodeNotOperational);
+  if (r.heartbeat_missing != 0) r.bits |= can::kFaultHeartbeatMissing;
+  if (r.not_operational != 0) r.bits |= can::kFaultNodeNotOperational;
+  return r;
+}
+
 /// Reports this cycle's driver faults to the executive (nothing if there are none). Returns
-/// the cause reported.
+/// the cause reported. f: the faults that concern the primitive (relevantFaults).
 inline StopCause reportDriverFaults(Executive& exec, const can::FaultSet& f) {
   const StopCause c = stopCauseForFaults(f.bits);
   if (c != StopCause::kNone) exec.reportFault(c, f.bits);

@@ -185,7 +185,8 @@ void canServoTask(void* p) {
   a->q = a->can.jointAngles();
   const ExecState st = a->exec->state();
   const bool active = st == ExecState::kRunning || st == ExecState::kStopping;
-  if (active) (void)reportDriverFaults(*a->exec, f);  // one cause per stop, the root cause
+  // One cause per stop, the root cause; hand-controller faults only while teleoperation is on.
+  if (active) (void)reportDriverFaults(*a->exec, relevantFaults(f, a->prim.params().fusion.teleop));
   if (a->arm.hold) {
     a->servo_load.reset(a->q);
     a->arm.hold = false;

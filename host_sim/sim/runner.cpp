@@ -192,6 +192,7 @@ struct SimRunner::Impl {
   Vec6 settle_mean = Vec6::Zero();
   bool have_settle_mean = false;
   bool biased = false;
+  bool hand_in_use = true;  ///< the running primitive teleoperates (hand-controller faults stop it)
   Vec6 bias = Vec6::Zero();
   std::unique_ptr<Gcmsc> prim;
   // The cyclic executive (board/executive, the board's code): one task per 1 ms frame; driver
@@ -227,8 +228,12 @@ struct SimRunner::Impl {
     if (log) std::fclose(log);
   }
 
+  /// This cycle's typed faults that concern the primitive (board::relevantFaults: hand-controller
+  /// faults only while it teleoperates).
+  can::FaultSet faults() const { return board::relevantFaults(rig->faults(), hand_in_use); }
+
   // Sensors of one servo cycle. CAN path: SYNC, devices sample the plant, drivers decode;
-  // returns true when CanSupervisor reports a typed fault for this cycle.
+  // returns true when CanSupervisor reports a typed fault that concerns the primitive.
   bool sense(double t_task, Sample& smp) {
     const JointVec<6> hand_q = hand0 + task.operator_script.offsetAt(t_task);
     if (!rig) {
@@ -267,7 +272,7 @@ struct SimRunner::Impl {
     smp.hand_ok = m.hand().dead_man && !m.hand().error && !f.has(can::kFaultHandControllerStale) &&
                   !f.has(can::kFaultHandControllerLost);
     smp.hand_age = delivery;
-    return f.any();
+    return faults().any();
   }
   // Torque commands of this cycle. CAN path: RPDOs to the amplifiers (enable sequence in the
   // controlword), the bus runs to the next SYNC; returns the torques the amplifiers apply.
@@ -481,6 +486,7 @@ ValidationError SimRunner::Impl::start(const GcmscParams& p_in) {
   }
   const ValidationError ve = prim->start(params, q_start);
   if (!ve.ok()) return ve;
+  hand_in_use = params.fusion.teleop;
   // The executive runs the arm: after an earlier fault stop it is cleared, from idle it starts
   // (holdPosition: the servo keeps its setpoint). Still stopping (within the 52 ms of a safe
   // stop): it finishes that stop in fault; not handled here (host_sim runs one primitive per
@@ -543,11 +549,11 @@ void SimRunner::Impl::frameTask() {
   if (sense(t_task, smp)) {
     // A typed CAN fault goes to the executive, whose stop hook ends the primitive with the
     // fault's own code in this servo cycle (board/executive/driver_faults.hpp).
-    const board::StopCause cause = board::reportDriverFaults(*exec, rig->faults());
+    const board::StopCause cause = board::reportDriverFaults(*exec, faults());
     if (running) {
       // The executive was not running the arm (a restart during its safe stop): same code.
       if (prim->running()) prim->abort(board::primitiveResultFor(cause));
-      rr.can_fault_bits = rig->faults().bits;
+      rr.can_fault_bits = faults().bits;
       rr.can_fault = canFaultNames(rr.can_fault_bits);
       rr.error = "CAN fault: " + rr.can_fault;
       res = prim->result();

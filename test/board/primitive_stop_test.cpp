@@ -63,6 +63,24 @@ TEST(DriverFaults, EachFaultBitHasItsStopCause) {
   EXPECT_STREQ(toString(ExecState::kStopping), "stopping");
 }
 
+TEST(DriverFaults, HandControllerFaultsConcernOnlyATeleoperatingPrimitive) {
+  can::FaultSet f;
+  f.bits =
+      can::kFaultHandControllerStale | can::kFaultHandControllerLost | can::kFaultHeartbeatMissing;
+  f.heartbeat_missing = static_cast<std::uint16_t>(1u << can::kHandNodeIndex);
+  EXPECT_EQ(stopCauseForFaults(relevantFaults(f, true).bits), StopCause::kHeartbeatLost);
+  EXPECT_EQ(relevantFaults(f, false).bits, 0u);
+  EXPECT_EQ(stopCauseForFaults(relevantFaults(f, false).bits), StopCause::kNone);
+  // Another node's heartbeat and every other fault are kept.
+  f.heartbeat_missing =
+      static_cast<std::uint16_t>(f.heartbeat_missing | (1u << can::kForceNodeIndex));
+  f.bits |= can::kFaultEncoderStale;
+  const can::FaultSet r = relevantFaults(f, false);
+  EXPECT_EQ(r.bits, can::kFaultHeartbeatMissing | can::kFaultEncoderStale);
+  EXPECT_EQ(r.heartbeat_missing, 1u << can::kForceNodeIndex);
+  EXPECT_EQ(stopCauseForFaults(r.bits), StopCause::kHeartbeatLost);
+}
+
 TEST(PrimitiveStop, HookAbortsARunningPrimitiveWithDeadlineMissed) {
   static Gcmsc g{puma560::model()};
   ASSERT_TRUE(g.start(holdParams(), nominalQ()).ok());

@@ -153,6 +153,27 @@ TEST(FaultInjection, HandControllerLossStopsTheTeleopDoorWithHandControllerLost)
               "hand_controller_stale"});
 }
 
+// An autonomous task does not read the hand controller: losing it (samples and, 50 ms later,
+// its heartbeat) is counted but must not stop the arm; the door still opens to the same end.
+TEST(FaultInjection, HandControllerLossDoesNotStopAnAutonomousTask) {
+  const taskfile::Task task = loadTask("tasks/paper/door_open_auto.toml");
+  ASSERT_FALSE(task.params.fusion.teleop);
+  RunOptions o;
+  bool injected = false;
+  o.on_can_tick = [&](hostsim::CanRig& rig, double t) {
+    if (t >= kTFault && !injected) {
+      injected = true;
+      rig.devices().handController().faults.mute = true;
+    }
+  };
+  const RunResult r = runTask(task, o);
+  ASSERT_TRUE(r.started) << r.error;
+  EXPECT_TRUE(injected);
+  EXPECT_EQ(r.result, "end_conditions_met") << r.error;
+  EXPECT_EQ(r.can_fault, "");
+  EXPECT_GT(r.env_final, 29.0);
+}
+
 // Heartbeat loss is only knowable once the consumer time (protocol kHeartbeatTimeoutUs) has
 // passed since the node's last heartbeat: the stop must come within 3 cycles of that instant,
 // and not before it.
