@@ -53,11 +53,6 @@ const Message& messageById(std::uint32_t id) {
   return *m;
 }
 
-const Signal& sig(const Message& m, std::uint8_t i) {
-  GCMSC_ASSERT(i < m.n_signals);
-  return m.signals[i];
-}
-
 // Writes every value of a message in one go: all ranges are checked before any byte changes.
 template <int N>
 EncodeStatus encodeAll(const Message& m, const double (&values)[N], Frame& f) {
@@ -86,11 +81,53 @@ DecodeStatus checkHeader(const Frame& f, const Message& m) {
 
 }  // namespace
 
-double physical(const std::uint8_t* data, const Signal& s) noexcept {
-  const std::uint64_t raw = extractRaw(data, s);
+namespace {
+
+double physicalOf(std::uint64_t raw, const Signal& s) {
   const double v =
       s.is_signed ? static_cast<double>(signExtend(raw, s.bit_len)) : static_cast<double>(raw);
   return v * s.scale + s.offset;
+}
+
+// The largest signal count of any message (10: the hand controller TPDO).
+constexpr std::uint8_t maxSignals() {
+  std::uint8_t n = 0;
+  for (const Message& m : protocol::kMessages) n = m.n_signals > n ? m.n_signals : n;
+  return n;
+}
+constexpr std::uint8_t kMaxSignals = maxSignals();
+
+// validate() that keeps what it read: each signal is extracted once into raw[i], and the
+// decoders below take it from there instead of reading the payload a second time (same bits,
+// same arithmetic).
+DecodeStatus validateInto(const Frame& f, const Message& m, std::uint64_t (&raw)[kMaxSignals]) {
+  const DecodeStatus h = checkHeader(f, m);
+  if (h != DecodeStatus::kOk) return h;
+  GCMSC_ASSERT(m.n_signals <= kMaxSignals);
+  for (std::uint8_t i = 0; i < m.n_signals; ++i) {
+    const Signal& s = m.signals[i];
+    raw[i] = extractRaw(f.data, s);
+    const double v = physicalOf(raw[i], s);
+    if (v < s.min - 1e-9 * std::fabs(s.min) || v > s.max + 1e-9 * std::fabs(s.max))
+      return DecodeStatus::kOutOfRange;
+  }
+  return DecodeStatus::kOk;
+}
+
+// Raw and physical value of signal i (which the message must have) from validateInto's raw[].
+std::uint64_t at(const Message& m, const std::uint64_t (&raw)[kMaxSignals], std::uint8_t i) {
+  GCMSC_ASSERT(i < m.n_signals);
+  return raw[i];
+}
+double phys(const Message& m, const std::uint64_t (&raw)[kMaxSignals], std::uint8_t i) {
+  GCMSC_ASSERT(i < m.n_signals);
+  return physicalOf(raw[i], m.signals[i]);
+}
+
+}  // namespace
+
+double physical(const std::uint8_t* data, const Signal& s) noexcept {
+  return physicalOf(extractRaw(data, s), s);
 }
 
 EncodeStatus setPhysical(std::uint8_t* data, const Signal& s, double value) noexcept {
@@ -117,57 +154,53 @@ void initFrame(Frame& f, const Message& m) noexcept {
 }
 
 DecodeStatus validate(const Frame& f, const Message& m) noexcept {
-  const DecodeStatus h = checkHeader(f, m);
-  if (h != DecodeStatus::kOk) return h;
-  for (std::uint8_t i = 0; i < m.n_signals; ++i) {
-    const Signal& s = m.signals[i];
-    const double v = physical(f.data, s);
-    if (v < s.min - 1e-9 * std::fabs(s.min) || v > s.max + 1e-9 * std::fabs(s.max))
-      return DecodeStatus::kOutOfRange;
-  }
-  return DecodeStatus::kOk;
+  std::uint64_t raw[kMaxSignals];
+  return validateInto(f, m, raw);
 }
 
 DecodeStatus decodeSync(const Frame& f, std::uint8_t& counter) noexcept {
   const Message& m = messageById(protocol::kSyncId);
-  const DecodeStatus st = validate(f, m);
+  std::uint64_t raw[kMaxSignals];
+  const DecodeStatus st = validateInto(f, m, raw);
   if (st != DecodeStatus::kOk) return st;
-  counter = static_cast<std::uint8_t>(extractRaw(f.data, sig(m, 0)));
+  counter = static_cast<std::uint8_t>(at(m, raw, 0));
   return DecodeStatus::kOk;
 }
 
 DecodeStatus decodeHeartbeat(const Frame& f, const Message& m, std::uint8_t& state) noexcept {
   if (m.kind != protocol::Kind::kHeartbeat)
     return DecodeStatus::kWrongId;  // not this decoder's message
-  const DecodeStatus st = validate(f, m);
+  std::uint64_t raw[kMaxSignals];
+  const DecodeStatus st = validateInto(f, m, raw);
   if (st != DecodeStatus::kOk) return st;
-  state = static_cast<std::uint8_t>(extractRaw(f.data, sig(m, 0)));
+  state = static_cast<std::uint8_t>(at(m, raw, 0));
   return DecodeStatus::kOk;
 }
 
 DecodeStatus decodeEmcy(const Frame& f, const Message& m, Emcy& out) noexcept {
   if (m.kind != protocol::Kind::kEmcy) return DecodeStatus::kWrongId;  // not this decoder's message
-  const DecodeStatus st = validate(f, m);
+  std::uint64_t raw[kMaxSignals];
+  const DecodeStatus st = validateInto(f, m, raw);
   if (st != DecodeStatus::kOk) return st;
-  out.error_code = static_cast<std::uint16_t>(extractRaw(f.data, sig(m, 0)));
-  out.error_register = static_cast<std::uint8_t>(extractRaw(f.data, sig(m, 1)));
-  out.vendor_code = static_cast<std::uint8_t>(extractRaw(f.data, sig(m, 2)));
-  out.vendor_detail = static_cast<std::uint32_t>(extractRaw(f.data, sig(m, 3)));
+  out.error_code = static_cast<std::uint16_t>(at(m, raw, 0));
+  out.error_register = static_cast<std::uint8_t>(at(m, raw, 1));
+  out.vendor_code = static_cast<std::uint8_t>(at(m, raw, 2));
+  out.vendor_detail = static_cast<std::uint32_t>(at(m, raw, 3));
   return DecodeStatus::kOk;
 }
 
 DecodeStatus decodeEncoder(const Frame& f, const Message& m, EncoderSample& out) noexcept {
   if (m.kind != protocol::Kind::kEncoderTpdo)
     return DecodeStatus::kWrongId;  // not this decoder's message
-  const DecodeStatus st = validate(f, m);
+  std::uint64_t raw[kMaxSignals];
+  const DecodeStatus st = validateInto(f, m, raw);
   if (st != DecodeStatus::kOk) return st;
-  if (extractRaw(f.data, sig(m, 2)) == 0u || extractRaw(f.data, sig(m, 4)) != 0u)
-    return DecodeStatus::kInvalid;
+  if (at(m, raw, 2) == 0u || at(m, raw, 4) != 0u) return DecodeStatus::kInvalid;
   EncoderSample s;
-  s.angle_rad = physical(f.data, sig(m, 0));
-  s.velocity_rad_s = physical(f.data, sig(m, 1));
-  s.warning = extractRaw(f.data, sig(m, 3)) != 0u;
-  s.sync_counter = static_cast<std::uint8_t>(extractRaw(f.data, sig(m, 5)));
+  s.angle_rad = phys(m, raw, 0);
+  s.velocity_rad_s = phys(m, raw, 1);
+  s.warning = at(m, raw, 3) != 0u;
+  s.sync_counter = static_cast<std::uint8_t>(at(m, raw, 5));
   s.t_ns = f.timestamp_ns;
   out = s;
   return DecodeStatus::kOk;
@@ -176,14 +209,15 @@ DecodeStatus decodeEncoder(const Frame& f, const Message& m, EncoderSample& out)
 DecodeStatus decodeAmpStatus(const Frame& f, const Message& m, AmplifierStatus& out) noexcept {
   if (m.kind != protocol::Kind::kAmpTpdo)
     return DecodeStatus::kWrongId;  // not this decoder's message
-  const DecodeStatus st = validate(f, m);
+  std::uint64_t raw[kMaxSignals];
+  const DecodeStatus st = validateInto(f, m, raw);
   if (st != DecodeStatus::kOk) return st;
   AmplifierStatus s;
-  s.statusword = static_cast<std::uint16_t>(extractRaw(f.data, sig(m, 0)));
-  s.torque_nm = physical(f.data, sig(m, 1));
-  s.current_a = physical(f.data, sig(m, 2));
-  s.mode = static_cast<std::int8_t>(physical(f.data, sig(m, 3)));
-  s.sync_counter = static_cast<std::uint8_t>(extractRaw(f.data, sig(m, 4)));
+  s.statusword = static_cast<std::uint16_t>(at(m, raw, 0));
+  s.torque_nm = phys(m, raw, 1);
+  s.current_a = phys(m, raw, 2);
+  s.mode = static_cast<std::int8_t>(phys(m, raw, 3));
+  s.sync_counter = static_cast<std::uint8_t>(at(m, raw, 4));
   s.t_ns = f.timestamp_ns;
   out = s;
   return DecodeStatus::kOk;
@@ -192,28 +226,29 @@ DecodeStatus decodeAmpStatus(const Frame& f, const Message& m, AmplifierStatus& 
 DecodeStatus decodeAmpCommand(const Frame& f, const Message& m, AmplifierCommand& out) noexcept {
   if (m.kind != protocol::Kind::kAmpRpdo)
     return DecodeStatus::kWrongId;  // not this decoder's message
-  const DecodeStatus st = validate(f, m);
+  std::uint64_t raw[kMaxSignals];
+  const DecodeStatus st = validateInto(f, m, raw);
   if (st != DecodeStatus::kOk) return st;
   AmplifierCommand c;
-  c.controlword = static_cast<std::uint16_t>(extractRaw(f.data, sig(m, 0)));
-  c.torque_nm = physical(f.data, sig(m, 1));
-  c.mode = static_cast<std::int8_t>(physical(f.data, sig(m, 2)));
-  c.sync_counter = static_cast<std::uint8_t>(extractRaw(f.data, sig(m, 3)));
+  c.controlword = static_cast<std::uint16_t>(at(m, raw, 0));
+  c.torque_nm = phys(m, raw, 1);
+  c.mode = static_cast<std::int8_t>(phys(m, raw, 2));
+  c.sync_counter = static_cast<std::uint8_t>(at(m, raw, 3));
   out = c;
   return DecodeStatus::kOk;
 }
 
 DecodeStatus decodeForce(const Frame& f, ForceRaw& out) noexcept {
   const Message& m = messageById(protocol::kForceTpdoId);
-  const DecodeStatus st = validate(f, m);
+  std::uint64_t raw[kMaxSignals];
+  const DecodeStatus st = validateInto(f, m, raw);
   if (st != DecodeStatus::kOk) return st;
-  if (extractRaw(f.data, sig(m, 7)) != 0u) return DecodeStatus::kInvalid;
+  if (at(m, raw, 7) != 0u) return DecodeStatus::kInvalid;
   ForceRaw s;
-  for (std::uint8_t i = 0; i < 6; ++i)
-    s.gauges[i] = static_cast<std::int16_t>(physical(f.data, sig(m, i)));
-  s.saturation = static_cast<std::uint8_t>(extractRaw(f.data, sig(m, 6)));
-  s.error = extractRaw(f.data, sig(m, 7)) != 0u;
-  s.sync_counter = static_cast<std::uint8_t>(extractRaw(f.data, sig(m, 8)));
+  for (std::uint8_t i = 0; i < 6; ++i) s.gauges[i] = static_cast<std::int16_t>(phys(m, raw, i));
+  s.saturation = static_cast<std::uint8_t>(at(m, raw, 6));
+  s.error = at(m, raw, 7) != 0u;
+  s.sync_counter = static_cast<std::uint8_t>(at(m, raw, 8));
   s.t_ns = f.timestamp_ns;
   out = s;
   return DecodeStatus::kOk;
@@ -221,15 +256,16 @@ DecodeStatus decodeForce(const Frame& f, ForceRaw& out) noexcept {
 
 DecodeStatus decodeHand(const Frame& f, HandSample& out) noexcept {
   const Message& m = messageById(protocol::kHandTpdoId);
-  const DecodeStatus st = validate(f, m);
+  std::uint64_t raw[kMaxSignals];
+  const DecodeStatus st = validateInto(f, m, raw);
   if (st != DecodeStatus::kOk) return st;
-  if (extractRaw(f.data, sig(m, 8)) != 0u) return DecodeStatus::kInvalid;
+  if (at(m, raw, 8) != 0u) return DecodeStatus::kInvalid;
   HandSample s;
-  for (std::uint8_t i = 0; i < 6; ++i) s.angles_rad[i] = physical(f.data, sig(m, i));
-  s.dead_man = extractRaw(f.data, sig(m, 6)) != 0u;
-  s.buttons = static_cast<std::uint8_t>(extractRaw(f.data, sig(m, 7)));
-  s.error = extractRaw(f.data, sig(m, 8)) != 0u;
-  s.sync_counter = static_cast<std::uint8_t>(extractRaw(f.data, sig(m, 9)));
+  for (std::uint8_t i = 0; i < 6; ++i) s.angles_rad[i] = phys(m, raw, i);
+  s.dead_man = at(m, raw, 6) != 0u;
+  s.buttons = static_cast<std::uint8_t>(at(m, raw, 7));
+  s.error = at(m, raw, 8) != 0u;
+  s.sync_counter = static_cast<std::uint8_t>(at(m, raw, 9));
   s.t_ns = f.timestamp_ns;
   out = s;
   return DecodeStatus::kOk;
@@ -237,12 +273,13 @@ DecodeStatus decodeHand(const Frame& f, HandSample& out) noexcept {
 
 DecodeStatus decodeHandCommand(const Frame& f, HandCommand& out) noexcept {
   const Message& m = messageById(protocol::kHandRpdoId);
-  const DecodeStatus st = validate(f, m);
+  std::uint64_t raw[kMaxSignals];
+  const DecodeStatus st = validateInto(f, m, raw);
   if (st != DecodeStatus::kOk) return st;
   HandCommand c;
-  for (std::uint8_t i = 0; i < 6; ++i) c.torques_nm[i] = physical(f.data, sig(m, i));
-  c.enable = extractRaw(f.data, sig(m, 6)) != 0u;
-  c.sync_counter = static_cast<std::uint8_t>(extractRaw(f.data, sig(m, 7)));
+  for (std::uint8_t i = 0; i < 6; ++i) c.torques_nm[i] = phys(m, raw, i);
+  c.enable = at(m, raw, 6) != 0u;
+  c.sync_counter = static_cast<std::uint8_t>(at(m, raw, 7));
   out = c;
   return DecodeStatus::kOk;
 }

@@ -50,6 +50,26 @@ CanRig::CanRig(const can::ForceCalibration& cal) noexcept
                buses_[p::kHandControllerBus].port(kHandPort), cal),
       master_(master_ports_, cal, 0) {
   static_assert(p::kBusCount == 3, "the rig wires the three-bus layout");
+  setDeviceFilters(true);
+}
+
+void CanRig::setDeviceFilters(bool on) noexcept {
+  // Each device's controller takes only the frames its emulator acts on (devices.cpp: the
+  // encoders and the F/T sensor the SYNC, an amplifier the SYNC and its own RPDO, the hand
+  // controller the SYNC and the HC RPDO); the emulators skipped every other frame anyway, so the
+  // frames sent and their times are the same, without queueing each frame on every port.
+  const int n1 = on ? 1 : 0;
+  const int n2 = on ? 2 : 0;
+  for (int j = 0; j < 6; ++j) {
+    const std::uint32_t enc_ids[1] = {p::kSyncId};
+    const std::uint32_t amp_ids[2] = {p::kSyncId, p::amplifierRpdoId(j)};
+    (void)buses_[p::kEncoderBus[j]].port(encoderPortOf(j)).setAcceptance(enc_ids, n1);
+    (void)buses_[p::kAmplifierBus[j]].port(amplifierPortOf(j)).setAcceptance(amp_ids, n2);
+  }
+  const std::uint32_t fts_ids[1] = {p::kSyncId};
+  const std::uint32_t hc_ids[2] = {p::kSyncId, p::kHandRpdoId};
+  (void)buses_[p::kForceSensorBus].port(kForcePort).setAcceptance(fts_ids, n1);
+  (void)buses_[p::kHandControllerBus].port(kHandPort).setAcceptance(hc_ids, n2);
 }
 
 SimBus& CanRig::bus(int b) noexcept {
@@ -72,7 +92,10 @@ void CanRig::runTo(std::int64_t t_ns) noexcept {
     for (const SimPort* port : device_ports_) rx_pending = rx_pending || port->rxPending() > 0;
     if (!rx_pending) {
       std::int64_t wake = devices_.heartbeatDueNs();
-      for (const auto& b : buses_) wake = b.nextEventNs() < wake ? b.nextEventNs() : wake;
+      for (const auto& b : buses_) {
+        const std::int64_t t = b.nextEventNs();
+        if (t < wake) wake = t;
+      }
       if (wake > next) {
         if (wake >= t_ns) {
           next = t_ns;

@@ -12,7 +12,9 @@
 // first step after a frame reaches it (device latency <= kStepNs). Steps in which no device can
 // act (no frame completes on any bus, no RX queue holds a frame, no heartbeat is due) are
 // skipped: the devices would do nothing in them, so the frames and their times are the same as
-// when every step is taken (a ~40x cheaper rig; see host_sim/sim/README.md).
+// when every step is taken (a ~40x cheaper rig; see host_sim/sim/README.md). Each device port
+// has an acceptance filter for the identifiers its emulator acts on, so a frame is queued only
+// where it is used (setDeviceFilters; same frames at the same times).
 #pragma once
 
 #include <cstdint>
@@ -48,6 +50,9 @@ class CanRig {
   [[nodiscard]] std::int64_t now() const noexcept { return now_; }
   /// false: take every kStepNs step (the reference the skipping is tested against).
   void setSkipIdleSteps(bool skip) noexcept { skip_idle_ = skip; }
+  /// true (the default): each device port's acceptance filter takes only the identifiers its
+  /// emulator acts on; false: every port takes every frame (the reference for the filter test).
+  void setDeviceFilters(bool on) noexcept;
 
  private:
   void runTo(std::int64_t t_ns) noexcept;

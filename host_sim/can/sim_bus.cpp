@@ -66,6 +66,21 @@ can::RestartStatus SimPort::restart() noexcept {
   return can::RestartStatus::kOk;
 }
 
+bool SimPort::setAcceptance(const std::uint32_t* ids, int n) noexcept {
+  if (n < 0 || n > kSimMaxFilterIds || (n > 0 && ids == nullptr)) return false;
+  for (int i = 0; i < n; ++i) filter_[i] = ids[i];
+  n_filter_ = n;
+  return true;
+}
+
+bool SimPort::accepts(std::uint32_t id) const noexcept {
+  if (n_filter_ == 0) return true;
+  for (int i = 0; i < n_filter_; ++i) {
+    if (filter_[i] == id) return true;
+  }
+  return false;
+}
+
 bool SimPort::fdEnabled() const noexcept {
   return bus_->fd_;
 }
@@ -106,6 +121,7 @@ bool SimBus::addFault(const FaultRule& r) noexcept {
   for (auto& slot : rules_) {
     if (slot.kind == FaultKind::kNone) {
       slot = r;
+      if (r.kind != FaultKind::kNone) ++n_rules_;
       return true;
     }
   }
@@ -115,7 +131,8 @@ bool SimBus::addFault(const FaultRule& r) noexcept {
 std::int64_t SimBus::nextEventNs() const noexcept {
   if (busy_) return current_end_;
   std::int64_t t = std::numeric_limits<std::int64_t>::max();
-  for (const auto& r : rules_) {
+  for (int i = 0; n_rules_ > 0 && i < kSimMaxFaultRules; ++i) {
+    const FaultRule& r = rules_[i];
     if (r.kind == FaultKind::kBabble && !ports_[r.port].bus_off_) return idle_since_;
   }
   for (const auto& p : ports_) {
@@ -130,9 +147,11 @@ std::int64_t SimBus::nextEventNs() const noexcept {
 
 void SimBus::clearFaults() noexcept {
   for (auto& slot : rules_) slot = FaultRule{};
+  n_rules_ = 0;
 }
 
 FaultRule* SimBus::matchRule(FaultKind k, const Frame& f, int port) noexcept {
+  if (n_rules_ == 0) return nullptr;
   for (auto& r : rules_) {
     if (r.kind != k) continue;
     if (r.id != kAnyId && r.id != f.id) continue;
@@ -144,7 +163,10 @@ FaultRule* SimBus::matchRule(FaultKind k, const Frame& f, int port) noexcept {
 
 void SimBus::consume(FaultRule& r) noexcept {
   if (r.count == 0) return;  // forever
-  if (--r.count == 0) r = FaultRule{};
+  if (--r.count == 0) {
+    r = FaultRule{};
+    --n_rules_;
+  }
 }
 
 void SimBus::resetStats() noexcept {
@@ -157,7 +179,8 @@ bool SimBus::startNext(std::int64_t limit_ns) noexcept {
   bool any = false;
   std::int64_t t_arb = 0;
   const FaultRule* babble = nullptr;
-  for (const auto& r : rules_) {
+  for (int i = 0; n_rules_ > 0 && i < kSimMaxFaultRules; ++i) {
+    const FaultRule& r = rules_[i];
     if (r.kind == FaultKind::kBabble && !ports_[r.port].bus_off_) babble = &r;
   }
   for (const auto& p : ports_) {
@@ -265,7 +288,7 @@ void SimBus::finish() noexcept {
   }
   if (sink_ != nullptr) sink_->onFrame(index_, f);
   for (auto& p : ports_) {
-    if (p.index_ == current_port_ || p.bus_off_) continue;
+    if (p.index_ == current_port_ || p.bus_off_ || !p.accepts(f.id)) continue;
     if (p.rx_count_ >= kSimRxDepth) {
       ++p.counters_.rx_overflow;
       continue;

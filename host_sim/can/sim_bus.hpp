@@ -9,7 +9,9 @@
 // first, like a controller with priority mailboxes) and an RX ring. When the bus is idle, the
 // frames ready at that instant arbitrate; the lowest identifier wins and occupies the bus for its
 // worst-case bit-stuffed duration (drivers/can/frame_timing.hpp). At the end of the frame it is
-// delivered, time-stamped, to every other port. Latency = end of frame - time it became ready.
+// delivered, time-stamped, to every other port whose acceptance filter takes its identifier
+// (SimPort::setAcceptance; by default a port takes every frame). Latency = end of frame - time it
+// became ready.
 //
 // Fault injection (FaultRule): drop (sent, delivered to nobody), corrupt (error frame, the sender
 // retransmits, TEC += 8; 32 in a row -> bus-off as in ISO 11898-1), delay (ready later),
@@ -27,6 +29,7 @@ inline constexpr int kSimMaxPorts = 8;
 inline constexpr int kSimTxDepth = 32;
 inline constexpr int kSimRxDepth = 64;
 inline constexpr int kSimMaxFaultRules = 8;
+inline constexpr int kSimMaxFilterIds = 4;
 inline constexpr std::uint32_t kAnyId = 0xFFFFFFFFu;
 
 enum class FaultKind : std::uint8_t { kNone, kDrop, kCorrupt, kDelay, kBusOff, kBabble };
@@ -61,6 +64,11 @@ class SimPort final : public can::Bus {
   [[nodiscard]] bool fdEnabled() const noexcept override;
   [[nodiscard]] int txPending() const noexcept { return tx_count_; }
   [[nodiscard]] int rxPending() const noexcept { return rx_count_; }
+  /// Acceptance filter, as a CAN controller's: only frames with one of ids[0..n) are queued for
+  /// receive (the others are neither queued nor counted). n = 0: every frame (the default).
+  /// False (nothing changes) if n is outside 0..kSimMaxFilterIds.
+  bool setAcceptance(const std::uint32_t* ids, int n) noexcept;
+  [[nodiscard]] bool accepts(std::uint32_t id) const noexcept;
 
  private:
   friend class SimBus;
@@ -74,6 +82,8 @@ class SimPort final : public can::Bus {
   int tx_count_ = 0;
   can::Frame rx_[kSimRxDepth] = {};
   int rx_head_ = 0, rx_count_ = 0;
+  std::uint32_t filter_[kSimMaxFilterIds] = {};
+  int n_filter_ = 0;
   int tec_ = 0;  ///< transmit error counter
   bool bus_off_ = false;
   can::BusCounters counters_;
@@ -135,6 +145,7 @@ class SimBus {
   std::int64_t idle_since_ = 0;
   SimPort ports_[kSimMaxPorts];
   FaultRule rules_[kSimMaxFaultRules] = {};
+  int n_rules_ = 0;  ///< slots of rules_ in use (0: the per-frame rule searches are skipped)
   FrameSink* sink_ = nullptr;
   SimBusStats stats_;
   std::int64_t stats_start_ = 0;

@@ -244,10 +244,11 @@ struct FrameRecord final : hostsim::FrameSink {
 
 // Frames on every bus over n cycles, with an amplifier fault, a muted encoder and a forced
 // bus-off of an amplifier port on the way (idle stretches, EMCY, heartbeats, bus-off).
-std::vector<FrameRecord::Entry> recordRun(bool skip, int n) {
+std::vector<FrameRecord::Entry> recordRun(bool skip, int n, bool filters = true) {
   Harness h;
   FrameRecord rec;
   h.rig.setSkipIdleSteps(skip);
+  h.rig.setDeviceFilters(filters);
   h.rig.setSink(&rec);
   for (int k = 0; k < n; ++k) {
     if (k == 120) h.rig.devices().amplifier(2).injectFault(0x2310);
@@ -264,11 +265,9 @@ std::vector<FrameRecord::Entry> recordRun(bool skip, int n) {
   h.rig.setSink(nullptr);
   return rec.frames;
 }
-}  // namespace
 
-TEST(CanRig, SkippingIdleStepsGivesTheSameFramesAtTheSameTimes) {
-  const auto ref = recordRun(false, 260);
-  const auto fast = recordRun(true, 260);
+void expectSameFrames(const std::vector<FrameRecord::Entry>& ref,
+                      const std::vector<FrameRecord::Entry>& fast) {
   ASSERT_GT(ref.size(), 260u * 20u);  // ~24 frames a cycle
   ASSERT_EQ(ref.size(), fast.size());
   for (std::size_t i = 0; i < ref.size(); ++i) {
@@ -278,4 +277,14 @@ TEST(CanRig, SkippingIdleStepsGivesTheSameFramesAtTheSameTimes) {
     ASSERT_EQ(ref[i].f.len, fast[i].f.len) << i;
     for (int b = 0; b < ref[i].f.len; ++b) ASSERT_EQ(ref[i].f.data[b], fast[i].f.data[b]) << i;
   }
+}
+}  // namespace
+
+TEST(CanRig, SkippingIdleStepsGivesTheSameFramesAtTheSameTimes) {
+  expectSameFrames(recordRun(false, 260), recordRun(true, 260));
+}
+
+// The device ports' acceptance filters only spare the emulators frames they skipped anyway.
+TEST(CanRig, DeviceFiltersGiveTheSameFramesAtTheSameTimes) {
+  expectSameFrames(recordRun(false, 260, false), recordRun(true, 260, true));
 }

@@ -67,6 +67,29 @@ TEST(SimBus, LowestIdentifierWinsAndEveryoneElseReceives) {
   EXPECT_EQ(f.id, 0x200u);
 }
 
+TEST(SimBus, AcceptanceFilterQueuesOnlyItsIdentifiers) {
+  SimBus bus(0, kRates, true);
+  const std::uint32_t ids[2] = {0x080, 0x200};
+  ASSERT_TRUE(bus.port(1).setAcceptance(ids, 2));
+  EXPECT_FALSE(bus.port(1).setAcceptance(ids, hostsim::kSimMaxFilterIds + 1));  // unchanged
+  EXPECT_FALSE(bus.port(1).setAcceptance(nullptr, 1));
+  EXPECT_TRUE(bus.port(1).accepts(0x200));
+  EXPECT_FALSE(bus.port(1).accepts(0x300));
+  for (std::uint32_t id : {0x300u, 0x080u, 0x200u, 0x181u})
+    ASSERT_EQ(bus.port(0).send(frame(id, 8, false)), can::SendStatus::kOk);
+  bus.advanceTo(1000000);
+  can::Frame f;
+  ASSERT_EQ(bus.port(1).receive(f), can::RecvStatus::kFrame);
+  EXPECT_EQ(f.id, 0x080u);
+  ASSERT_EQ(bus.port(1).receive(f), can::RecvStatus::kFrame);
+  EXPECT_EQ(f.id, 0x200u);
+  EXPECT_EQ(bus.port(1).receive(f), can::RecvStatus::kNoFrame);
+  EXPECT_EQ(bus.port(1).counters().rx_frames, 2u);
+  EXPECT_EQ(bus.port(2).rxPending(), 4);               // no filter: every frame
+  ASSERT_TRUE(bus.port(1).setAcceptance(nullptr, 0));  // off again
+  EXPECT_TRUE(bus.port(1).accepts(0x300));
+}
+
 TEST(SimBus, FrameInProgressIsNotPreemptedByHigherPriority) {
   SimBus bus(0, kRates, false);
   ASSERT_EQ(bus.port(1).send(frame(0x700, 8, false)), can::SendStatus::kOk);
