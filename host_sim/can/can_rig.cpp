@@ -108,7 +108,16 @@ void CanRig::runTo(std::int64_t t_ns) noexcept {
     }
     for (auto& b : buses_) b.advanceTo(next);
     now_ = next;
-    devices_.step(now_, plant_);
+    if (!skip_idle_) {
+      devices_.step(now_, plant_);
+    } else {
+      // Only the nodes with a frame waiting or a heartbeat due: the others' steps do nothing
+      // (same order among those stepped as in DeviceEmulators::step).
+      for (int i = 0; i < DeviceEmulators::kNodes; ++i) {
+        if (device_ports_[i]->rxPending() > 0 || devices_.heartbeatDueNs(i) <= now_)
+          devices_.stepNode(i, now_, plant_);
+      }
+    }
   }
 }
 

@@ -60,7 +60,8 @@ class CanRig {
   can::Bus* master_ports_[can::protocol::kBusCount];
   can::Bus* enc_ports_[6];
   can::Bus* amp_ports_[6];
-  SimPort* device_ports_[14];  ///< every device's port (RX pending => step next)
+  SimPort*
+      device_ports_[DeviceEmulators::kNodes];  ///< every device's port (RX pending => step next)
   DeviceEmulators devices_;
   can::CanMaster master_;
   can::CanSupervisor supervisor_;

@@ -271,6 +271,24 @@ std::int64_t DeviceEmulators::heartbeatDueNs() const noexcept {
   return t;
 }
 
+void DeviceEmulators::stepNode(int i, std::int64_t now_ns, const CanPlantState& plant) noexcept {
+  if (i < 6) {
+    enc_[i].step(now_ns, plant);
+  } else if (i < 12) {
+    amp_[i - 6].step(now_ns, plant);
+  } else if (i == 12) {
+    fts_.step(now_ns, plant);
+  } else {
+    hc_.step(now_ns, plant);
+  }
+}
+
+std::int64_t DeviceEmulators::heartbeatDueNs(int i) const noexcept {
+  if (i < 6) return enc_[i].heartbeatDueNs();
+  if (i < 12) return amp_[i - 6].heartbeatDueNs();
+  return i == 12 ? fts_.heartbeatDueNs() : hc_.heartbeatDueNs();
+}
+
 CanActuation DeviceEmulators::actuation() const noexcept {
   CanActuation a;
   for (int j = 0; j < 6; ++j) {

@@ -144,6 +144,12 @@ class DeviceEmulators {
   [[nodiscard]] CanActuation actuation() const noexcept;
   /// Earliest heartbeatDueNs() of the fourteen nodes.
   [[nodiscard]] std::int64_t heartbeatDueNs() const noexcept;
+  /// Node i of the fourteen in step() order (encoders 0-5, amplifiers 6-11, F/T 12, HC 13):
+  /// its step alone, and its heartbeatDueNs(). With nothing received and no heartbeat due a
+  /// node's step does nothing, so the rig steps only the nodes that have something.
+  static constexpr int kNodes = 14;
+  void stepNode(int i, std::int64_t now_ns, const CanPlantState& plant) noexcept;
+  [[nodiscard]] std::int64_t heartbeatDueNs(int i) const noexcept;
   EncoderEmu& encoder(int j) noexcept { return enc_[j]; }
   AmplifierEmu& amplifier(int j) noexcept { return amp_[j]; }
   ForceSensorEmu& forceSensor() noexcept { return fts_; }

@@ -92,6 +92,11 @@ SimBus::SimBus(int bus_index, can::timing::Bitrates rates, bool fd) noexcept
     ports_[i].bus_ = this;
     ports_[i].index_ = i;
   }
+  for (std::uint32_t n = 0; n <= can::kMaxFdLen; ++n) {
+    frame_ns_[0][n] = can::timing::frameNs(n, false, false, rates_);
+    frame_ns_[1][n] = can::timing::frameNs(n, true, false, rates_);
+    frame_ns_[2][n] = can::timing::frameNs(n, true, true, rates_);
+  }
 }
 
 SimPort& SimBus::port(int i) noexcept {
@@ -101,8 +106,11 @@ SimPort& SimBus::port(int i) noexcept {
 
 std::int64_t SimBus::durationNs(const Frame& f) const noexcept {
   const bool brs = (f.flags & can::kFlagBrs) != 0;
-  return can::timing::frameNs(f.isFd() ? can::dlcToLen(can::lenToDlc(f.len)) : f.len, f.isFd(), brs,
-                              rates_);
+  const std::uint32_t n = f.isFd() ? can::dlcToLen(can::lenToDlc(f.len)) : f.len;
+  if (n > can::kMaxFdLen) {
+    return can::timing::frameNs(n, f.isFd(), brs, rates_);  // not a well-formed frame
+  }
+  return frame_ns_[f.isFd() ? (brs ? 2 : 1) : 0][n];
 }
 
 bool SimBus::addFault(const FaultRule& r) noexcept {

@@ -141,6 +141,9 @@ class SimBus {
   int index_;
   can::timing::Bitrates rates_;
   bool fd_;
+  /// frameNs() of each payload length 0..kMaxFdLen: classical, FD, FD with BRS (durationNs()
+  /// looks it up instead of dividing for every frame).
+  std::int64_t frame_ns_[3][can::kMaxFdLen + 1] = {};
   std::int64_t now_ = 0;
   std::int64_t idle_since_ = 0;
   SimPort ports_[kSimMaxPorts];
