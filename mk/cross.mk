@@ -111,7 +111,9 @@ cross: $(A64_TESTS) $(CROSS_OUT)
 
 # ---------------------------------------------------------------- Cortex-M7 firmware
 cm7_obj = $(patsubst %.cpp,$(CM7)/obj/%.o,$(1))
-$(CM7)/obj/%.o: %.cpp
+# The toolchain file holds the compiler flags (e.g. the -fno-ivopts workaround): a change to it
+# must rebuild every firmware object.
+$(CM7)/obj/%.o: %.cpp mk/toolchain-cortexm7.mk
 	@mkdir -p $(@D)
 	@echo "CM7  $<"
 	@$(CM7_CXX) $(CM7_CXXFLAGS) $(FLAGS_$(call topdir,$<)) -I$(CM7)/gen -c $< -o $@

@@ -7,7 +7,15 @@ CM7_NM ?= arm-none-eabi-nm
 CM7_SIZE ?= arm-none-eabi-size
 CM7_ARCH := -mcpu=cortex-m7 -mfpu=fpv5-d16 -mfloat-abi=hard -mthumb
 CM7_OPT ?= -O2 -g
-CM7_CXXFLAGS := $(HOST_CXXSTD) $(CM7_ARCH) $(CM7_OPT) -ffp-contract=off -ffunction-sections \
+# -fno-ivopts: arm-none-eabi-g++ 12.2.1 (Debian 15:12.2.rel1-1) at -O1/-O2 miscompiles
+# core/arm/dynamics.hpp's dynamics_detail::linkFrames: after ivopts rewrites the store address of
+# f.rot[k] as integer arithmetic on the LinkFrames pointer, the call is deleted as if it had no
+# effect (a noinline wrapper around it compiles to a bare `bx lr`), so inertiaMatrix and
+# inverseDynamics read an unwritten LinkFrames (zeros or stack garbage; gravityTorques, which
+# does not use linkFrames, was right). servoGainsForBandwidth then gave inf/garbage gains and the
+# door self-test's servo torques came out NaN. -fno-ivopts (or -fno-tree-ch) removes it; the
+# self-test's part 4 now gates the servo torques, so a recurrence fails `make firmware` tests.
+CM7_CXXFLAGS := $(HOST_CXXSTD) $(CM7_ARCH) $(CM7_OPT) -fno-ivopts -ffp-contract=off -ffunction-sections \
                 -fdata-sections -fno-exceptions -fno-rtti -fno-threadsafe-statics \
                 -fno-use-cxa-atexit -fstack-usage -I. $(EIGEN_INC) -MMD -MP
 CM7_LDSCRIPT := board/firmware/mps2_an500.ld

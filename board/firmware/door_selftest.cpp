@@ -2,9 +2,11 @@
 // recorded from host_sim (gen/record_door.cpp: door_open_auto at 1 ms, MuJoCo arm and door, the
 // first door_task::kCycles cycles: measured joints, F/T wrench, hand controller) and compared
 // with the host's outputs for the same inputs: each cycle's q_cmd (within kQTolerance) and result
-// code from host_sim's own Gcmsc (this is the verdict). The joint servo's torques are computed
-// on the recorded angles and compared with the host build of core's, but that comparison does
-// not pass yet (the target gives NaN from the first cycle, cause not found) and is only printed.
+// code from host_sim's own Gcmsc, and each cycle's joint servo torques (core's JointServo on the
+// recorded angles, the firmware's gains and order) within kTauTolerance of the host build of
+// core's (gen/record_door.cpp). The servo comparison used to give NaN on target: arm-none-eabi-g++
+// 12.2 deleted dynamics_detail::linkFrames at -O2 (see mk/toolchain-cortexm7.mk, -fno-ivopts), so
+// servoGainsForBandwidth's inertiaMatrix read unwritten memory and the gains were inf/garbage.
 // Run by an executive (servo, cartesian) on the SysTick tick.
 #include <cmath>
 
@@ -40,7 +42,8 @@ JointVec<6> vec6(const double* x) {
 
 // The model, servo and primitive are constructed in runDoorSelfTest, not at static
 // initialisation: puma560::model()'s dynamics tables live in another translation unit and need
-// not be initialised before this one's statics (seen: wrong servo torques when built here).
+// not be initialised before this one's statics. (The "wrong servo torques" once blamed on this
+// were the linkFrames miscompile described above.)
 JointServo<6>* g_door_servo_p = nullptr;
 Gcmsc* g_door_prim_p = nullptr;
 DoorArm g_door_arm;
@@ -52,6 +55,7 @@ struct DoorState {
   std::uint32_t result_mismatches = 0;
   std::uint32_t cart_cycles = 0;
   int first_bad_k = -1;
+  bool plant_tau = false;  // "doortau": one expected torque moved by 10x kTauTolerance
 };
 DoorState g_ds;
 
@@ -61,7 +65,8 @@ void doorServoTask(void*) {
   JointVec<6> tau;
   (void)g_door_servo_p->step(vec6(c.q), tau);
   for (int i = 0; i < 6; ++i) {
-    const double e = std::fabs(tau(i) - c.tau[i]);
+    const double want = c.tau[i] + (g_ds.plant_tau && g_ds.k == 150 && i == 2 ? 1e-5 : 0.0);
+    const double e = std::fabs(tau(i) - want);
     if (!(e <= g_ds.max_tau_err)) g_ds.max_tau_err = e;
     if (!(e <= door_task::kTauTolerance) && g_ds.first_bad_k < 0) g_ds.first_bad_k = g_ds.k;
   }
@@ -106,7 +111,8 @@ Executive g_door_exec{kDefaultExecConfig, g_door_tasks, 2,      g_door_checks, 1
 
 }  // namespace
 
-int runDoorSelfTest(bool perturb) {
+int runDoorSelfTest(bool perturb, bool plant_tau) {
+  g_ds.plant_tau = plant_tau;
   Transform tr_sensor;
   for (int i = 0; i < 16; ++i) tr_sensor.matrix()(i % 4, i / 4) = kDoorTrSensor[i];
   GcmscParams p = door_task::params(tr_sensor);
@@ -138,10 +144,15 @@ int runDoorSelfTest(bool perturb) {
   sh::writeFixed(g_ds.max_q_err * 1e15, 1);
   sh::write("e-15 rad, result mismatches ");
   sh::writeUint(g_ds.result_mismatches);
-  // OPEN (not gating): the servo torques on target differ from the host's (NaN from the first
-  // cycle, cause not found yet); printed so that it stays visible.
-  sh::write(", servo torques ");
-  sh::write(g_ds.first_bad_k < 0 ? "equal the host's" : "DIFFER from the host's (open, not gated)");
+  sh::write(", max |tau fw - host| = ");
+  sh::writeFixed(g_ds.max_tau_err * 1e9, 3);
+  sh::write("e-9 N m (tolerance ");
+  sh::writeFixed(door_task::kTauTolerance * 1e9, 0);
+  sh::write("e-9)");
+  if (g_ds.first_bad_k >= 0) {
+    sh::write(", servo torques differ from cycle ");
+    sh::writeUint(static_cast<std::uint64_t>(g_ds.first_bad_k));
+  }
   sh::write(", servo max_ns ");
   sh::writeUint(g_door_exec.stats(0).max_ns);
   sh::write(", cartesian max_ns ");
@@ -150,7 +161,8 @@ int runDoorSelfTest(bool perturb) {
   std::uint32_t misses =
       g_door_exec.stats(0).deadline_misses + g_door_exec.stats(1).deadline_misses;
   if (g_ds.cart_cycles != static_cast<std::uint32_t>(door_task::kCycles) ||
-      !(g_ds.max_q_err <= door_task::kQTolerance) || g_ds.result_mismatches != 0 || misses != 0) {
+      !(g_ds.max_q_err <= door_task::kQTolerance) || g_ds.result_mismatches != 0 ||
+      g_ds.first_bad_k >= 0 || !(g_ds.max_tau_err <= door_task::kTauTolerance) || misses != 0) {
     sh::write("door: FAIL (differs from the host)\n");
     return 6;
   }

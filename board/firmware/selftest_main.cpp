@@ -12,7 +12,8 @@
 // Command line (qemu -append): "perturb" corrupts one expected value, to show part 1 can fail;
 // "miss" makes the Cartesian stand-in overrun its deadline once, to show part 2 can fail;
 // "canmute" silences one amplifier emulator, to show part 3 (CAN through the loopback) can fail;
-// "doorgain" changes one force gain by 1 %, to show part 4 (recorded door inputs) can fail.
+// "doorgain" changes one force gain by 1 %, "doortau" moves one expected servo torque by 1e-5 N m,
+// to show part 4 (recorded door inputs: q_cmd and servo torques) can fail.
 #include <cstring>
 
 #include "board/executive/executive.hpp"
@@ -300,7 +301,7 @@ int main() {
   if (rc != 0) return rc;
   const int can_rc = runCanSelfTest(has(cmdline, "canmute"));
   if (can_rc != 0) return can_rc;
-  const int door_rc = runDoorSelfTest(has(cmdline, "doorgain"));
+  const int door_rc = runDoorSelfTest(has(cmdline, "doorgain"), has(cmdline, "doortau"));
   if (door_rc != 0) return door_rc;
   semihost::write("self-test: PASS\n");
   return 0;

@@ -14,8 +14,10 @@
 #   "canmute"     -> 5 (amplifier 2's emulator silent: never all enabled, typed faults)
 #   plain run, part 4 -> "door: ok": door_open_auto's first 300 Cartesian cycles on inputs
 #                    recorded from host_sim (MuJoCo, 1 ms), every q_cmd within 1e-9 rad of
-#                    host_sim's and every result code equal (servo torques: printed, not gated)
+#                    host_sim's, every result code equal and every servo torque within 1e-6 N m
+#                    of the host build of core's
 #   "doorgain"    -> 6 (one force gain 1 % off: the comparison can fail)
+#   "doortau"     -> 6 (one expected servo torque moved by 1e-5 N m: the torque check can fail)
 # Prints "N passed, N failed".
 set -u
 elf=${GCMSC_BUILD:-build}/cortex-m7/bin/gcmsc-fw-selftest.elf
@@ -38,5 +40,6 @@ check perturbed-expectation 1 'kinematics: FAIL' "perturb"
 check planted-deadline-miss 2 'deadline missed by task 1' "miss" 'primitive: deadline_missed after 50 '
 check planted-can-mute 5 'can: FAIL' "canmute" 'amplifiers enabled at frame 0,'
 check planted-door-gain 6 'door: FAIL' "doorgain"
+check planted-door-torque 6 'door: FAIL' "doortau" 'servo torques differ from cycle 150'
 echo "$pass passed, $fail failed"
 [ "$fail" = 0 ]
