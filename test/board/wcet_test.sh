@@ -35,7 +35,8 @@ if not A["worst_frame_instructions"] or A["worst_frame_instructions"] > 50000:
     errs.append(f"aarch64 worst frame {A['worst_frame_instructions']} > 50000 instructions (or none)")
 if len(A["scenarios"]) < 3 + 16: errs.append(f"aarch64: only {len(A['scenarios'])} scenarios")
 measured = [sc for sc in A["scenarios"] if not sc["not_started"]]
-if len(measured) < 3 + 12: errs.append(f"aarch64: only {len(measured)} scenarios measured")
+if len(measured) < 3 + 16:  # every paper task starts from its scene's posture
+    errs.append(f"aarch64: only {len(measured)} scenarios measured")
 for sc in measured:
     if not sc["frame"] or sc["frame"]["n"] != 200: errs.append(f"aarch64 {sc['scenario']}: frames not counted")
     if sc["start_failures"]: errs.append(f"aarch64 {sc['scenario']}: primitive failed to restart")
@@ -47,7 +48,7 @@ if not h or [c["condition"] for c in h["conditions"]] != ["plain"]:
 else:
     for c in h["conditions"]:
         if len(c["scenarios"]) < 17: errs.append("host timing: scenarios missing")
-        if sum(1 for x in c["scenarios"] if not x["not_started"]) < 13: errs.append("host timing: too few measured")
+        if sum(1 for x in c["scenarios"] if not x["not_started"]) < 17: errs.append("host timing: a scenario not measured")
         for name, st in c["all_scenarios"].items():
             if not st or st["n"] <= 0 or sum(st["histogram"]) != st["n"] or not (
                     st["min_ns"] <= st["median_ns"] <= st["p99_ns"] <= st["p999_ns"] <= st["max_ns"]):

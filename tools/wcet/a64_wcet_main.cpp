@@ -237,7 +237,11 @@ int main(int argc, char** argv) {
     if (!want(kPaperNames[i])) continue;
     GcmscParams p;
     std::memcpy(static_cast<void*>(&p), kPaperParams[i], sizeof p);
-    runScenario(kPaperNames[i], p, scenario::startQ(), Inputs::kWeight);
+    // The start posture of host_sim's scene for the task (gcmsc-wcet-params), else the scenario's.
+    JointVec<6> q0;
+    for (int j = 0; j < 6; ++j) q0(j) = kPaperStartQ[i][j];
+    if (q0.isZero()) q0 = scenario::startQ();
+    runScenario(kPaperNames[i], p, q0, Inputs::kWeight);
   }
   std::printf("done\n");
   return 0;

@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "tools/taskfile/taskfile.hpp"
+#include "tools/wcet/scene_start.hpp"
 
 int main(int argc, char** argv) {
   using gcmsc::GcmscParams;
@@ -34,6 +35,17 @@ int main(int argc, char** argv) {
     for (std::size_t k = 0; k < sizeof b; ++k)
       std::printf("%u%s", b[k], k + 1 < sizeof b ? "," : "");
     std::printf("},\n");
+  }
+  std::printf("};\n");
+  // Start postures [rad]: where host_sim's scene for the task starts the arm (all zero: none,
+  // the program then uses its scenario posture).
+  std::printf("inline const double kPaperStartQ[][6] = {\n");
+  for (int i = 1; i < argc; ++i) {
+    const auto r = gcmsc::taskfile::loadFile(argv[i]);
+    gcmsc::JointVec<6> q = gcmsc::JointVec<6>::Zero();
+    if (!gcmsc::wcet::sceneStart(*r.task, q)) q.setZero();
+    std::printf("  {%.17g, %.17g, %.17g, %.17g, %.17g, %.17g},\n", q(0), q(1), q(2), q(3), q(4),
+                q(5));
   }
   std::printf("};\n");
   return 0;

@@ -49,6 +49,7 @@
 #include "core/gcmsc/hand_controller.hpp"
 #include "core/servo/joint_servo.hpp"
 #include "tools/taskfile/taskfile.hpp"
+#include "tools/wcet/scene_start.hpp"
 
 namespace {
 
@@ -391,7 +392,8 @@ int main(int argc, char** argv) {
       Scenario s;
       s.name = lr.task->name;
       s.params = lr.task->params;
-      s.q0 = scenario::startQ();
+      // Where host_sim's scene starts the arm; the scenario's posture for a task without one.
+      if (!wcet::sceneStart(*lr.task, s.q0)) s.q0 = scenario::startQ();
       s.op = lr.task->operator_script;
       scs.push_back(s);
     }
