@@ -339,50 +339,6 @@ void commandTask(void* p) {
   }
 }
 
-const char* stateName(ExecState s) {
-  switch (s) {
-    case ExecState::kInit:
-      return "init";
-    case ExecState::kIdle:
-      return "idle";
-    case ExecState::kRunning:
-      return "running";
-    case ExecState::kStopping:
-      return "stopping";
-    case ExecState::kFault:
-      return "fault";
-  }
-  return "?";
-}
-
-const char* causeName(StopCause c) {
-  switch (c) {
-    case StopCause::kNone:
-      return "none";
-    case StopCause::kStopRequested:
-      return "stop_requested";
-    case StopCause::kDeadlineMissed:
-      return "deadline_missed";
-    case StopCause::kWatchdogExpired:
-      return "watchdog_expired";
-    case StopCause::kTaskFault:
-      return "task_fault";
-    case StopCause::kPrimitiveEnded:
-      return "primitive_ended";
-    case StopCause::kSensorStale:
-      return "sensor_stale";
-    case StopCause::kAmplifierFault:
-      return "amplifier_fault";
-    case StopCause::kHeartbeatLost:
-      return "heartbeat_lost";
-    case StopCause::kBusOff:
-      return "bus_off";
-    case StopCause::kHandControllerLost:
-      return "hand_controller_lost";
-  }
-  return "?";
-}
-
 std::uint32_t misses(const Executive& e) {
   std::uint32_t n = 0;
   for (std::size_t i = 0; i < e.taskCount(); ++i) n += e.stats(i).deadline_misses;
@@ -397,7 +353,7 @@ int statusLine(const App& a, char* buf, std::size_t n) {
       "cart_max_ns=%u frame_busy_max_ns=%u misses=%u amps=%d commands=%u rejected=%u "
       "can_rx=%u can_tx=%u can_cycles=%u can_fault_cycles=%u can_first_fault=0x%X "
       "can_enabled_cycles=%u can_accepted=%u can_stale=%u can_bad=%u\n",
-      stateName(e.state()), causeName(e.stopCause()), toString(a.prim.result()), a.step,
+      board::toString(e.state()), board::toString(e.stopCause()), toString(a.prim.result()), a.step,
       static_cast<unsigned long long>(e.framesRun()),
       static_cast<unsigned long long>(e.framesSkipped()), e.stats(a.servo_task).max_ns,
       e.stats(a.cart_task).max_ns, e.maxFrameBusyNs(), misses(e), a.arm.enabled ? 1 : 0,

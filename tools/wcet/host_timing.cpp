@@ -44,6 +44,7 @@
 #include "board/executive/executive.hpp"
 #include "board/executive/primitive_stop.hpp"
 #include "board/firmware/scenario.hpp"
+#include "tools/wcet/start_postures.hpp"
 #include "core/arm/kinematics.hpp"
 #include "core/arm/puma560.hpp"
 #include "core/gcmsc/hand_controller.hpp"
@@ -121,17 +122,8 @@ struct Run {
   Executive* exec = nullptr;
 };
 
-// Start postures tried in order until start() accepts the parameter set (a paper task's motion
-// may be out of reach or cross a limit from the first); the same list as gcmsc-wcet-a64.
-JointVec<6> posture(int k, const JointVec<6>& q0) {
-  JointVec<6> q = q0;
-  if (k == 1) q << 0.0, 0.7853981633974483, 3.141592653589793, 0.0, 0.7853981633974483, 0.0;
-  if (k == 2) q << 0.0, 0.3, -2.6, 0.0, 0.9, 0.0;
-  if (k == 3) q << 0.5, 0.6, -2.9, 0.2, 0.7, -0.3;
-  if (k == 4) q << 0.0, -0.5, -2.0, 0.0, -0.8, 0.0;
-  return q;
-}
-constexpr int kPostures = 5;
+using gcmsc::wcet::kPostures;
+using gcmsc::wcet::posture;
 
 void restart(Run& r) {
   r.step = 0;
