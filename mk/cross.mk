@@ -58,9 +58,13 @@ $(A64_GTEST_LIB): $(A64)/gtest/gtest-all.o $(A64)/gtest/gtest_main.o
 	@rm -f $@ && $(A64_AR) rcs $@ $^
 
 # Cross-built core suites: the test/core/<sub> folders below, minus files that need the host's KDL
-# oracle (no aarch64 KDL here).
-A64_CORE_SUITES ?= geometry arm
-a64_suite_srcs = $(shell grep -L -E 'kdl|<(chain|frames)\.hpp>' $(wildcard test/core/$(1)/*_test.cpp) /dev/null 2>/dev/null | grep -v /dev/null)
+# oracle (no aarch64 KDL here) and files that replace malloc (the counting allocator relies on
+# glibc's dynamic __libc_malloc; the static aarch64 link has its own, and no-heap on aarch64 is
+# proven by the link-time wrap and nm checks instead). oracle keeps the RTB reference values for
+# gravity, inverse dynamics and M(q), so a miscompiled dynamics (as arm-none-eabi-g++ 12.2 did at
+# -O2, see board/README.md) would fail here too.
+A64_CORE_SUITES ?= geometry arm ik oracle gcmsc
+a64_suite_srcs = $(shell grep -L -E 'kdl|<(chain|frames)\.hpp>|extern "C" void\* malloc' $(wildcard test/core/$(1)/*_test.cpp) /dev/null 2>/dev/null | grep -v /dev/null)
 A64_TESTS :=
 define a64_test_prog
 $(1): $(call a64_obj,$(2)) $(3) $(A64_GTEST_LIB)
