@@ -6,19 +6,6 @@ namespace gcmsc::board {
 
 namespace p = can::protocol;
 
-can::ForceCalibration cardForceCalibration() noexcept {
-  can::ForceCalibration c;
-  const double diag[6] = {1.0 / 32, 1.0 / 32, 1.0 / 24, 1.0 / 2000, 1.0 / 2000, 1.0 / 2500};
-  for (int i = 0; i < 6; ++i) {
-    for (int k = 0; k < 6; ++k) {
-      const double coupling = i == k ? 1.0 : 0.03 * (((i + k) % 2 == 0) ? 1.0 : -1.0);
-      c.matrix[i][k] = diag[i] * coupling;
-    }
-    c.bias[i] = 100.0 * (i + 1) - 350.0;
-  }
-  return c;
-}
-
 CanArm::CanArm() noexcept
     : ports_{&buses_[0], &buses_[1], &buses_[2]}, master_(ports_, cardForceCalibration(), 0) {}
 

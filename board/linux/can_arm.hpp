@@ -22,11 +22,11 @@
 
 namespace gcmsc::board {
 
-/// The F/T calibration of the card's sensor. Shared with the device emulator program
-/// (board/linux/emu/), which inverts it to make gauge counts. It is host_sim's example
-/// calibration (host_sim/can/devices.cpp exampleForceCalibration, same numbers): a well
-/// conditioned dense matrix, not a real sensor's.
-can::ForceCalibration cardForceCalibration() noexcept;
+/// The F/T calibration of the card's sensor: can::exampleForceCalibration (drivers/devices),
+/// the same the device emulator program (board/linux/emu/) inverts to make gauge counts.
+inline can::ForceCalibration cardForceCalibration() noexcept {
+  return can::exampleForceCalibration();
+}
 
 /// Per-run counts of the CAN side, for the status line.
 struct CanArmCounters {

@@ -48,6 +48,12 @@ struct ForceCalibration {
   double bias[6] = {};       ///< [count]
 };
 
+/// The example F/T calibration the card, its device emulators (host_sim, gcmsc-can-emu) and the
+/// firmware self-test share, one source so that both ends of the bus agree: 1/32 N (1/24 N on z)
+/// and 1/2000 N m (1/2500 on z) per count on the diagonal with 3 % alternating cross-coupling, as
+/// a gauge bridge shows; well conditioned. Not a real sensor's: a real card loads its sensor's.
+[[nodiscard]] ForceCalibration exampleForceCalibration() noexcept;
+
 struct ForceSample {
   double wrench[6] = {};  ///< fx fy fz [N], tx ty tz [N m] in the sensor frame
   ForceRaw raw;

@@ -300,18 +300,4 @@ CanActuation DeviceEmulators::actuation() const noexcept {
   return a;
 }
 
-can::ForceCalibration exampleForceCalibration() noexcept {
-  can::ForceCalibration c;
-  const double diag[6] = {1.0 / 32, 1.0 / 32, 1.0 / 24, 1.0 / 2000, 1.0 / 2000, 1.0 / 2500};
-  for (int i = 0; i < 6; ++i) {
-    for (int k = 0; k < 6; ++k) {
-      // 3 % cross-coupling with alternating sign, as a real gauge bridge shows.
-      const double coupling = i == k ? 1.0 : 0.03 * (((i + k) % 2 == 0) ? 1.0 : -1.0);
-      c.matrix[i][k] = diag[i] * coupling;
-    }
-    c.bias[i] = 100.0 * (i + 1) - 350.0;
-  }
-  return c;
-}
-
 }  // namespace gcmsc::hostsim

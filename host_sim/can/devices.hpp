@@ -162,8 +162,7 @@ class DeviceEmulators {
   HandControllerEmu hc_;
 };
 
-/// A plausible dense F/T calibration (an example, not a real sensor's): 1/32 N and
-/// 1/2000 N m per count on the diagonal with cross-coupling, well conditioned.
-[[nodiscard]] can::ForceCalibration exampleForceCalibration() noexcept;
+/// The example F/T calibration (one definition, drivers/devices: can::exampleForceCalibration).
+using can::exampleForceCalibration;
 
 }  // namespace gcmsc::hostsim
