@@ -687,10 +687,12 @@ int main(int argc, char** argv) {
   if (a.remote != nullptr) {
     const gcmsc::uplink::RemoteCounters& c = a.remote->counters();
     std::printf(
-        "uplink: %u commands, %u primitives run, %u results, %u flushed, %u link-loss stops, "
-        "%u refused by the executive, station 1: %u frames rejected\n",
-        c.commands, c.started, c.results, c.flushed, c.link_loss_stops,
-        g_uplink_host.refusedStarts(),
+        "uplink: %u commands (station 1: %u, station 2: %u), %u primitives run, %u results, "
+        "%u flushed, %u link-loss stops, %u refused by the executive, station 1: %u frames "
+        "rejected\n",
+        c.commands, c.commandsFrom(gcmsc::uplink::kStation1),
+        c.commandsFrom(gcmsc::uplink::kStation2), c.started, c.results, c.flushed,
+        c.link_loss_stops, g_uplink_host.refusedStarts(),
         a.remote->link(gcmsc::uplink::kStation1).counters().rx.rejected());
   }
   if (a.can_mode && a.tn_end_set) {

@@ -48,6 +48,7 @@ DecodeStatus RemoteSite::onDatagram(const std::uint8_t* data, std::size_t len, d
   for (std::size_t i = 0; i < Link::kWindow; ++i) {
     if (!l.popDelivered(scratch_)) break;
     ++counters_.commands;
+    ++counters_.station_commands[s - 1u];
     handle(s, scratch_, now, host, port);
   }
   drain(s, now, port);

@@ -64,7 +64,9 @@ struct RemoteConfig {
 };
 
 struct RemoteCounters {
-  std::uint32_t commands = 0;  ///< reliable commands delivered in order
+  std::uint32_t commands = 0;  ///< reliable commands delivered in order, both stations together
+  /// ... per station: [s - 1] counts station s's (commands == the sum)
+  std::array<std::uint32_t, kMaxStations> station_commands{};
   std::array<std::uint32_t, static_cast<std::size_t>(ReplyCode::kCount)> replies{};
   std::uint32_t started = 0;  ///< primitives started
   std::uint32_t results = 0;  ///< kExecuted results
@@ -76,6 +78,10 @@ struct RemoteCounters {
   DecodeCounters unrouted;            ///< datagrams with no usable src (too short, unknown src)
   [[nodiscard]] std::uint32_t reply(ReplyCode c) const {
     return replies[static_cast<std::size_t>(c)];
+  }
+  /// Commands delivered from station s (kStation1/kStation2; 0 for any other s).
+  [[nodiscard]] std::uint32_t commandsFrom(std::uint8_t s) const {
+    return s >= 1 && s <= kMaxStations ? station_commands[s - 1u] : 0u;
   }
 };
 

@@ -199,15 +199,18 @@ int runRemote(const taskfile::Task& scene_task, const RemoteOptions& o) {
     std::fflush(stdout);
   }
   if (rc == 0 && !o.out_dir.empty()) (void)runner.finish();  // result.json of the last primitive
-  const auto& c = remote->link(kStation1).counters();
+  const auto& c1 = remote->link(kStation1).counters();
+  const auto& c2 = remote->link(kStation2).counters();
+  const RemoteCounters& n = remote->counters();
   std::printf(
       "gcmsc-sim --remote: stopped at %.2f s simulated (%.2f s wall), env %.3f %s; station 1: "
-      "%u commands, %u frames rejected, %u retransmissions; %u primitives run, %u results, %u "
-      "flushed, %u link-loss stops\n",
+      "%u commands, %u frames rejected, %u retransmissions; station 2: %u commands, %u frames "
+      "rejected, %u retransmissions; %u primitives run, %u results, %u flushed, %u link-loss "
+      "stops\n",
       runner.time() - sim0, wallNow() - wall0, runner.envValue(),
-      runner.progress().env_unit.c_str(), remote->counters().commands, c.rx.rejected(),
-      c.retransmissions, remote->counters().started, remote->counters().results,
-      remote->counters().flushed, remote->counters().link_loss_stops);
+      runner.progress().env_unit.c_str(), n.commandsFrom(kStation1), c1.rx.rejected(),
+      c1.retransmissions, n.commandsFrom(kStation2), c2.rx.rejected(), c2.retransmissions,
+      n.started, n.results, n.flushed, n.link_loss_stops);
   std::fflush(stdout);
   return rc;
 }

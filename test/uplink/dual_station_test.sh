@@ -129,6 +129,8 @@ echo "--- remote"; cat "$w/remote.log"
 check "both consoles quit cleanly (exit 0)" "[ $arc = 0 ] && [ $brc = 0 ]"
 check "the remote ran exactly 3 primitives (A's open, close; B's open), none flushed" \
   "grep -q '3 primitives run, 3 results, 0 flushed' '$w/remote.log'"
+check "the remote counted each station's commands apart (A: status, request, start, queue, release, start, release; B: status, start, request, start, handover)" \
+  "grep -q 'station 1: 7 commands, .*; station 2: 5 commands, ' '$w/remote.log'"
 check "B's refused command never ran on the remote" "! grep -q 'command 200002' '$w/remote.log'"
 check "the remote ran B's command with B holding authority" "grep -q 'remote running (command 200004, authority 2' '$w/remote.log'"
 

@@ -264,6 +264,42 @@ TEST(RemoteSiteTest, DualStationsAuthorityRefusalAndHandover) {
   EXPECT_GE(net.remote->counters().reply(ReplyCode::kNoAuthority), 3u);
 }
 
+TEST(RemoteSiteTest, CommandsAreCountedPerStation) {
+  // Station 1 sends 1 (grant) + 3 commands, station 2 sends 6 (status requests, a refused start,
+  // a refused release), over the lossy 8 s link: each station's count is its own, duplicates
+  // (retransmissions) are not counted, and the total is the sum.
+  SimNet net(groundLink(5));
+  ASSERT_TRUE(net.grant(0));
+  for (int k = 0; k < 3; ++k) {
+    ASSERT_EQ(net.st1->sendPrimitive(k ? MsgType::kQueue : MsgType::kStart,
+                                     taggedCommand(10 + k, k), net.now, net.stationPort(0)),
+              SendStatus::kOk);
+  }
+  for (std::uint32_t k = 0; k < 4; ++k) {
+    ASSERT_EQ(net.st2->sendSimple(MsgType::kStatusRequest, SimpleCommand{20 + k, 0}, net.now,
+                                  net.stationPort(1)),
+              SendStatus::kOk);
+  }
+  ASSERT_EQ(
+      net.st2->sendPrimitive(MsgType::kStart, taggedCommand(30, 9), net.now, net.stationPort(1)),
+      SendStatus::kOk);
+  ASSERT_EQ(net.st2->sendSimple(MsgType::kAuthorityRelease, SimpleCommand{31, 0}, net.now,
+                                net.stationPort(1)),
+            SendStatus::kOk);
+  ASSERT_TRUE(net.runUntil(
+      [&] { return net.log[0].replies.size() == 4 && net.log[1].replies.size() == 6; }, 120));
+  ASSERT_TRUE(net.runUntil([&] { return net.log[0].results.size() == 3; }, 120));
+  const RemoteCounters& c = net.remote->counters();
+  EXPECT_EQ(c.commandsFrom(kStation1), 4u);
+  EXPECT_EQ(c.commandsFrom(kStation2), 6u);
+  EXPECT_EQ(c.commands, 10u);
+  EXPECT_EQ(c.commandsFrom(0), 0u);
+  EXPECT_EQ(c.commandsFrom(3), 0u);
+  EXPECT_EQ(c.reply(ReplyCode::kNoAuthority), 1u);
+  EXPECT_EQ(c.reply(ReplyCode::kNotHolder), 1u);
+  EXPECT_EQ(tags(net.host.started), (std::vector<int>{0, 1, 2}));
+}
+
 TEST(RemoteSiteTest, LinkLossMidTaskEndsSafelyAndHolds) {
   RemoteConfig rc;
   rc.link.link_timeout = 20.0;

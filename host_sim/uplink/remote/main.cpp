@@ -192,11 +192,14 @@ int main(int argc, char** argv) {
       }
     }
   }
-  const auto& c = remote->link(kStation1).counters();
+  const auto& c1 = remote->link(kStation1).counters();
+  const auto& c2 = remote->link(kStation2).counters();
+  const RemoteCounters& n = remote->counters();
   std::printf(
       "gcmsc-uplink-remote: stopped; station 1: %u commands, %u frames rejected, %u "
-      "retransmissions; %u primitives run, %u link-loss stops\n",
-      remote->counters().commands, c.rx.rejected(), c.retransmissions, remote->counters().started,
-      remote->counters().link_loss_stops);
+      "retransmissions; station 2: %u commands, %u frames rejected, %u retransmissions; %u "
+      "primitives run, %u link-loss stops\n",
+      n.commandsFrom(kStation1), c1.rx.rejected(), c1.retransmissions, n.commandsFrom(kStation2),
+      c2.rx.rejected(), c2.retransmissions, n.started, n.link_loss_stops);
   return 0;
 }
