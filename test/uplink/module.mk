@@ -2,7 +2,8 @@
 # link emulator in simulated time, remote site, UDP loopback), the libFuzzer target of the
 # message decoder (brief run in make test, long run in make fuzz-uplink) and shell tests
 # (umi_test.sh; sim_remote_test.sh against gcmsc-sim --remote; dual_station_test.sh, two
-# gcmsc-umi monitor stations on one gcmsc-sim --remote; board_remote_test.sh against the
+# gcmsc-umi monitor stations on one gcmsc-sim --remote; monitor_link_test.sh, a send and a
+# monitor station over the emulated 8 s round trip, handover and session logs; board_remote_test.sh against the
 # cross-built gcmsc-board under qemu-user, skipped without it).
 UPLINK_TEST_SRCS := $(sort $(wildcard test/uplink/*_test.cpp))
 UPLINK_TESTS := $(HOST)/test/uplink_tests

@@ -7,34 +7,22 @@
 #include <poll.h>
 #include <unistd.h>
 
-#include <chrono>
+#include <csignal>
 #include <deque>
-#include <fstream>
 #include <map>
 #include <sstream>
 
 #include "tools/umi/session.hpp"
+#include "tools/umi/station_link.hpp"
 
 namespace gcmsc::umi {
 namespace {
 
 using namespace gcmsc::uplink;
 
-double wallNow() {
-  using namespace std::chrono;
-  return duration<double>(steady_clock::now().time_since_epoch()).count();
-}
-
 std::string holderText(std::uint8_t h) {
   return h ? "station " + std::to_string(h) : std::string("none");
 }
-
-struct DirectPort final : DatagramPort {
-  host::UdpStationPort* direct = nullptr;
-  void send(std::uint8_t dst, const std::uint8_t* d, std::size_t n) override {
-    direct->send(dst, d, n);
-  }
-};
 
 /// A command waiting for the link's window, in the operator's order.
 struct Pending {
@@ -47,59 +35,19 @@ struct Pending {
 }  // namespace
 
 int runConsole(const SendOptions& opt) {
-  std::string err;
-  if (!host::sodiumInit()) {
-    std::fprintf(stderr, "gcmsc-umi: libsodium cannot be initialised\n");
-    return 2;
-  }
-  const auto key = host::loadKeyFile(opt.key_file, err);
-  if (!key) {
-    std::fprintf(stderr, "gcmsc-umi: %s\n", err.c_str());
-    return 2;
-  }
-  const auto remote = host::parseAddress(opt.remote, err);
-  const auto bind = remote ? host::parseAddress(opt.bind, err) : std::nullopt;
-  if (!remote || !bind) {
-    std::fprintf(stderr, "gcmsc-umi: %s\n", err.c_str());
-    return 2;
-  }
-  host::UdpSocket sock;
-  if (!sock.open(*bind, err)) {
-    std::fprintf(stderr, "gcmsc-umi: %s\n", err.c_str());
-    return 2;
-  }
-  std::ofstream log;
-  if (!opt.log_file.empty()) {
-    log.open(opt.log_file);
-    if (!log) {
-      std::fprintf(stderr, "gcmsc-umi: cannot write console log %s\n", opt.log_file.c_str());
-      return 2;
-    }
-  }
-  host::SodiumMac mac(*key);
-  LinkConfig lc;
-  lc.rto = 0.3;
-  lc.link_timeout = 20.0;
-  const auto first_packet =
-      static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::microseconds>(
-                                     std::chrono::system_clock::now().time_since_epoch())
-                                     .count());
-  auto st = std::make_unique<Station>(opt.station, mac, lc, first_packet);
-  host::UdpStationPort direct(sock, *remote);
-  DirectPort port;
-  port.direct = &direct;
-
-  const double t0 = wallNow();
-  auto now = [&] { return (wallNow() - t0) * opt.time_scale; };
-  auto say = [&](double t, const std::string& text) {
-    std::printf("[%8.2f s] %s\n", t, text.c_str());
-    std::fflush(stdout);
-    if (log) log << "[" << t << " s] " << text << "\n" << std::flush;
+  StationLink sl;
+  if (!sl.open(opt)) return 2;
+  Station& st = sl.station();
+  auto now = [&] { return sl.now(); };
+  auto say = [&](double t, const char* event, const std::string& fields, const std::string& text) {
+    sl.say(t, event, fields, text);
   };
   const std::string me = "station " + std::to_string(opt.station);
-  say(0, "console: " + me + " to " + opt.remote +
-             " (monitoring, no control authority; commands on stdin: request, release [1|2], "
-             "send SEQ.toml, stop, abort, status, quit)");
+  sl.sayStart("\"mode\":\"monitor\"",
+              "console: monitoring, no control authority (commands on stdin: request, release "
+              "[1|2], send SEQ.toml, stop, abort, status, quit)",
+              true);
+  auto note = [&](double t, const std::string& text) { say(t, "console", "", text); };
 
   // Results go to both stations and carry only the command id: each station numbers its
   // commands in its own range (station N: N*100000 + 1, ...) so that ids never collide.
@@ -110,9 +58,8 @@ int runConsole(const SendOptions& opt) {
   bool holder_known = false;
   bool quitting = false, stdin_open = true;
   double last_progress = -1e9;
+  double quit_at = 0;  // when quit or end of input came [station s]
   std::string inbuf;
-  std::uint8_t buf[kMaxFrame + 64];
-  sockaddr_in from{};
 
   auto sendSimple = [&](MsgType t, std::uint8_t handover, const std::string& what) {
     Pending p;
@@ -137,7 +84,7 @@ int runConsole(const SendOptions& opt) {
         rest.push_back(p);
     }
     pending.swap(rest);
-    if (dropped) say(now(), "console: " + std::to_string(dropped) + " unsent step(s) dropped");
+    if (dropped) note(now(), "console: " + std::to_string(dropped) + " unsent step(s) dropped");
   };
   auto command = [&](const std::string& line) {
     std::istringstream in(line);
@@ -146,6 +93,7 @@ int runConsole(const SendOptions& opt) {
     if (verb.empty() || verb[0] == '#') return;
     std::getline(in >> std::ws, arg);
     const double t = now();
+    sl.say(t, "operator", "\"line\":\"" + jsonEscape(line) + "\"", "> " + line, false);
     if (verb == "request") {
       sendSimple(MsgType::kAuthorityRequest, 0, "authority request");
     } else if (verb == "release") {
@@ -155,32 +103,33 @@ int runConsole(const SendOptions& opt) {
         sendSimple(MsgType::kAuthorityRelease, static_cast<std::uint8_t>(arg[0] - '0'),
                    "handover to station " + arg);
       } else {
-        say(t,
-            "console: release takes no argument or the station to hand over to (1 or 2), "
-            "not '" +
-                arg + "'; nothing sent");
+        note(t,
+             "console: release takes no argument or the station to hand over to (1 or 2), "
+             "not '" +
+                 arg + "'; nothing sent");
       }
     } else if (verb == "stop" || verb == "abort") {
       sendSimple(verb == "stop" ? MsgType::kStop : MsgType::kAbort, 0, verb);
     } else if (verb == "status") {
       sendSimple(MsgType::kStatusRequest, 0, "status");
     } else if (verb == "quit") {
+      if (!quitting) quit_at = t;
       quitting = true;
     } else if (verb == "send") {
       if (arg.empty()) {
-        say(t, "console: send needs a sequence file; nothing sent");
+        note(t, "console: send needs a sequence file; nothing sent");
         return;
       }
       const auto r = loadSequence(arg);
       if (!r.ok) {
         std::fprintf(stderr, "%s", r.errorText().c_str());
-        say(t,
-            "console: " + arg + ": " + std::to_string(r.errors.size()) + " error(s); nothing sent");
+        note(t, "console: " + arg + ": " + std::to_string(r.errors.size()) +
+                    " error(s); nothing sent");
         return;
       }
       if (holder_known && holder != opt.station)
-        say(t, "console: note: " + me + " does not hold control authority (holder " +
-                   holderText(holder) + "); sending anyway, the remote decides");
+        note(t, "console: note: " + me + " does not hold control authority (holder " +
+                    holderText(holder) + "); sending anyway, the remote decides");
       for (std::size_t i = 0; i < r.sequence.steps.size(); ++i) {
         Pending p;
         p.primitive = true;
@@ -192,17 +141,108 @@ int runConsole(const SendOptions& opt) {
         pending.push_back(p);
       }
     } else {
-      say(t, "console: unknown command '" + verb +
-                 "' (request, release [1|2], send SEQ.toml, stop, abort, status, quit)");
+      note(t, "console: unknown command '" + verb +
+                  "' (request, release [1|2], send SEQ.toml, stop, abort, status, quit)");
     }
+  };
+
+  auto onMessage = [&](double t, const Message& m) {
+    StatusReport sr;
+    CommandReply cr;
+    ResultReport rr;
+    AuthorityNotice an;
+    if (m.header.type == MsgType::kStatus && decode(m, sr)) {
+      holder = sr.authority;
+      holder_known = true;
+      // Every report goes to the log; one a progress period is printed (none with --quiet).
+      const bool print = !opt.quiet && t - last_progress >= opt.progress_period;
+      if (print) last_progress = t;
+      const auto& s = sr.status;
+      char l[320];
+      std::snprintf(l, sizeof l,
+                    "status %s #%u authority=%s seg=%s t=%.2f s |trDel p|=%.1f mm |F|=%.1f N "
+                    "nearest=%s %.2f queue=%u",
+                    toString(sr.state), unsigned(sr.command_id), holderText(sr.authority).c_str(),
+                    toString(s.segment), s.time, s.trDel.translation().norm() * 1e3,
+                    s.contact_force.head<3>().norm(), toString(s.nearest_monitor), s.nearest_ratio,
+                    unsigned(sr.queue_depth));
+      sl.say(t, "status", statusReportJson(sr), l, print);
+    } else if (decode(m, cr)) {
+      const auto it = names.find(cr.command_id);
+      const std::string what = it != names.end() ? it->second : "?";
+      std::string txt =
+          "reply #" + std::to_string(cr.command_id) + " " + what + ": " + toString(cr.code);
+      switch (cr.code) {
+        case ReplyCode::kNoAuthority:
+          txt += " -- REFUSED: " + me + " does not hold control authority (holder " +
+                 holderText(holder) + "); nothing was queued or changed. Use 'request'.";
+          // The rest of that sequence would be refused alike: not sent.
+          dropPrimitives();
+          break;
+        case ReplyCode::kAuthorityHeld:
+          txt += " -- refused: " + holderText(holder) +
+                 " holds control authority and has been told of the request";
+          break;
+        case ReplyCode::kNotHolder:
+          txt += " -- refused: " + me + " does not hold control authority";
+          break;
+        case ReplyCode::kBadHandoverTarget:
+          txt += " -- refused: the target station is unknown, silent or this one";
+          break;
+        case ReplyCode::kInvalidParameters:
+          txt +=
+              std::string(" (") + toString(cr.error.field) + ": " + toString(cr.error.reason) + ")";
+          dropPrimitives();
+          break;
+        case ReplyCode::kBusy:
+        case ReplyCode::kHolding:
+        case ReplyCode::kQueueFull:
+        case ReplyCode::kBadPayload:
+          dropPrimitives();
+          break;
+        default:
+          break;
+      }
+      say(t, "reply", replyJson(cr), txt);
+    } else if (decode(m, rr)) {
+      const auto it = names.find(rr.command_id);
+      // Results go to both stations: the other station's commands are not named here.
+      const std::string what =
+          it != names.end() ? it->second : std::string("(the other station's command)");
+      std::string txt = "result #" + std::to_string(rr.command_id) + " " + what + ": ";
+      if (rr.kind == ResultKind::kExecuted) {
+        char l[128];
+        std::snprintf(l, sizeof l, "%s after %.2f s (%u cycles)", toString(rr.result),
+                      rr.status.time, unsigned(rr.status.cycle));
+        txt += l;
+      } else {
+        txt += toString(rr.kind);
+      }
+      say(t, "result", resultJson(rr), txt);
+    } else if (decode(m, an)) {
+      holder = an.holder;
+      holder_known = true;
+      say(t, "authority", authorityJson(an),
+          std::string("authority: ") + toString(an.event) + " by station " + std::to_string(an.by) +
+              ", holder now " + holderText(an.holder) +
+              (an.event == AuthorityEvent::kRequested && an.holder == opt.station
+                   ? " (the other station asks for it: 'release " + std::to_string(an.by) +
+                         "' hands it over)"
+                   : ""));
+    }
+  };
+  auto outstanding = [&] {
+    return std::to_string(st.link().unacked()) + " command(s) unacknowledged, " +
+           std::to_string(pending.size()) + " unsent";
   };
 
   while (true) {
     const double t = now();
-    if (t > opt.timeout) {
-      say(t, "console: timeout after " + std::to_string(opt.timeout) + " s");
-      return 4;
-    }
+    if (const int sig = StationLink::interrupted())
+      return sl.sayEnd(128 + sig, std::string("interrupted by ") +
+                                      (sig == SIGINT ? "SIGINT" : "SIGTERM") + "; " +
+                                      outstanding());
+    if (t > opt.timeout) return sl.sayEnd(4, "timeout after " + num(opt.timeout) + " s");
     // Operator input (non-blocking).
     if (stdin_open) {
       pollfd pfd{0, POLLIN, 0};
@@ -211,6 +251,7 @@ int runConsole(const SendOptions& opt) {
         const ssize_t n = read(0, c, sizeof c);
         if (n <= 0) {
           stdin_open = false;
+          if (!quitting) quit_at = t;
           quitting = true;  // end of input: quit once everything sent is acknowledged
           break;
         }
@@ -223,120 +264,36 @@ int runConsole(const SendOptions& opt) {
       }
     }
     // Commands, in order, as the window allows.
-    while (!st->link().windowFull() && !pending.empty()) {
+    while (!st.link().windowFull() && !pending.empty()) {
       const Pending& p = pending.front();
       const std::uint32_t id = p.primitive ? p.pc.command_id : p.sc.command_id;
-      const SendStatus s = p.primitive ? st->sendPrimitive(p.type, p.pc, t, port)
-                                       : st->sendSimple(p.type, p.sc, t, port);
+      const SendStatus s = p.primitive ? st.sendPrimitive(p.type, p.pc, t, sl.port(t))
+                                       : st.sendSimple(p.type, p.sc, t, sl.port(t));
       if (s != SendStatus::kOk) break;
       std::string text =
           std::string("tx ") + toString(p.type) + " #" + std::to_string(id) + " " + names[id];
       if (p.primitive) text += " (accept " + acceptNames(p.pc.accept_mask) + ")";
-      say(t, text);
+      say(t, "tx",
+          txFields(p.type, id, p.primitive ? &p.pc : nullptr, p.primitive ? nullptr : &p.sc,
+                   names[id]),
+          text);
       pending.pop_front();
     }
-    if (quitting && pending.empty() && st->link().unacked() == 0) break;
-    const long n = sock.recvFrom(buf, sizeof buf, from, 0.002);
-    if (n >= 0) {
-      Message m;
-      bool got = false;
-      const DecodeStatus ds = st->onDatagram(buf, static_cast<std::size_t>(n), t, m, got);
-      if (ds != DecodeStatus::kOk && ds != DecodeStatus::kDuplicate &&
-          ds != DecodeStatus::kReplayed)
-        say(t, std::string("rx rejected: ") + toString(ds));
-      StatusReport sr;
-      if (got && decode(m, sr)) {
-        holder = sr.authority;
-        holder_known = true;
-        if (t - last_progress >= opt.progress_period && !opt.quiet) {
-          last_progress = t;
-          const auto& s = sr.status;
-          char l[320];
-          std::snprintf(l, sizeof l,
-                        "status %s #%u authority=%s seg=%s t=%.2f s |trDel p|=%.1f mm |F|=%.1f N "
-                        "nearest=%s %.2f queue=%u",
-                        toString(sr.state), unsigned(sr.command_id),
-                        holderText(sr.authority).c_str(), toString(s.segment), s.time,
-                        s.trDel.translation().norm() * 1e3, s.contact_force.head<3>().norm(),
-                        toString(s.nearest_monitor), s.nearest_ratio, unsigned(sr.queue_depth));
-          say(t, l);
-        }
-      }
-      while (st->popDelivered(m)) {
-        CommandReply cr;
-        ResultReport rr;
-        AuthorityNotice an;
-        if (decode(m, cr)) {
-          const auto it = names.find(cr.command_id);
-          const std::string what = it != names.end() ? it->second : "?";
-          std::string txt =
-              "reply #" + std::to_string(cr.command_id) + " " + what + ": " + toString(cr.code);
-          switch (cr.code) {
-            case ReplyCode::kNoAuthority:
-              txt += " -- REFUSED: " + me + " does not hold control authority (holder " +
-                     holderText(holder) + "); nothing was queued or changed. Use 'request'.";
-              // The rest of that sequence would be refused alike: not sent.
-              dropPrimitives();
-              break;
-            case ReplyCode::kAuthorityHeld:
-              txt += " -- refused: " + holderText(holder) +
-                     " holds control authority and has been told of the request";
-              break;
-            case ReplyCode::kNotHolder:
-              txt += " -- refused: " + me + " does not hold control authority";
-              break;
-            case ReplyCode::kBadHandoverTarget:
-              txt += " -- refused: the target station is unknown, silent or this one";
-              break;
-            case ReplyCode::kInvalidParameters:
-              txt += std::string(" (") + toString(cr.error.field) + ": " +
-                     toString(cr.error.reason) + ")";
-              dropPrimitives();
-              break;
-            case ReplyCode::kBusy:
-            case ReplyCode::kHolding:
-            case ReplyCode::kQueueFull:
-            case ReplyCode::kBadPayload:
-              dropPrimitives();
-              break;
-            default:
-              break;
-          }
-          say(t, txt);
-        } else if (decode(m, rr)) {
-          const auto it = names.find(rr.command_id);
-          // Results go to both stations: the other station's commands are not named here.
-          const std::string what =
-              it != names.end() ? it->second : std::string("(the other station's command)");
-          std::string txt = "result #" + std::to_string(rr.command_id) + " " + what + ": ";
-          if (rr.kind == ResultKind::kExecuted) {
-            char l[128];
-            std::snprintf(l, sizeof l, "%s after %.2f s (%u cycles)", toString(rr.result),
-                          rr.status.time, unsigned(rr.status.cycle));
-            txt += l;
-          } else {
-            txt += toString(rr.kind);
-          }
-          say(t, txt);
-        } else if (decode(m, an)) {
-          holder = an.holder;
-          holder_known = true;
-          say(t, std::string("authority: ") + toString(an.event) + " by station " +
-                     std::to_string(an.by) + ", holder now " + holderText(an.holder) +
-                     (an.event == AuthorityEvent::kRequested && an.holder == opt.station
-                          ? " (the other station asks for it: 'release " + std::to_string(an.by) +
-                                "' hands it over)"
-                          : ""));
-        }
-      }
+    if (quitting) {
+      const char* why = stdin_open ? "quit" : "end of input";
+      if (pending.empty() && st.link().unacked() == 0) return sl.sayEnd(0, why);
+      // Nothing more can be delivered: the link is lost (or the remote never answered within
+      // the link timeout of the quit).
+      if (sl.linkLost() || t - quit_at > sl.linkTimeout())
+        return sl.sayEnd(4, std::string(why) +
+                                (sl.linkLost() ? " with the link lost; "
+                                               : " and no acknowledgement within the link "
+                                                 "timeout; ") +
+                                outstanding());
     }
-    st->poll(t, port);
+    sl.exchange(t, 0.002, [&](const Message& m) { onMessage(t, m); });
+    sl.poll(t);
   }
-  const auto& c = st->link().counters();
-  say(now(), "console: end, " + std::to_string(c.tx_frames) + " frames sent, " +
-                 std::to_string(c.retransmissions) + " retransmissions, " +
-                 std::to_string(c.rx.rejected()) + " received frames rejected");
-  return 0;
 }
 
 }  // namespace gcmsc::umi

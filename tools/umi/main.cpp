@@ -8,20 +8,23 @@
 //             host_sim/uplink's ideal kinematic plant (no contact forces)
 //   gcmsc-umi send SEQ.toml --remote HOST:PORT --key KEYFILE [--station 1|2] [--log FILE]
 //             [--delay S] [--jitter S] [--loss P] [--dup P] [--reorder P] [--seed N]
-//             [--timeout S] [--bind HOST:PORT] [--quiet] [--time-scale K]
+//             [--timeout S] [--bind HOST:PORT] [--quiet] [--time-scale K] [--handover 1|2]
+//             (--handover N: hand control authority over to station N at the end)
 //             [--predict [--scene TASK.toml] [--direct] [--out DIR]]   simulate first (as
 //             simulate); nothing is sent unless every step is predicted to be accepted
 //   gcmsc-umi resend LOG --remote HOST:PORT --key KEYFILE [send options]
 //             send the primitives a session log sent (its logged payloads) again
 //   gcmsc-umi monitor --remote HOST:PORT --key KEYFILE [--station 1|2] [--log FILE]
 //             [--timeout S] [--bind HOST:PORT] [--quiet] [--time-scale K]
+//             [--delay S] [--jitter S] [--loss P] [--dup P] [--reorder P] [--seed N]
 //             dual local sites: a console that shows the remote's telemetry without control
 //             authority (station 2 by default) and takes operator commands on stdin: request,
 //             release [1|2] (release, or hand over), send SEQ.toml, stop, abort, status, quit
 //   gcmsc-umi replay LOG [--verify]          print a session log back
 //   gcmsc-umi keygen KEYFILE                 a new pre-shared key (64 hex digits)
 // Exit codes: 0 ok; 1 a step ended with a result it did not accept; 2 bad arguments or files;
-// 3 refused by the remote; 4 timeout; 5 not available in this build.
+// 3 refused by the remote; 4 timeout (monitor: or the link lost at quit); 5 not available in
+// this build; 128 + the signal on SIGINT/SIGTERM (send, monitor: the session log is ended).
 #include <sys/stat.h>
 
 #include <cstdio>
@@ -49,10 +52,12 @@ int usage(const char* msg = nullptr) {
       "       gcmsc-umi send SEQ.toml --remote HOST:PORT --key KEYFILE [--station 1|2]\n"
       "                 [--log FILE] [--delay S] [--jitter S] [--loss P] [--dup P]\n"
       "                 [--reorder P] [--seed N] [--timeout S] [--bind HOST:PORT] [--quiet]\n"
-      "                 [--time-scale K] [--predict [--scene TASK.toml] [--direct] [--out DIR]]\n"
+      "                 [--time-scale K] [--handover 1|2]\n"
+      "                 [--predict [--scene TASK.toml] [--direct] [--out DIR]]\n"
       "       gcmsc-umi resend LOG --remote HOST:PORT --key KEYFILE [send options]\n"
       "       gcmsc-umi monitor --remote HOST:PORT --key KEYFILE [--station 1|2] [--log FILE]\n"
       "                 [--timeout S] [--bind HOST:PORT] [--quiet] [--time-scale K]\n"
+      "                 [--delay S] [--jitter S] [--loss P] [--dup P] [--reorder P] [--seed N]\n"
       "                 (stdin: request | release [1|2] | send SEQ.toml | stop | abort |\n"
       "                  status | quit)\n"
       "       gcmsc-umi replay LOG [--verify]\n"
@@ -121,40 +126,9 @@ int main(int argc, char** argv) {
     opt.station = uplink::kStation2;
     opt.timeout = 1e9;  // an operator's console: until quit
     for (int i = 2; i < argc; ++i) {
-      const std::string a = argv[i];
-      if (i + 1 >= argc && a != "--quiet") {
-        std::fprintf(stderr, "gcmsc-umi: %s needs a value\n", a.c_str());
-        return 2;
-      }
-      double x = 0;
-      if (a == "--remote") {
-        opt.remote = argv[++i];
-      } else if (a == "--bind") {
-        opt.bind = argv[++i];
-      } else if (a == "--key") {
-        opt.key_file = argv[++i];
-      } else if (a == "--log") {
-        opt.log_file = argv[++i];
-      } else if (a == "--quiet") {
-        opt.quiet = true;
-      } else if (a == "--station" || a == "--timeout" || a == "--time-scale") {
-        const char* v = argv[++i];
-        if (!number(v, x)) {
-          std::fprintf(stderr, "gcmsc-umi: %s: not a number: '%s'\n", a.c_str(), v);
-          return 2;
-        }
-        if (a == "--station") {
-          if (x != 1 && x != 2) return usage("--station is 1 or 2");
-          opt.station = static_cast<std::uint8_t>(x);
-        } else if (a == "--timeout") {
-          opt.timeout = x;
-        } else {
-          if (!(x > 0)) return usage("--time-scale must be > 0");
-          opt.time_scale = x;
-        }
-      } else {
-        return usage((std::string("unexpected argument ") + a).c_str());
-      }
+      const int r = umi::parseStationOption(argc, argv, i, opt);
+      if (r < 0) return 2;
+      if (r == 0) return usage((std::string("unexpected argument ") + argv[i]).c_str());
     }
     if (opt.key_file.empty()) return usage("monitor needs --key KEYFILE");
     return umi::runConsole(opt);
@@ -210,6 +184,9 @@ int main(int argc, char** argv) {
     bool predict = false;
     umi::PredictOptions po;
     for (int i = 3; i < argc; ++i) {
+      const int r = umi::parseStationOption(argc, argv, i, opt);
+      if (r < 0) return 2;
+      if (r > 0) continue;
       const std::string a = argv[i];
       auto val = [&](const char* what) -> const char* {
         if (i + 1 >= argc) {
@@ -218,53 +195,12 @@ int main(int argc, char** argv) {
         }
         return argv[++i];
       };
-      auto numeric = [&](const char* what, double& out) {
-        const char* v = val(what);
-        if (!v) return false;
-        if (!number(v, out)) {
-          std::fprintf(stderr, "gcmsc-umi: %s: not a number: '%s'\n", what, v);
-          return false;
-        }
-        return true;
-      };
       double x = 0;
       const char* v = nullptr;
-      if (a == "--remote") {
-        if (!(v = val("--remote"))) return 2;
-        opt.remote = v;
-      } else if (a == "--bind") {
-        if (!(v = val("--bind"))) return 2;
-        opt.bind = v;
-      } else if (a == "--key") {
-        if (!(v = val("--key"))) return 2;
-        opt.key_file = v;
-      } else if (a == "--log") {
-        if (!(v = val("--log"))) return 2;
-        opt.log_file = v;
-      } else if (a == "--station") {
-        if (!numeric("--station", x)) return 2;
-        if (x != 1 && x != 2) return usage("--station is 1 or 2");
-        opt.station = static_cast<std::uint8_t>(x);
-      } else if (a == "--delay") {
-        if (!numeric("--delay", opt.emu.delay)) return 2;
-      } else if (a == "--jitter") {
-        if (!numeric("--jitter", opt.emu.jitter)) return 2;
-      } else if (a == "--loss") {
-        if (!numeric("--loss", opt.emu.loss)) return 2;
-      } else if (a == "--dup") {
-        if (!numeric("--dup", opt.emu.dup)) return 2;
-      } else if (a == "--reorder") {
-        if (!numeric("--reorder", opt.emu.reorder)) return 2;
-      } else if (a == "--seed") {
-        if (!numeric("--seed", x)) return 2;
-        opt.emu.seed = static_cast<std::uint64_t>(x);
-      } else if (a == "--timeout") {
-        if (!numeric("--timeout", opt.timeout)) return 2;
-      } else if (a == "--time-scale") {
-        if (!numeric("--time-scale", opt.time_scale)) return 2;
-        if (!(opt.time_scale > 0)) return usage("--time-scale must be > 0");
-      } else if (a == "--quiet") {
-        opt.quiet = true;
+      if (a == "--handover") {
+        if (!(v = val("--handover"))) return 2;
+        if (!number(v, x) || (x != 1 && x != 2)) return usage("--handover is 1 or 2");
+        opt.handover = static_cast<std::uint8_t>(x);
       } else if (a == "--predict" && cmd == "send") {
         predict = true;
       } else if (a == "--scene" && cmd == "send") {
@@ -280,6 +216,7 @@ int main(int argc, char** argv) {
       }
     }
     if (opt.key_file.empty()) return usage("send needs --key KEYFILE");
+    if (opt.handover == opt.station) return usage("--handover names the other station");
     if (cmd == "resend") {
       // The commands of a saved session, as they were logged, to a remote again.
       std::string err;

@@ -1,97 +1,19 @@
 // The operator station's session (see session.hpp).
 #include "tools/umi/session.hpp"
 
-#include <chrono>
 #include <cmath>
+#include <csignal>
+#include <cstdlib>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "host_sim/uplink/kinematic_plant.hpp"
+#include "tools/umi/station_link.hpp"
 
 namespace gcmsc::umi {
-namespace {
 
 using namespace gcmsc::uplink;
-
-double wallNow() {
-  using namespace std::chrono;
-  return duration<double>(steady_clock::now().time_since_epoch()).count();
-}
-
-std::string jsonEscape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      o += '\\';
-      o += c;
-    } else if (c == '\n') {
-      o += "\\n";
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char b[8];
-      std::snprintf(b, sizeof b, "\\u%04x", c);
-      o += b;
-    } else {
-      o += c;
-    }
-  }
-  return o;
-}
-
-std::string num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
-
-class Log {
- public:
-  bool open(const std::string& path) {
-    if (path.empty()) return true;
-    f_.open(path);
-    return static_cast<bool>(f_);
-  }
-  /// One record: {"t":..,"event":..,<extra>,"text":..}
-  void record(double t, const char* event, const std::string& extra, const std::string& text) {
-    if (!f_) return;
-    f_ << "{\"t\":" << num(t) << ",\"event\":\"" << event << "\"";
-    if (!extra.empty()) f_ << "," << extra;
-    f_ << ",\"text\":\"" << jsonEscape(text) << "\"}\n";
-    f_.flush();
-  }
-
- private:
-  std::ofstream f_;
-};
-
-std::string statusJson(const StatusBlock& s) {
-  std::ostringstream o;
-  o << "\"segment\":\"" << toString(s.segment) << "\",\"result\":\"" << toString(s.result)
-    << "\",\"cycle\":" << s.cycle << ",\"time\":" << num(s.time)
-    << ",\"segment_time\":" << num(s.segment_time) << ",\"nearest_monitor\":\""
-    << toString(s.nearest_monitor) << "\",\"nearest_ratio\":" << num(s.nearest_ratio)
-    << ",\"trdel_p_mm\":[" << num(s.trDel.translation().x() * 1e3) << ","
-    << num(s.trDel.translation().y() * 1e3) << "," << num(s.trDel.translation().z() * 1e3)
-    << "],\"contact_force\":[";
-  for (int i = 0; i < 6; ++i) o << (i ? "," : "") << num(s.contact_force(i));
-  o << "],\"q\":[";
-  for (int i = 0; i < 6; ++i) o << (i ? "," : "") << num(s.q(i));
-  o << "]";
-  return o.str();
-}
-
-struct EmuPort final : DatagramPort {
-  linkemu::LinkEmu* emu = nullptr;
-  host::UdpStationPort* direct = nullptr;
-  double now = 0;
-  void send(std::uint8_t dst, const std::uint8_t* d, std::size_t n) override {
-    if (emu)
-      emu->push(now, d, n);
-    else
-      direct->send(dst, d, n);
-  }
-};
-
-}  // namespace
 
 std::string hex(const std::uint8_t* d, std::size_t n) {
   static const char* x = "0123456789abcdef";
@@ -104,133 +26,241 @@ std::string hex(const std::uint8_t* d, std::size_t n) {
   return s;
 }
 
-int sendSequence(const Sequence& seq, const SendOptions& opt) {
-  std::string err;
-  if (!host::sodiumInit()) {
-    std::fprintf(stderr, "gcmsc-umi: libsodium cannot be initialised\n");
-    return 2;
+std::string txFields(MsgType t, std::uint32_t id, const PrimitiveCommand* pc,
+                     const SimpleCommand* sc, const std::string& name) {
+  std::ostringstream e;
+  e << "\"type\":\"" << toString(t) << "\",\"command_id\":" << id;
+  if (pc) {
+    std::uint8_t p[kMaxPayload];
+    const std::size_t n = encode(*pc, p, sizeof p);
+    e << ",\"step\":\"" << jsonEscape(name) << "\",\"accept\":\"" << acceptNames(pc->accept_mask)
+      << "\",\"payload_hex\":\"" << hex(p, n) << "\"";
+  } else {
+    e << ",\"what\":\"" << jsonEscape(name) << "\"";
+    if (sc && sc->handover_to) e << ",\"handover_to\":" << int(sc->handover_to);
   }
-  const auto key = host::loadKeyFile(opt.key_file, err);
-  if (!key) {
-    std::fprintf(stderr, "gcmsc-umi: %s\n", err.c_str());
-    return 2;
-  }
-  const auto remote = host::parseAddress(opt.remote, err);
-  const auto bind = remote ? host::parseAddress(opt.bind, err) : std::nullopt;
-  if (!remote || !bind) {
-    std::fprintf(stderr, "gcmsc-umi: %s\n", err.c_str());
-    return 2;
-  }
-  if (const std::string e = linkemu::check(opt.emu); !e.empty()) {
-    std::fprintf(stderr, "gcmsc-umi: link emulation: %s\n", e.c_str());
-    return 2;
-  }
-  host::UdpSocket sock;
-  if (!sock.open(*bind, err)) {
-    std::fprintf(stderr, "gcmsc-umi: %s\n", err.c_str());
-    return 2;
-  }
-  Log log;
-  if (!log.open(opt.log_file)) {
-    std::fprintf(stderr, "gcmsc-umi: cannot write session log %s\n", opt.log_file.c_str());
-    return 2;
-  }
-  host::SodiumMac mac(*key);
-  LinkConfig lc;
-  const double rtt = 2 * (opt.emu.delay + opt.emu.jitter + opt.emu.reorder * opt.emu.reorder_hold);
-  lc.rto = std::max(0.3, 1.25 * rtt + 0.2);
-  lc.link_timeout = std::max(20.0, 3 * rtt);
-  // Packet numbers continue above any earlier session under the same key (replay window).
-  const auto first_packet =
-      static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::microseconds>(
-                                     std::chrono::system_clock::now().time_since_epoch())
-                                     .count());
-  auto st = std::make_unique<Station>(opt.station, mac, lc, first_packet);
-  host::UdpStationPort direct(sock, *remote);
-  const bool emulate = opt.emu.delay > 0 || opt.emu.jitter > 0 || opt.emu.loss > 0 ||
-                       opt.emu.dup > 0 || opt.emu.reorder > 0 || opt.emu.corrupt > 0;
-  linkemu::LinkEmuConfig upc = opt.emu, downc = opt.emu;
-  downc.seed = opt.emu.seed + 7919;
-  linkemu::LinkEmu up(upc), down(downc);
-  EmuPort port;
-  port.direct = &direct;
-  port.emu = emulate ? &up : nullptr;
+  return e.str();
+}
 
-  const double t0 = wallNow();
-  auto now = [&] { return (wallNow() - t0) * opt.time_scale; };
-  auto say = [&](double t, const char* event, const std::string& extra, const std::string& text) {
-    if (!opt.quiet) std::printf("[%8.2f s] %s\n", t, text.c_str());
-    std::fflush(stdout);
-    log.record(t, event, extra, text);
+int parseStationOption(int argc, char** argv, int& i, SendOptions& opt) {
+  const std::string a = argv[i];
+  static const char* const kOptions[] = {
+      "--remote", "--bind", "--key",     "--log",  "--station", "--delay",     "--jitter",
+      "--loss",   "--dup",  "--reorder", "--seed", "--timeout", "--time-scale"};
+  if (a == "--quiet") {
+    opt.quiet = true;
+    return 1;
+  }
+  bool known = false;
+  for (const char* o : kOptions) known = known || a == o;
+  if (!known) return 0;
+  if (i + 1 >= argc) {
+    std::fprintf(stderr, "gcmsc-umi: %s needs a value\n", a.c_str());
+    return -1;
+  }
+  const char* v = argv[++i];
+  if (a == "--remote") {
+    opt.remote = v;
+    return 1;
+  }
+  if (a == "--bind") {
+    opt.bind = v;
+    return 1;
+  }
+  if (a == "--key") {
+    opt.key_file = v;
+    return 1;
+  }
+  if (a == "--log") {
+    opt.log_file = v;
+    return 1;
+  }
+  char* end = nullptr;
+  const double x = std::strtod(v, &end);
+  if (end == v || *end != '\0') {
+    std::fprintf(stderr, "gcmsc-umi: %s: not a number: '%s'\n", a.c_str(), v);
+    return -1;
+  }
+  if (a == "--station") {
+    if (x != 1 && x != 2) {
+      std::fprintf(stderr, "gcmsc-umi: --station is 1 or 2\n");
+      return -1;
+    }
+    opt.station = static_cast<std::uint8_t>(x);
+  } else if (a == "--delay") {
+    opt.emu.delay = x;
+  } else if (a == "--jitter") {
+    opt.emu.jitter = x;
+  } else if (a == "--loss") {
+    opt.emu.loss = x;
+  } else if (a == "--dup") {
+    opt.emu.dup = x;
+  } else if (a == "--reorder") {
+    opt.emu.reorder = x;
+  } else if (a == "--seed") {
+    if (!(x >= 0) || x != std::floor(x)) {
+      std::fprintf(stderr, "gcmsc-umi: --seed is a whole number >= 0\n");
+      return -1;
+    }
+    opt.emu.seed = static_cast<std::uint64_t>(x);
+  } else if (a == "--timeout") {
+    opt.timeout = x;
+  } else {  // --time-scale
+    if (!(x > 0)) {
+      std::fprintf(stderr, "gcmsc-umi: --time-scale must be > 0\n");
+      return -1;
+    }
+    opt.time_scale = x;
+  }
+  return 1;
+}
+
+int sendSequence(const Sequence& seq, const SendOptions& opt) {
+  StationLink sl;
+  if (!sl.open(opt)) return 2;
+  Station& st = sl.station();
+  auto say = [&](double t, const char* event, const std::string& fields, const std::string& text) {
+    sl.say(t, event, fields, text, !opt.quiet);
   };
   {
     std::ostringstream e;
-    e << "\"sequence\":\"" << jsonEscape(seq.name) << "\",\"file\":\"" << jsonEscape(seq.file)
-      << "\",\"station\":" << int(opt.station) << ",\"remote\":\"" << opt.remote
-      << "\",\"delay\":" << num(opt.emu.delay) << ",\"jitter\":" << num(opt.emu.jitter)
-      << ",\"loss\":" << num(opt.emu.loss) << ",\"steps\":" << seq.steps.size();
-    say(0, "session", e.str(),
-        "session: sequence '" + seq.name + "' (" + std::to_string(seq.steps.size()) +
-            " steps) to " + opt.remote + " as station " + std::to_string(opt.station) +
-            (emulate ? " through link emulation delay " + num(opt.emu.delay) + " s jitter " +
-                           num(opt.emu.jitter) + " s loss " + num(opt.emu.loss)
-                     : ""));
+    e << "\"mode\":\"send\",\"sequence\":\"" << jsonEscape(seq.name) << "\",\"file\":\""
+      << jsonEscape(seq.file) << "\",\"steps\":" << seq.steps.size();
+    sl.sayStart(
+        e.str(),
+        "session: sequence '" + seq.name + "' (" + std::to_string(seq.steps.size()) + " steps)",
+        !opt.quiet);
   }
 
-  // Command ids: 1 = authority request, 2.. = steps, then the release.
+  // Command ids: 1 = authority request, 2.. = steps, then the release (and, if a handover is
+  // refused, a plain release after it).
   const std::uint32_t kAuthId = 1;
   const std::uint32_t first_step_id = 2;
   const std::uint32_t release_id = first_step_id + static_cast<std::uint32_t>(seq.steps.size());
+  const std::uint32_t plain_release_id = release_id + 1;
   std::size_t next_step = 0;
   bool granted = false, refused = false, released = false, release_sent = false;
+  bool plain_release_due = false;
   std::size_t results = 0;
   int exit_code = 0;
   bool failed_step = false;
   double last_progress = -1e9;
-  std::uint8_t buf[kMaxFrame + 64];
-  sockaddr_in from{};
 
   auto stepName = [&](std::uint32_t id) -> std::string {
     if (id >= first_step_id && id < release_id) return seq.steps[id - first_step_id].label;
     if (id == kAuthId) return "authority";
-    if (id == release_id) return "release";
+    if (id == release_id)
+      return opt.handover ? "handover to station " + std::to_string(opt.handover) : "release";
+    if (id == plain_release_id) return "release";
     return "?";
   };
   auto sendCommand = [&](MsgType t, std::uint32_t id, const PrimitiveCommand* pc,
                          const SimpleCommand* sc) {
-    port.now = now();
+    const double tx = sl.now();
     const SendStatus s =
-        pc ? st->sendPrimitive(t, *pc, port.now, port) : st->sendSimple(t, *sc, port.now, port);
+        pc ? st.sendPrimitive(t, *pc, tx, sl.port(tx)) : st.sendSimple(t, *sc, tx, sl.port(tx));
     if (s != SendStatus::kOk) return false;
-    std::ostringstream e;
-    e << "\"type\":\"" << toString(t) << "\",\"command_id\":" << id;
     std::string text =
         std::string("tx ") + toString(t) + " #" + std::to_string(id) + " " + stepName(id);
-    if (pc) {
-      std::uint8_t p[kMaxPayload];
-      const std::size_t n = encode(*pc, p, sizeof p);
-      e << ",\"step\":\"" << jsonEscape(stepName(id)) << "\",\"accept\":\""
-        << acceptNames(pc->accept_mask) << "\",\"payload_hex\":\"" << hex(p, n) << "\"";
-      text += " (accept " + acceptNames(pc->accept_mask) + ")";
-    }
-    say(port.now, "tx", e.str(), text);
+    if (pc) text += " (accept " + acceptNames(pc->accept_mask) + ")";
+    say(tx, "tx", txFields(t, id, pc, sc, stepName(id)), text);
     return true;
   };
 
   SimpleCommand req{kAuthId, 0};
   if (!sendCommand(MsgType::kAuthorityRequest, kAuthId, nullptr, &req)) return 2;
 
-  std::vector<std::uint8_t> b;
-  while (true) {
-    const double t = now();
-    if (t > opt.timeout) {
-      say(t, "timeout", "",
-          "timeout after " + num(opt.timeout) + " s: giving up (the remote keeps its state)");
-      return 4;
+  auto onMessage = [&](double t, const Message& m) {
+    StatusReport sr;
+    CommandReply cr;
+    ResultReport rr;
+    AuthorityNotice an;
+    if (m.header.type == MsgType::kStatus && decode(m, sr)) {
+      // Every report goes to the log; one a progress period is printed.
+      const bool print = t - last_progress >= opt.progress_period;
+      if (print) last_progress = t;
+      std::ostringstream txt;
+      const auto& s = sr.status;
+      const double f = s.contact_force.head<3>().norm();
+      txt << "status " << toString(sr.state);
+      if (sr.command_id) txt << " #" << sr.command_id << " " << stepName(sr.command_id);
+      char line[256];
+      std::snprintf(line, sizeof line,
+                    " seg=%s t=%.2f s |trDel p|=%.1f mm |F|=%.1f N nearest=%s %.2f queue=%u",
+                    toString(s.segment), s.time, s.trDel.translation().norm() * 1e3, f,
+                    toString(s.nearest_monitor), s.nearest_ratio, unsigned(sr.queue_depth));
+      txt << line;
+      sl.say(t, "status", statusReportJson(sr), txt.str(), print && !opt.quiet);
+    } else if (decode(m, cr)) {
+      std::string txt = std::string("reply #") + std::to_string(cr.command_id) + " " +
+                        stepName(cr.command_id) + ": " + toString(cr.code);
+      if (cr.code == ReplyCode::kInvalidParameters)
+        txt +=
+            std::string(" (") + toString(cr.error.field) + ": " + toString(cr.error.reason) + ")";
+      say(t, "reply", replyJson(cr), txt);
+      if (cr.command_id == kAuthId) {
+        granted = cr.code == ReplyCode::kAuthorityGranted;
+        refused = !granted;
+        if (refused) exit_code = 3;
+      } else if (cr.command_id == release_id && cr.code == ReplyCode::kBadHandoverTarget) {
+        // The other station is not there: release instead of keeping the authority.
+        plain_release_due = true;
+      } else if (cr.command_id == release_id || cr.command_id == plain_release_id) {
+        released = true;
+      } else if (cr.code != ReplyCode::kAccepted) {
+        exit_code = 3;
+        failed_step = true;
+        // Nothing further will run: the remaining steps are not sent.
+        results = seq.steps.size();
+      }
+    } else if (decode(m, rr)) {
+      std::string txt =
+          "result #" + std::to_string(rr.command_id) + " " + stepName(rr.command_id) + ": ";
+      if (rr.kind == ResultKind::kExecuted) {
+        char l[128];
+        std::snprintf(l, sizeof l, "%s after %.2f s (%u cycles)", toString(rr.result),
+                      rr.status.time, unsigned(rr.status.cycle));
+        txt += l;
+        const std::uint32_t idx = rr.command_id - first_step_id;
+        if (idx < seq.steps.size() && !(seq.steps[idx].accept_mask & resultBit(rr.result))) {
+          txt += " -- not accepted: the remote flushed the rest and holds";
+          failed_step = true;
+          if (exit_code == 0) exit_code = 1;
+        }
+      } else {
+        txt += toString(rr.kind);
+        if (rr.kind == ResultKind::kStartRefused)
+          txt +=
+              std::string(" (") + toString(rr.error.field) + ": " + toString(rr.error.reason) + ")";
+        failed_step = true;
+        if (exit_code == 0) exit_code = 1;
+      }
+      say(t, "result", resultJson(rr), txt);
+      if (rr.command_id >= first_step_id && rr.command_id < release_id) ++results;
+      if (failed_step && next_step < seq.steps.size()) {
+        // Steps never sent count as not run.
+        results += seq.steps.size() - next_step;
+        next_step = seq.steps.size();
+      }
+    } else if (decode(m, an)) {
+      say(t, "authority", authorityJson(an),
+          std::string("authority: ") + toString(an.event) + " by station " + std::to_string(an.by) +
+              ", holder now " +
+              (an.holder ? "station " + std::to_string(an.holder) : std::string("none")));
     }
-    port.now = t;
+  };
+
+  while (true) {
+    const double t = sl.now();
+    if (const int sig = StationLink::interrupted())
+      return sl.sayEnd(128 + sig, std::string("interrupted by ") +
+                                      (sig == SIGINT ? "SIGINT" : "SIGTERM") +
+                                      " (the remote keeps its state)");
+    if (t > opt.timeout)
+      return sl.sayEnd(
+          4, "timeout after " + num(opt.timeout) + " s: giving up (the remote keeps its state)");
     // Queue the steps as the window allows (after the authority was granted).
-    while (granted && !failed_step && next_step < seq.steps.size() && !st->link().windowFull()) {
+    while (granted && !failed_step && next_step < seq.steps.size() && !st.link().windowFull()) {
       PrimitiveCommand pc;
       pc.command_id = first_step_id + static_cast<std::uint32_t>(next_step);
       pc.accept_mask = seq.steps[next_step].accept_mask;
@@ -241,143 +271,19 @@ int sendSequence(const Sequence& seq, const SendOptions& opt) {
       ++next_step;
     }
     if (granted && !release_sent && results >= seq.steps.size()) {
-      SimpleCommand rel{release_id, 0};
+      SimpleCommand rel{release_id, opt.handover};
       release_sent = sendCommand(MsgType::kAuthorityRelease, release_id, nullptr, &rel);
     }
-    if ((released || refused) && st->link().unacked() == 0) break;
+    if (plain_release_due) {
+      SimpleCommand rel{plain_release_id, 0};
+      plain_release_due = !sendCommand(MsgType::kAuthorityRelease, plain_release_id, nullptr, &rel);
+    }
+    if ((released || refused) && st.link().unacked() == 0) break;
     if (refused) break;
-    // Network.
-    if (emulate) {
-      while (up.pop(t, b)) direct.send(kRemote, b.data(), b.size());
-    }
-    const long n = sock.recvFrom(buf, sizeof buf, from, 0.002);
-    if (n >= 0) {
-      if (emulate)
-        down.push(t, buf, static_cast<std::size_t>(n));
-      else {
-        b.assign(buf, buf + n);
-      }
-    }
-    auto handle = [&](const std::vector<std::uint8_t>& d) {
-      Message m;
-      bool got = false;
-      const DecodeStatus ds = st->onDatagram(d.data(), d.size(), t, m, got);
-      if (ds != DecodeStatus::kOk && ds != DecodeStatus::kDuplicate &&
-          ds != DecodeStatus::kReplayed) {
-        say(t, "rejected", std::string("\"reason\":\"") + toString(ds) + "\"",
-            std::string("rx rejected: ") + toString(ds));
-      }
-      if (got) {
-        StatusReport sr;
-        if (decode(m, sr) && t - last_progress >= opt.progress_period) {
-          last_progress = t;
-          std::ostringstream txt;
-          const auto& s = sr.status;
-          const double f = s.contact_force.head<3>().norm();
-          txt << "status " << toString(sr.state);
-          if (sr.command_id) txt << " #" << sr.command_id << " " << stepName(sr.command_id);
-          char line[256];
-          std::snprintf(line, sizeof line,
-                        " seg=%s t=%.2f s |trDel p|=%.1f mm |F|=%.1f N nearest=%s %.2f queue=%u",
-                        toString(s.segment), s.time, s.trDel.translation().norm() * 1e3, f,
-                        toString(s.nearest_monitor), s.nearest_ratio, unsigned(sr.queue_depth));
-          txt << line;
-          std::ostringstream e;
-          e << "\"state\":\"" << toString(sr.state) << "\",\"command_id\":" << sr.command_id
-            << ",\"authority\":" << int(sr.authority) << ",\"queue\":" << int(sr.queue_depth) << ","
-            << statusJson(s);
-          say(t, "status", e.str(), txt.str());
-        }
-      }
-      while (st->popDelivered(m)) {
-        CommandReply cr;
-        ResultReport rr;
-        AuthorityNotice an;
-        if (decode(m, cr)) {
-          std::ostringstream e;
-          e << "\"command_id\":" << cr.command_id << ",\"command\":\"" << toString(cr.command)
-            << "\",\"code\":\"" << toString(cr.code) << "\"";
-          std::string txt = std::string("reply #") + std::to_string(cr.command_id) + " " +
-                            stepName(cr.command_id) + ": " + toString(cr.code);
-          if (cr.code == ReplyCode::kInvalidParameters) {
-            txt += std::string(" (") + toString(cr.error.field) + ": " + toString(cr.error.reason) +
-                   ")";
-            e << ",\"field\":\"" << toString(cr.error.field) << "\",\"reason\":\""
-              << toString(cr.error.reason) << "\"";
-          }
-          say(t, "reply", e.str(), txt);
-          if (cr.command_id == kAuthId) {
-            granted = cr.code == ReplyCode::kAuthorityGranted;
-            refused = !granted;
-            if (refused) exit_code = 3;
-          } else if (cr.command_id == release_id) {
-            released = true;
-          } else if (cr.code != ReplyCode::kAccepted) {
-            exit_code = 3;
-            failed_step = true;
-            // Nothing further will run: the remaining steps are not sent.
-            results = seq.steps.size();
-          }
-        } else if (decode(m, rr)) {
-          std::ostringstream e;
-          e << "\"command_id\":" << rr.command_id << ",\"kind\":\"" << toString(rr.kind)
-            << "\",\"code\":\"" << toString(rr.result) << "\"," << statusJson(rr.status);
-          std::string txt =
-              "result #" + std::to_string(rr.command_id) + " " + stepName(rr.command_id) + ": ";
-          if (rr.kind == ResultKind::kExecuted) {
-            char l[128];
-            std::snprintf(l, sizeof l, "%s after %.2f s (%u cycles)", toString(rr.result),
-                          rr.status.time, unsigned(rr.status.cycle));
-            txt += l;
-            const std::uint32_t idx = rr.command_id - first_step_id;
-            if (idx < seq.steps.size() && !(seq.steps[idx].accept_mask & resultBit(rr.result))) {
-              txt += " -- not accepted: the remote flushed the rest and holds";
-              failed_step = true;
-              if (exit_code == 0) exit_code = 1;
-            }
-          } else {
-            txt += toString(rr.kind);
-            if (rr.kind == ResultKind::kStartRefused)
-              txt += std::string(" (") + toString(rr.error.field) + ": " +
-                     toString(rr.error.reason) + ")";
-            failed_step = true;
-            if (exit_code == 0) exit_code = 1;
-          }
-          say(t, "result", e.str(), txt);
-          if (rr.command_id >= first_step_id && rr.command_id < release_id) ++results;
-          if (failed_step && next_step < seq.steps.size()) {
-            // Steps never sent count as not run.
-            results += seq.steps.size() - next_step;
-            next_step = seq.steps.size();
-          }
-        } else if (decode(m, an)) {
-          std::ostringstream e;
-          e << "\"holder\":" << int(an.holder) << ",\"why\":\"" << toString(an.event)
-            << "\",\"by\":" << int(an.by);
-          say(t, "authority", e.str(),
-              std::string("authority: ") + toString(an.event) + " by station " +
-                  std::to_string(an.by) + ", holder now " +
-                  (an.holder ? "station " + std::to_string(an.holder) : std::string("none")));
-        }
-      }
-    };
-    if (emulate) {
-      while (down.pop(t, b)) handle(b);
-    } else if (n >= 0) {
-      handle(b);
-    }
-    st->poll(t, port);
+    sl.exchange(t, 0.002, [&](const Message& m) { onMessage(t, m); });
+    sl.poll(t);
   }
-  const auto& c = st->link().counters();
-  std::ostringstream e;
-  e << "\"tx_frames\":" << c.tx_frames << ",\"retransmissions\":" << c.retransmissions
-    << ",\"rx_rejected\":" << c.rx.rejected() << ",\"emu_dropped_up\":" << up.counters().dropped
-    << ",\"emu_dropped_down\":" << down.counters().dropped << ",\"exit\":" << exit_code;
-  say(now(), "end", e.str(),
-      "end: exit " + std::to_string(exit_code) + ", " + std::to_string(c.tx_frames) +
-          " frames sent, " + std::to_string(c.retransmissions) + " retransmissions, " +
-          std::to_string(c.rx.rejected()) + " received frames rejected");
-  return exit_code;
+  return sl.sayEnd(exit_code, exit_code == 0 ? "every step accepted" : "done");
 }
 
 int simulateKinematic(const Sequence& seq) {
@@ -459,6 +365,8 @@ int replayLog(const std::string& path, bool verify) {
   }
   std::string line;
   int lineno = 0, exit_code = 0, bad = 0;
+  bool ended = false;
+  std::map<std::string, int> events;  // records per event
   auto field = logField;
   while (std::getline(f, line)) {
     ++lineno;
@@ -468,8 +376,13 @@ int replayLog(const std::string& path, bool verify) {
       ++bad;
       continue;
     }
+    const std::string ev = field(line, "event");
+    ++events[ev];
     std::printf("[%8.2f s] %s\n", std::atof(t.c_str()), text.c_str());
-    if (field(line, "event") == "end") exit_code = std::atoi(field(line, "exit").c_str());
+    if (ev == "end") {
+      ended = true;
+      exit_code = std::atoi(field(line, "exit").c_str());
+    }
     const std::string ph = field(line, "payload_hex");
     if (verify && !ph.empty()) {
       // The logged command decodes and validates again: the log can be re-sent as it was.
@@ -483,6 +396,14 @@ int replayLog(const std::string& path, bool verify) {
                     pc.command_id);
       }
     }
+  }
+  std::printf("replay: %d records:", lineno - bad);
+  for (const auto& [ev, n] : events) std::printf(" %s %d", ev.c_str(), n);
+  std::printf("\n");
+  if (!ended) {
+    // Both stations write the end record on every way out short of being killed (SIGKILL).
+    std::printf("replay: no end record: the session log is incomplete\n");
+    if (verify) ++bad;
   }
   if (bad) return 2;
   return exit_code;
@@ -502,7 +423,9 @@ bool loadLoggedSequence(const std::string& path, Sequence& seq, std::string& err
     ++lineno;
     const std::string ev = logField(line, "event");
     if (ev == "session") {
-      seq.name = logField(line, "sequence") + " (re-sent from " + path + ")";
+      const std::string name = logField(line, "sequence");
+      seq.name = (name.empty() ? logField(line, "mode") + " session" : name) + " (re-sent from " +
+                 path + ")";
       continue;
     }
     const std::string ph = logField(line, "payload_hex");

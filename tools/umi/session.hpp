@@ -1,7 +1,8 @@
-// The operator station's session: one station's link to a remote site over UDP (optionally
-// through the link emulator in both directions), the command bookkeeping of a sequence, live
-// progress lines and the session log (JSON lines, one record per command and per telemetry
-// message; `gcmsc-umi replay` prints it back).
+// The operator station's sessions: `send` (a sequence) and `monitor` (the console), each one
+// station's link to a remote site over UDP through the same transport, link emulation and
+// session log (tools/umi/station_link.hpp: JSON lines, one record per command and per telemetry
+// message; `gcmsc-umi replay` prints either station's log back), with the command bookkeeping
+// and live progress lines of each.
 #pragma once
 
 #include <cstdint>
@@ -33,11 +34,21 @@ struct SendOptions {
   /// Station seconds per wall-clock second: with a remote paced likewise (gcmsc-sim --remote
   /// --speed K), delays, timeouts and the link's timers all run K times faster.
   double time_scale = 1.0;
+  /// send only: at the end hand control authority over to this station (0: release it). If
+  /// that station is not there (bad_handover_target) the authority is released instead.
+  std::uint8_t handover = 0;
 };
+
+/// Parses one option both `send` and `monitor` take (--remote --bind --key --log --station
+/// --delay --jitter --loss --dup --reorder --seed --timeout --time-scale --quiet) at argv[i],
+/// advancing i past its value. Returns 1 if it was one (opt set), 0 if argv[i] is not one of
+/// them, -1 if it was one with a bad or missing value (the message is printed; exit 2).
+int parseStationOption(int argc, char** argv, int& i, SendOptions& opt);
 
 /// Runs a sequence on a remote site. Returns the process exit code: 0 every step ran and ended
 /// with an accepted result; 1 a step ended otherwise (the rest were flushed); 2 bad options;
-/// 3 the remote refused (authority, parameters); 4 timeout or link lost.
+/// 3 the remote refused (authority, parameters); 4 timeout or link lost; 128 + the signal on
+/// SIGINT/SIGTERM. Every way out ends the session log with an "end" record.
 int sendSequence(const Sequence& seq, const SendOptions& opt);
 
 /// The operator console for dual local sites (tools/umi/console.cpp): one station's session
@@ -45,9 +56,13 @@ int sendSequence(const Sequence& seq, const SendOptions& opt);
 /// authority, and sends what the operator types on stdin (request, release [1|2] = release or
 /// hand over, send SEQ.toml, stop, abort, status, quit). A refusal is printed with its reply code
 /// (no_authority for a command from a station without authority). Uses remote, bind, key_file,
-/// station, log_file, timeout, progress_period, quiet (no status lines), time_scale; no link
-/// emulation. Returns 0 after quit or end of input (once everything sent is acknowledged),
-/// 2 bad options, 4 timeout.
+/// station, emu (link emulation, as send), log_file (the same JSON session log as send: every
+/// command sent, every reply, result, authority notice and status report received, ended by an
+/// "end" record also on link loss, end of input and Ctrl-C), timeout, progress_period, quiet (no
+/// status lines printed; they are still logged), time_scale. Returns 0 after quit or end of input
+/// once everything sent is acknowledged; 4 timeout, or quit/end of input while the link is lost
+/// with commands unacknowledged (after waiting link_timeout for it); 128 + the signal on
+/// SIGINT/SIGTERM; 2 bad options.
 int runConsole(const SendOptions& opt);
 
 /// Runs the sequence in order on the kinematic plant (host_sim/uplink/kinematic_plant.hpp),
@@ -64,5 +79,9 @@ bool loadLoggedSequence(const std::string& path, Sequence& seq, std::string& err
 int replayLog(const std::string& path, bool verify);
 
 std::string hex(const std::uint8_t* d, std::size_t n);
+/// A "tx" record's fields: type, command_id, and the encoded payload (payload_hex, step,
+/// accept) of a primitive or the name (what, handover_to) of a simple command.
+std::string txFields(uplink::MsgType t, std::uint32_t id, const uplink::PrimitiveCommand* pc,
+                     const uplink::SimpleCommand* sc, const std::string& name);
 
 }  // namespace gcmsc::umi

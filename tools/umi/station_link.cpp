@@ -1,0 +1,283 @@
+// What gcmsc-umi send and monitor share (see station_link.hpp).
+#include "tools/umi/station_link.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <sstream>
+
+#include "tools/umi/session.hpp"
+
+namespace gcmsc::umi {
+namespace {
+
+using namespace gcmsc::uplink;
+
+volatile std::sig_atomic_t g_signal = 0;
+extern "C" void onSignal(int sig) {
+  g_signal = sig;
+}
+
+double wallNow() {
+  using namespace std::chrono;
+  return duration<double>(steady_clock::now().time_since_epoch()).count();
+}
+
+bool anyImpairment(const linkemu::LinkEmuConfig& e) {
+  return e.delay > 0 || e.jitter > 0 || e.loss > 0 || e.dup > 0 || e.reorder > 0 || e.corrupt > 0;
+}
+
+}  // namespace
+
+std::string jsonEscape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '"' || c == '\\') {
+      o += '\\';
+      o += c;
+    } else if (c == '\n') {
+      o += "\\n";
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char b[8];
+      std::snprintf(b, sizeof b, "\\u%04x", c);
+      o += b;
+    } else {
+      o += c;
+    }
+  }
+  return o;
+}
+
+std::string num(double v) {
+  if (!std::isfinite(v)) return "null";  // the log is JSON: no nan/inf literals
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
+bool SessionLog::open(const std::string& path) {
+  if (path.empty()) return true;
+  f_.open(path);
+  return static_cast<bool>(f_);
+}
+
+void SessionLog::record(double t, const char* event, const std::string& fields,
+                        const std::string& text) {
+  if (!f_) return;
+  f_ << "{\"t\":" << num(t) << ",\"event\":\"" << event << "\"";
+  if (!fields.empty()) f_ << "," << fields;
+  f_ << ",\"text\":\"" << jsonEscape(text) << "\"}\n";
+  f_.flush();
+}
+
+std::string statusJson(const StatusBlock& s) {
+  std::ostringstream o;
+  o << "\"segment\":\"" << toString(s.segment) << "\",\"result\":\"" << toString(s.result)
+    << "\",\"cycle\":" << s.cycle << ",\"time\":" << num(s.time)
+    << ",\"segment_time\":" << num(s.segment_time) << ",\"nearest_monitor\":\""
+    << toString(s.nearest_monitor) << "\",\"nearest_ratio\":" << num(s.nearest_ratio)
+    << ",\"trdel_p_mm\":[" << num(s.trDel.translation().x() * 1e3) << ","
+    << num(s.trDel.translation().y() * 1e3) << "," << num(s.trDel.translation().z() * 1e3)
+    << "],\"contact_force\":[";
+  for (int i = 0; i < 6; ++i) o << (i ? "," : "") << num(s.contact_force(i));
+  o << "],\"q\":[";
+  for (int i = 0; i < 6; ++i) o << (i ? "," : "") << num(s.q(i));
+  o << "]";
+  return o.str();
+}
+
+std::string statusReportJson(const StatusReport& r) {
+  std::ostringstream e;
+  e << "\"state\":\"" << toString(r.state) << "\",\"command_id\":" << r.command_id
+    << ",\"authority\":" << int(r.authority) << ",\"queue\":" << int(r.queue_depth)
+    << ",\"links_alive\":" << int(r.links_alive) << "," << statusJson(r.status);
+  return e.str();
+}
+
+std::string replyJson(const CommandReply& r) {
+  std::ostringstream e;
+  e << "\"command_id\":" << r.command_id << ",\"command\":\"" << toString(r.command)
+    << "\",\"code\":\"" << toString(r.code) << "\"";
+  if (r.code == ReplyCode::kInvalidParameters)
+    e << ",\"field\":\"" << toString(r.error.field) << "\",\"reason\":\""
+      << toString(r.error.reason) << "\"";
+  return e.str();
+}
+
+std::string resultJson(const ResultReport& r) {
+  std::ostringstream e;
+  e << "\"command_id\":" << r.command_id << ",\"kind\":\"" << toString(r.kind) << "\",\"code\":\""
+    << toString(r.result) << "\"," << statusJson(r.status);
+  return e.str();
+}
+
+std::string authorityJson(const AuthorityNotice& a) {
+  std::ostringstream e;
+  e << "\"holder\":" << int(a.holder) << ",\"why\":\"" << toString(a.event)
+    << "\",\"by\":" << int(a.by);
+  return e.str();
+}
+
+StationLink::StationLink() {
+  port_.self = this;
+}
+StationLink::~StationLink() = default;
+
+void StationLink::EmuPort::send(std::uint8_t dst, const std::uint8_t* d, std::size_t n) {
+  if (self->emulate_)
+    self->up_->push(now, d, n);
+  else
+    self->direct_->send(dst, d, n);
+}
+
+bool StationLink::open(const SendOptions& opt) {
+  opt_ = &opt;
+  std::string err;
+  if (!host::sodiumInit()) {
+    std::fprintf(stderr, "gcmsc-umi: libsodium cannot be initialised\n");
+    return false;
+  }
+  const auto key = host::loadKeyFile(opt.key_file, err);
+  if (!key) {
+    std::fprintf(stderr, "gcmsc-umi: %s\n", err.c_str());
+    return false;
+  }
+  const auto remote = host::parseAddress(opt.remote, err);
+  const auto bind = remote ? host::parseAddress(opt.bind, err) : std::nullopt;
+  if (!remote || !bind) {
+    std::fprintf(stderr, "gcmsc-umi: %s\n", err.c_str());
+    return false;
+  }
+  if (const std::string e = linkemu::check(opt.emu); !e.empty()) {
+    std::fprintf(stderr, "gcmsc-umi: link emulation: %s\n", e.c_str());
+    return false;
+  }
+  sock_ = std::make_unique<host::UdpSocket>();
+  if (!sock_->open(*bind, err)) {
+    std::fprintf(stderr, "gcmsc-umi: %s\n", err.c_str());
+    return false;
+  }
+  if (!log_.open(opt.log_file)) {
+    std::fprintf(stderr, "gcmsc-umi: cannot write session log %s\n", opt.log_file.c_str());
+    return false;
+  }
+  mac_ = std::make_unique<host::SodiumMac>(*key);
+  // Retransmit above the emulated round trip; declare the link lost well above it.
+  LinkConfig lc;
+  const auto& e = opt.emu;
+  const double rtt = 2 * (e.delay + e.jitter + e.reorder * e.reorder_hold);
+  lc.rto = std::max(0.3, 1.25 * rtt + 0.2);
+  lc.link_timeout = std::max(20.0, 3 * rtt);
+  // Packet numbers continue above any earlier session under the same key (replay window).
+  const auto first_packet =
+      static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::microseconds>(
+                                     std::chrono::system_clock::now().time_since_epoch())
+                                     .count());
+  link_timeout_ = lc.link_timeout;
+  st_ = std::make_unique<Station>(opt.station, *mac_, lc, first_packet);
+  direct_ = std::make_unique<host::UdpStationPort>(*sock_, *remote);
+  emulate_ = anyImpairment(e);
+  linkemu::LinkEmuConfig upc = e, downc = e;
+  downc.seed = e.seed + 7919;  // each direction its own random stream
+  up_ = std::make_unique<linkemu::LinkEmu>(upc);
+  down_ = std::make_unique<linkemu::LinkEmu>(downc);
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  t0_ = wallNow();
+  return true;
+}
+
+double StationLink::now() const {
+  return (wallNow() - t0_) * opt_->time_scale;
+}
+
+DatagramPort& StationLink::port(double t) {
+  port_.now = t;
+  return port_;
+}
+
+void StationLink::exchange(double t, double wait_s, const std::function<void(const Message&)>& on) {
+  if (emulate_) {
+    while (up_->pop(t, b_)) direct_->send(kRemote, b_.data(), b_.size());
+  }
+  std::uint8_t buf[kMaxFrame + 64];
+  sockaddr_in from{};
+  const long n = sock_->recvFrom(buf, sizeof buf, from, wait_s);
+  auto handle = [&](const std::uint8_t* d, std::size_t len) {
+    Message m;
+    bool got = false;
+    const DecodeStatus ds = st_->onDatagram(d, len, t, m, got);
+    if (ds != DecodeStatus::kOk && ds != DecodeStatus::kDuplicate && ds != DecodeStatus::kReplayed)
+      say(t, "rejected", std::string("\"reason\":\"") + toString(ds) + "\"",
+          std::string("rx rejected: ") + toString(ds));
+    if (got) on(m);
+    while (st_->popDelivered(m)) on(m);
+  };
+  if (emulate_) {
+    if (n >= 0) down_->push(t, buf, static_cast<std::size_t>(n));
+    while (down_->pop(t, b_)) handle(b_.data(), b_.size());
+  } else if (n >= 0) {
+    handle(buf, static_cast<std::size_t>(n));
+  }
+}
+
+void StationLink::poll(double t) {
+  st_->poll(t, port(t));
+  const Link& l = st_->link();
+  if (!l.everHeard()) return;
+  const bool lost = !l.alive(t);
+  if (lost != lost_) {
+    lost_ = lost;
+    if (lost)
+      say(t, "link", "\"alive\":false",
+          "link lost: nothing authenticated from the remote for " + num(link_timeout_) + " s");
+    else
+      say(t, "link", "\"alive\":true", "link back: the remote is heard again");
+  }
+}
+
+void StationLink::say(double t, const char* event, const std::string& fields,
+                      const std::string& text, bool print) {
+  if (print) {
+    std::printf("[%8.2f s] %s\n", t, text.c_str());
+    std::fflush(stdout);
+  }
+  log_.record(t, event, fields, text);
+}
+
+void StationLink::sayStart(const std::string& fields, const std::string& text, bool print) {
+  const auto& e = opt_->emu;
+  std::ostringstream f;
+  f << fields << (fields.empty() ? "" : ",") << "\"station\":" << int(opt_->station)
+    << ",\"remote\":\"" << jsonEscape(opt_->remote) << "\",\"delay\":" << num(e.delay)
+    << ",\"jitter\":" << num(e.jitter) << ",\"loss\":" << num(e.loss) << ",\"dup\":" << num(e.dup)
+    << ",\"reorder\":" << num(e.reorder) << ",\"seed\":" << e.seed
+    << ",\"time_scale\":" << num(opt_->time_scale);
+  std::string t = text + " to " + opt_->remote + " as station " + std::to_string(opt_->station);
+  if (emulate_)
+    t += " through link emulation delay " + num(e.delay) + " s jitter " + num(e.jitter) +
+         " s loss " + num(e.loss);
+  say(0, "session", f.str(), t, print);
+}
+
+int StationLink::sayEnd(int exit_code, const std::string& why) {
+  const auto& c = st_->link().counters();
+  std::ostringstream e;
+  e << "\"tx_frames\":" << c.tx_frames << ",\"retransmissions\":" << c.retransmissions
+    << ",\"rx_rejected\":" << c.rx.rejected() << ",\"emu_dropped_up\":" << up_->counters().dropped
+    << ",\"emu_dropped_down\":" << down_->counters().dropped << ",\"exit\":" << exit_code
+    << ",\"why\":\"" << jsonEscape(why) << "\"";
+  say(now(), "end", e.str(),
+      "end: " + why + ", exit " + std::to_string(exit_code) + ", " + std::to_string(c.tx_frames) +
+          " frames sent, " + std::to_string(c.retransmissions) + " retransmissions, " +
+          std::to_string(c.rx.rejected()) + " received frames rejected");
+  return exit_code;
+}
+
+int StationLink::interrupted() {
+  return static_cast<int>(g_signal);
+}
+
+}  // namespace gcmsc::umi

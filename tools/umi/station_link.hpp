@@ -1,0 +1,108 @@
+// What `gcmsc-umi send` (session.cpp) and `gcmsc-umi monitor` (console.cpp) share, so that both
+// stations run the same code for it: one station's link to a remote site over UDP, through the
+// link emulator (tools/linkemu) in both directions when the options ask for any impairment
+// (--delay --jitter --loss --dup --reorder --seed), the link's timers derived from the emulated
+// round trip, the session log (JSON lines; `gcmsc-umi replay` prints it back) with the same
+// fields for every command and telemetry message, link-loss notes, and Ctrl-C/SIGTERM turned
+// into a flag so that an interrupted session still ends its log with an "end" record.
+#pragma once
+
+#include <cstdint>
+#include <fstream>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/uplink/messages.hpp"
+#include "core/uplink/station.hpp"
+#include "host_sim/uplink/sodium_mac.hpp"
+#include "host_sim/uplink/udp.hpp"
+#include "tools/linkemu/link_emu.hpp"
+
+namespace gcmsc::umi {
+
+struct SendOptions;
+
+std::string jsonEscape(const std::string& s);
+std::string num(double v);  ///< "%.6g"; "null" if not finite (JSON has no nan/inf)
+
+/// The session log: one JSON record a line, {"t":..,"event":..,<fields>,"text":..}, flushed
+/// after each record (a killed process leaves every record written before it).
+class SessionLog {
+ public:
+  bool open(const std::string& path);  ///< empty path: no log (true)
+  void record(double t, const char* event, const std::string& fields, const std::string& text);
+
+ private:
+  std::ofstream f_;
+};
+
+/// The JSON fields a logged message carries (without braces), the same in both stations' logs.
+std::string statusJson(const uplink::StatusBlock& s);
+std::string statusReportJson(const uplink::StatusReport& r);
+std::string replyJson(const uplink::CommandReply& r);
+std::string resultJson(const uplink::ResultReport& r);
+std::string authorityJson(const uplink::AuthorityNotice& a);
+
+/// One station's session transport: socket, station endpoint, link emulation, log.
+class StationLink {
+ public:
+  StationLink();
+  ~StationLink();
+  StationLink(const StationLink&) = delete;
+  StationLink& operator=(const StationLink&) = delete;
+
+  /// Key, addresses, emulation parameters, socket and log from opt. On failure prints why
+  /// (gcmsc-umi: ...) and returns false: the caller exits 2 with nothing sent. Installs the
+  /// SIGINT/SIGTERM handler (interrupted()).
+  bool open(const SendOptions& opt);
+
+  /// Station seconds since open() (opt.time_scale times the wall clock).
+  [[nodiscard]] double now() const;
+  uplink::Station& station() { return *st_; }
+  /// The port for the station's sends at time t: the emulated uplink, or the socket.
+  uplink::DatagramPort& port(double t);
+  [[nodiscard]] bool emulating() const { return emulate_; }
+
+  /// Sends due emulated uplink datagrams, waits up to wait_s for a datagram from the remote,
+  /// and gives every message due at t to on(): the status report of an unreliable frame and
+  /// each reliable message released in order. Rejected frames are logged ("rejected").
+  void exchange(double t, double wait_s, const std::function<void(const uplink::Message&)>& on);
+  /// The station's retransmissions, acks, heartbeats; notes link loss and its return in the
+  /// log ("link" records) once the remote has been heard.
+  void poll(double t);
+  [[nodiscard]] bool linkLost() const { return lost_; }
+  [[nodiscard]] double linkTimeout() const { return link_timeout_; }
+
+  /// A log record, printed as "[   t s] text" on stdout when print is set.
+  void say(double t, const char* event, const std::string& fields, const std::string& text,
+           bool print = true);
+  /// The "session" record: fields and text of the caller's, plus station, remote and link.
+  void sayStart(const std::string& fields, const std::string& text, bool print);
+  /// The "end" record with the link's counters; returns exit_code.
+  int sayEnd(int exit_code, const std::string& why);
+  /// The signal (SIGINT, SIGTERM) that asked this process to stop, or 0.
+  [[nodiscard]] static int interrupted();
+
+ private:
+  const SendOptions* opt_ = nullptr;
+  std::unique_ptr<uplink::host::SodiumMac> mac_;
+  std::unique_ptr<uplink::host::UdpSocket> sock_;
+  std::unique_ptr<uplink::host::UdpStationPort> direct_;
+  std::unique_ptr<uplink::Station> st_;
+  std::unique_ptr<linkemu::LinkEmu> up_, down_;
+  struct EmuPort final : uplink::DatagramPort {
+    StationLink* self = nullptr;
+    double now = 0;
+    void send(std::uint8_t dst, const std::uint8_t* d, std::size_t n) override;
+  } port_;
+  SessionLog log_;
+  bool emulate_ = false;
+  bool lost_ = false;
+  double link_timeout_ = 0;
+  double t0_ = 0;
+  std::vector<std::uint8_t> b_;
+};
+
+}  // namespace gcmsc::umi
