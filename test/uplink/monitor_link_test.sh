@@ -12,8 +12,8 @@
 #     request x2, authority request, start, authority release), a reply to each, the results of
 #     A's and B's primitives, the authority notices and the status telemetry, and the reply to
 #     B's request came at least the emulated round trip after it was sent;
-#  3. the log is complete when the session ends otherwise: SIGINT (exit 130, end record) and end
-#     of input after the remote disappeared (link lost, exit 4, end record).
+#  3. the log is complete when the session ends otherwise: SIGINT (monitor and send: exit 130,
+#     end record) and end of input after the remote disappeared (link lost, exit 4, end record).
 # Both stations and the remote run K = $SPEED times faster than the wall clock. About 15 s of
 # wall time.
 set -u
@@ -162,6 +162,15 @@ waitfor "$w/d.out" "status idle"
 kill -INT "$cpid"; wait "$cpid"; crc=$?; cpid=""
 check "SIGINT: the monitor ends with 130 and an end record" \
   "[ $crc = 130 ] && tail -1 '$w/c.jsonl' | grep -q '\"event\":\"end\".*\"exit\":130,\"why\":\"interrupted by SIGINT'"
+# send ends its log the same way (its request is never answered here: station 1's stream
+# restarted against a running remote, "Known limit" in docs/uplink.md; it waits)
+$umi send "$w/open.toml" --remote 127.0.0.1:$kport --key "$w/k1" --station 1 --delay 0.2 \
+  --time-scale $SPEED --log "$w/e.jsonl" --quiet &
+epid=$!
+waitfor "$w/e.jsonl" '"event":"tx"'
+kill -INT "$epid"; wait "$epid"; erc=$?
+check "SIGINT: send ends with 130 and an end record" \
+  "[ $erc = 130 ] && tail -1 '$w/e.jsonl' | grep -q '\"event\":\"end\".*\"exit\":130,\"why\":\"interrupted by SIGINT'"
 kill -KILL "$kpid"; wait "$kpid" 2>/dev/null; kpid=""
 waitfor "$w/d.out" "link lost"
 echo status >&6
