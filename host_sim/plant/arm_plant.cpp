@@ -73,9 +73,11 @@ Vec6 ArmPlant::ftTruth() const {
   Vec6 w;
   const double* f = sim_->sensorData(s_force_);
   const double* t = sim_->sensorData(s_torque_);
+  double fix[3];  // MuJoCo 2.2.2 misreads a weld's torque (MujocoSim::weldTorqueCorrection)
+  sim_->weldTorqueCorrection(site_sensor_, fix);
   for (int i = 0; i < 3; ++i) {
     w(i) = -f[i];
-    w(3 + i) = -t[i];
+    w(3 + i) = -(t[i] + fix[i]);
   }
   return w;
 }

@@ -161,6 +161,69 @@ const double* MujocoSim::qfrcPassive() const {
 const double* MujocoSim::sensorData(int s) const {
   return impl_->d->sensordata + impl_->m->sensor_adr[s];
 }
+namespace {
+bool inSubtree(const mjModel* m, int body, int root) {
+  for (int b = body; b > 0; b = m->body_parentid[b]) {
+    if (b == root) return true;
+  }
+  return root == 0;
+}
+}  // namespace
+
+void MujocoSim::weldTorqueCorrection(int site, double out[3]) const {
+  const mjModel* m = impl_->m;
+  const mjData* d = impl_->d;
+  out[0] = out[1] = out[2] = 0.0;
+  const int root = m->site_bodyid[site];
+  double delta[3] = {0.0, 0.0, 0.0};  // world torque: true minus what 2.2.2 put on the subtree
+  // The equality rows come first in efc, in equality order (as mj_rnePostConstraint walks them).
+  int i = 0;
+  while (i < d->ne) {
+    const int id = d->efc_id[i];
+    const int type = m->eq_type[id];
+    if (type == mjEQ_CONNECT) {
+      i += 3;
+      continue;
+    }
+    if (type != mjEQ_WELD) {
+      ++i;
+      continue;
+    }
+    const double* data = m->eq_data + mjNEQDATA * id;
+    const int b1 = m->eq_obj1id[id];
+    const int b2 = m->eq_obj2id[id];
+    const double* f = d->efc_force + i + 3;  // the rotational rows
+    // J_rot = torquescale/2 * imag(neg(q2) * (0, w) * q1 * relpose) as a matrix of w.
+    mjtNum q[4], q2n[4];
+    mju_mulQuat(q, d->xquat + 4 * b1, data + 6);
+    mju_negQuat(q2n, d->xquat + 4 * b2);
+    mjtNum jr[9];
+    for (int c = 0; c < 3; ++c) {
+      mjtNum ax[3] = {0.0, 0.0, 0.0};
+      ax[c] = 1.0;
+      mjtNum t2[4], t3[4];
+      mju_mulQuatAxis(t2, q2n, ax);
+      mju_mulQuat(t3, t2, q);
+      for (int r = 0; r < 3; ++r) jr[3 * r + c] = 0.5 * data[10] * t3[r + 1];
+    }
+    mjtNum tau[3];  // the torque the weld applies to body1 (body2 gets -tau)
+    mju_mulMatTVec(tau, jr, f, 3, 3);
+    // 2.2.2 applied +f to body1 and -f to body2 as world torques.
+    const bool in1 = b1 > 0 && inSubtree(m, b1, root);
+    const bool in2 = b2 > 0 && inSubtree(m, b2, root);
+    for (int k = 0; k < 3; ++k) {
+      const double err = tau[k] - f[k];
+      if (in1) delta[k] += err;
+      if (in2) delta[k] -= err;
+    }
+    i += 6;
+  }
+  // A torque sensor reads the subtree's cfrc_int, which counts cfrc_ext with a minus sign.
+  mjtNum dl[3];
+  mju_mulMatTVec(dl, d->site_xmat + 9 * site, delta, 3, 3);
+  for (int k = 0; k < 3; ++k) out[k] = -dl[k];
+}
+
 int MujocoSim::sensorDim(int s) const {
   return impl_->m->sensor_dim[s];
 }

@@ -58,6 +58,16 @@ class MujocoSim {
 
   /// Sensor data of sensor id s (dimension from the model).
   const double* sensorData(int s) const;
+  /// What a torque sensor at `site` misreads because of MuJoCo 2.2.2's weld bug, to be added to
+  /// its reading (site frame) [N m]: mj_rnePostConstraint puts a weld's three rotational
+  /// constraint forces into cfrc_ext as if they were a world torque, but the weld's rotational
+  /// Jacobian is torquescale/2 times the angular-velocity difference rotated into body2's frame
+  /// (engine_core_constraint.c), so the torque the weld really applies is J_rot^T f. A torque
+  /// sensor whose subtree holds one end of a weld thus reads that weld's torque doubled and
+  /// rotated (probe: test/host_sim/weld_sensor_test.cpp). Exact for the same forward's
+  /// efc_force and poses; zero without active welds. (Fixed upstream after 2.2.2; Debian 12
+  /// ships 2.2.2.)
+  void weldTorqueCorrection(int site, double out[3]) const;
   int sensorDim(int s) const;
 
   Eigen::Isometry3d bodyPose(int body) const;

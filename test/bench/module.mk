@@ -4,3 +4,10 @@
 BENCH_ARM := $(HOST)/bench/gcmsc_arm_bench
 $(eval $(call host_prog,$(BENCH_ARM),$(wildcard test/bench/*.cpp),$(CORE_LIB) $(HOSTPORT_LIB),$(KDL_LIBS) $(BENCH_LIBS)))
 BENCH_BINS += $(BENCH_ARM)
+
+# host_sim's speed (issue 4 item 8): the whole stack on the door tasks, and mj_step alone on the
+# door scene with parts of the model removed (test/bench/plant/plant_bench.cpp). Run from the
+# repository root.
+BENCH_PLANT := $(HOST)/bench/gcmsc_plant_bench
+$(eval $(call host_prog,$(BENCH_PLANT),test/bench/plant/plant_bench.cpp,$(HOST)/lib/libgcmsc_simrun.a $(HOST)/lib/libgcmsc_executive.a $(HOST)/lib/libgcmsc_taskfile.a $(HOST)/lib/libgcmsc_simenvs.a $(HOST)/lib/libgcmsc_simplant.a $(HOST)/lib/libgcmsc_cansim.a $(HOST)/lib/libgcmsc_candrv.a $(CORE_LIB) $(HOSTPORT_LIB),-lmujoco -ltomlplusplus $(BENCH_LIBS)))
+BENCH_BINS += $(BENCH_PLANT)

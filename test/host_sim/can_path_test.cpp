@@ -39,7 +39,11 @@ TEST(CanPath, DoorOpenAutoEndsLikeTheDirectPath) {
   EXPECT_EQ(c.code, d.code);
   EXPECT_TRUE(c.can_fault.empty()) << c.can_fault;
   // Same schedule: the CAN path runs one bus cycle per servo tick plus the enable sequence.
-  EXPECT_EQ(c.cycles, d.cycles);
+  // The stop comes when trDel's angle falls below endAngErr (0.1 deg); it approaches it slowly
+  // (about 0.095 deg at rest, the door's weight moment through the springs), so the CAN path's
+  // one-period torque delay moves the crossing: 1,420 against 1,440 cycles with the door of
+  // host_sim/envs/README.md. 50 cycles (0.5 s of 14 s) bounds that.
+  EXPECT_NEAR(static_cast<double>(c.cycles), static_cast<double>(d.cycles), 50.0);
   EXPECT_GE(c.can_cycles, static_cast<std::uint32_t>(std::lround(c.sim_s / 0.001)));
   // Tolerance. Quantization on the wire (drivers/devices/protocol.hpp): encoder 2 pi / 2^20
   // rad (half LSB 3.0e-6 rad per joint; six joints at <= 1 m from the knob: <= 18 um at the
