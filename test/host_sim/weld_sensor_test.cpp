@@ -35,9 +35,9 @@ std::string weldXml(bool gripper_first) {
   const std::string weld = gripper_first ? R"(<weld body1="gripper" body2="payload")"
                                          : R"(<weld body1="payload" body2="gripper")";
   return std::string(kHead) + "      </body>\n    </body>\n" +
-         "    <body name=\"payload\" pos=\"0 0 1\" euler=\"0.3 1.1 -0.4\"><freejoint/>" +
-         kPayload + "</body>\n  </worldbody>\n  <equality>" + weld +
-         " solref=\"0.004 1\"/></equality>\n" + kSensors + "</mujoco>\n";
+         "    <body name=\"payload\" pos=\"0 0 1\" euler=\"0.3 1.1 -0.4\"><freejoint/>" + kPayload +
+         "</body>\n  </worldbody>\n  <equality>" + weld + " solref=\"0.004 1\"/></equality>\n" +
+         kSensors + "</mujoco>\n";
 }
 
 struct Reading {

@@ -58,9 +58,11 @@ std::string doorMjcf() {
 enum Strip : unsigned { kFriction = 1, kWeld = 2, kCompliance = 4 };
 
 std::string stripped(std::string xml, unsigned what) {
-  if (what & kFriction) xml = std::regex_replace(xml, std::regex("frictionloss=\"[^\"]*\""), "frictionloss=\"0\"");
+  if (what & kFriction)
+    xml = std::regex_replace(xml, std::regex("frictionloss=\"[^\"]*\""), "frictionloss=\"0\"");
   if (what & kWeld) xml = std::regex_replace(xml, std::regex("<weld[^>]*/>"), "");
-  if (what & kCompliance) xml = std::regex_replace(xml, std::regex("[^\n]*<joint name=\"grip_[^\n]*\n"), "");
+  if (what & kCompliance)
+    xml = std::regex_replace(xml, std::regex("[^\n]*<joint name=\"grip_[^\n]*\n"), "");
   return xml;
 }
 
@@ -114,16 +116,16 @@ void WholeStack(benchmark::State& state, const char* task, bool direct) {
   state.SetLabel(result);
 }
 
-BENCHMARK_CAPTURE(MujocoStep, door/full, 0u);
-BENCHMARK_CAPTURE(MujocoStep, door/no_friction, unsigned{kFriction});
-BENCHMARK_CAPTURE(MujocoStep, door/no_weld, unsigned{kWeld});
-BENCHMARK_CAPTURE(MujocoStep, door/no_compliance, unsigned{kCompliance});
-BENCHMARK_CAPTURE(MujocoStep, door/bare_arm, unsigned{kFriction | kWeld | kCompliance});
-BENCHMARK_CAPTURE(WholeStack, door_open_auto_nosprings/can, "door_open_auto_nosprings", false)
+BENCHMARK_CAPTURE(MujocoStep, door / full, 0u);
+BENCHMARK_CAPTURE(MujocoStep, door / no_friction, unsigned{kFriction});
+BENCHMARK_CAPTURE(MujocoStep, door / no_weld, unsigned{kWeld});
+BENCHMARK_CAPTURE(MujocoStep, door / no_compliance, unsigned{kCompliance});
+BENCHMARK_CAPTURE(MujocoStep, door / bare_arm, unsigned{kFriction | kWeld | kCompliance});
+BENCHMARK_CAPTURE(WholeStack, door_open_auto_nosprings / can, "door_open_auto_nosprings", false)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(WholeStack, door_open_auto_nosprings/direct, "door_open_auto_nosprings", true)
+BENCHMARK_CAPTURE(WholeStack, door_open_auto_nosprings / direct, "door_open_auto_nosprings", true)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(WholeStack, door_open_auto/can, "door_open_auto", false)
+BENCHMARK_CAPTURE(WholeStack, door_open_auto / can, "door_open_auto", false)
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace
