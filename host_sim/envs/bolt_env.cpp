@@ -61,6 +61,8 @@ double wrapHex(double a) {
 
 class BoltEnv : public TaskEnv {
  public:
+  /// The head's pose is computed from headRef() (world) in the force law, not read from MuJoCo.
+  bool placeableAtArm() const override { return false; }
   explicit BoltEnv(const BoltSpec& s) : spec_(s) {
     friction_.k = s.stick_k_nm_rad;
     friction_.c = s.stick_c_nms_rad;

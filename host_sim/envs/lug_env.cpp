@@ -175,6 +175,8 @@ class LugEnv : public TaskEnv {
     }
   }
 
+  void setGripper(const std::string& action) override { action_ = action; }
+
   void start(MujocoSim& sim) override {
     t0_ = sim.time();
     q0_ = sim.qpos()[adr_[0]];

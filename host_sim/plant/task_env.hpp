@@ -30,6 +30,14 @@ class TaskEnv {
   /// The primitive has started (after the settle): e.g. the gripper begins its close or open
   /// action from here.
   virtual void start(MujocoSim& sim) { (void)sim; }
+  /// The gripper action of the primitives started from now on ("none", "close", "open"; the
+  /// factory's EnvOptions::gripper until then). A world description (host_sim/sim/world.hpp)
+  /// sets it per primitive; scenes without a gripper drive ignore it.
+  virtual void setGripper(const std::string& action) { (void)action; }
+  /// False if the scene keeps world-fixed geometry in its run-time force laws, so that it
+  /// cannot be built around an arm carried over from another scene (SimRunner
+  /// RunOptions::start_q places the scene's world bodies relative to the arm's T6 there).
+  virtual bool placeableAtArm() const { return true; }
   /// Called before every plant step: writes the environment's own forces (qfrc_applied or
   /// xfrc_applied entries it owns).
   virtual void applyForces(MujocoSim& sim) { (void)sim; }

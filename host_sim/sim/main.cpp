@@ -8,18 +8,22 @@
 // gcmsc-sim SCENE.toml --remote --key1 FILE [--key2 FILE] [--listen HOST:PORT] [--speed K]
 //     [--status-period S] [--link-timeout S] [--rto S] [--delay S] [--jitter S] [--loss P]
 //     [--seed N] [--exit-after S] [--direct] [--out DIR]
+// gcmsc-sim --remote --world WORLD.toml [the same options]
 // Remote mode (host_sim/sim/remote.cpp, docs/uplink.md): a remote site over UDP on this plant;
-// SCENE.toml gives the scene (env, [scene], gripper), the stations send the primitives.
+// SCENE.toml gives the scene (env, [scene], gripper; the hand controller at rest), or
+// WORLD.toml the remote's world (host_sim/sim/world.hpp: the scene, gripper action and operator
+// script of each primitive); the stations send the primitives.
 #include <cstdio>
 #include <cstdlib>
 #include <string>
 
 #include "host_sim/sim/remote.hpp"
 #include "host_sim/sim/runner.hpp"
+#include "host_sim/sim/world.hpp"
 #include "tools/taskfile/taskfile.hpp"
 
 int main(int argc, char** argv) {
-  std::string path, out, can_log;
+  std::string path, out, can_log, world_file;
   bool direct = false, remote = false;
   double period_ms = 0.0;
   gcmsc::sim::RemoteOptions ro;
@@ -66,6 +70,8 @@ int main(int argc, char** argv) {
       ro.emu.seed = static_cast<std::uint64_t>(seed);
     } else if (a == "--exit-after")
       ok = num(ro.exit_after) && ro.exit_after >= 0;
+    else if (a == "--world")
+      ok = text(world_file);
     else
       is_remote_opt = false;
     if (is_remote_opt) {
@@ -100,7 +106,8 @@ int main(int argc, char** argv) {
           "       gcmsc-sim SCENE.toml --remote --key1 FILE [--key2 FILE] [--listen HOST:PORT]\n"
           "                 [--speed K] [--status-period S] [--link-timeout S] [--rto S]\n"
           "                 [--delay S] [--jitter S] [--loss P] [--seed N] [--exit-after S]\n"
-          "                 [--direct] [--out DIR]\n");
+          "                 [--direct] [--out DIR]\n"
+          "       gcmsc-sim --remote --world WORLD.toml --key1 FILE [the same options]\n");
       return 0;
     } else if (path.empty() && a.rfind("--", 0) != 0) {
       path = a;
@@ -108,6 +115,33 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "gcmsc-sim: unexpected argument '%s'\n", a.c_str());
       return 2;
     }
+  }
+  if (remote_opt && !remote) {
+    std::fprintf(stderr, "gcmsc-sim: --listen, --key1, --speed, --world, ... need --remote\n");
+    return 2;
+  }
+  if (remote && !world_file.empty()) {
+    if (!path.empty()) {
+      std::fprintf(stderr,
+                   "gcmsc-sim: --world gives the remote's scenes: no SCENE.toml as well ('%s')\n",
+                   path.c_str());
+      return 2;
+    }
+    const auto w = gcmsc::sim::loadWorld(world_file);
+    if (!w.ok()) {
+      std::fprintf(stderr, "%sgcmsc-sim: invalid world file, nothing simulated\n",
+                   w.errorText().c_str());
+      return 2;
+    }
+    if (!can_log.empty() || period_ms > 0) {
+      std::fprintf(stderr,
+                   "gcmsc-sim: --remote runs the stations' parameter sets: no --can-log or "
+                   "--cartesian-period-ms\n");
+      return 2;
+    }
+    ro.direct = direct;
+    ro.out_dir = out;
+    return gcmsc::sim::runRemote(*w.world, ro);
   }
   if (path.empty()) {
     std::fprintf(stderr,
@@ -121,10 +155,6 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "gcmsc-sim: invalid task file, nothing simulated\n");
     return 2;
   }
-  if (remote_opt && !remote) {
-    std::fprintf(stderr, "gcmsc-sim: --listen, --key1, --speed, ... need --remote\n");
-    return 2;
-  }
   if (remote) {
     if (!can_log.empty() || period_ms > 0) {
       std::fprintf(stderr,
@@ -134,7 +164,7 @@ int main(int argc, char** argv) {
     }
     ro.direct = direct;
     ro.out_dir = out;
-    return gcmsc::sim::runRemote(*loaded.task, ro);
+    return gcmsc::sim::runRemote(gcmsc::sim::worldOfScene(*loaded.task), ro);
   }
   if (direct && !can_log.empty()) {
     std::fprintf(stderr, "gcmsc-sim: --can-log needs the CAN path, not --direct\n");

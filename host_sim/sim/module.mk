@@ -1,5 +1,8 @@
 # host_sim/sim/: the gcmsc-sim runner (library + program) and `make sim`.
-SIMRUN_SRCS := host_sim/sim/runner.cpp
+SIMRUN_SRCS := host_sim/sim/runner.cpp host_sim/sim/world.cpp
+# world.cpp reads world files with toml++ (tools/taskfile/module.mk's TOML_CFLAGS, spelled out:
+# that file is included after this one).
+$(call host_obj,host_sim/sim/world.cpp): FLAGS_host_sim += -DTOML_HEADER_ONLY=0 -DTOML_SHARED_LIB=1
 SIMRUN_LIB := $(HOST)/lib/libgcmsc_simrun.a
 $(eval $(call host_lib,$(SIMRUN_LIB),$(SIMRUN_SRCS)))
 SIM_BIN := $(HOST)/bin/gcmsc-sim

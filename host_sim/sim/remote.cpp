@@ -1,10 +1,12 @@
 // gcmsc-sim --remote: the remote site of the uplink (docs/uplink.md) on host_sim's MuJoCo plant.
-// core's RemoteSite (the same object the board runs) drives a SimRunner: commands from the
-// stations start primitives with their parameter sets on one persistent plant, one after the
-// other; the remote ticks once per Cartesian cycle after the primitive's step, in lockstep with
-// the plant. Its clock is the plant's simulated time since the end of the settle; --speed K paces
-// it to K times the wall clock (the stations must run their clocks K times faster too:
-// gcmsc-umi send --time-scale K), so an 8 s round trip costs 8/K s of wall time.
+// core's RemoteSite (the same object the board runs) drives a WorldRunner (world.hpp): commands
+// from the stations start primitives with their parameter sets, one after the other, on the
+// remote's own simulated world (its scenes, gripper actions and hand-controller scripts per
+// primitive; a SCENE.toml is a world of one scene, the hand controller at rest); the remote ticks
+// once per Cartesian cycle after the primitive's step, in lockstep with the plant. Its clock is the
+// plant's simulated time since the end of the settle; --speed K paces it to K times the wall clock
+// (the stations must run their clocks K times faster too: gcmsc-umi send --time-scale K), so an 8 s
+// round trip costs 8/K s of wall time.
 #include "host_sim/sim/remote.hpp"
 
 #include <chrono>
@@ -13,10 +15,12 @@
 #include <cstdlib>
 #include <memory>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "core/uplink/remote_site.hpp"
 #include "host_sim/sim/runner.hpp"
+#include "host_sim/sim/world.hpp"
 #include "host_sim/uplink/sodium_mac.hpp"
 #include "host_sim/uplink/udp.hpp"
 #include "tools/linkemu/link_emu.hpp"
@@ -36,26 +40,38 @@ double wallNow() {
 
 using namespace gcmsc::uplink;
 
-/// The remote's PrimitiveHost: the runner's primitive on the MuJoCo plant.
+/// The remote's PrimitiveHost: the world runner's primitive on the MuJoCo plant.
 class RunnerHost final : public PrimitiveHost {
  public:
-  explicit RunnerHost(SimRunner& r) : r_(r) {}
+  explicit RunnerHost(WorldRunner& r) : r_(r) {}
   [[nodiscard]] ValidationError start(const GcmscParams& p) override {
     // The previous primitive's final status, for the result line printed after this tick.
     prev_ = r_.status();
+    prev_env_ = r_.envValue();
+    prev_unit_ = r_.progress().env_unit;
     started_ = true;
-    return r_.start(p);
+    const ValidationError e = r_.start(p);
+    if (!r_.lastChange().empty()) change_ = r_.lastChange();
+    return e;
   }
+  /// The scene change of the last start (printed by the loop), then cleared.
+  std::string takeChange() { return std::exchange(change_, std::string()); }
   void abort(GcmscResult cause) override { r_.abort(cause); }
   [[nodiscard]] const GcmscStatus& status() const override { return r_.status(); }
   /// The status of the primitive that ended last: the one before a start() during the tick
   /// (then cleared), else the current one.
   const GcmscStatus& ended() const { return started_ ? prev_ : r_.status(); }
+  /// Its environment value and unit (the scene may have changed since).
+  double endedEnv() const { return started_ ? prev_env_ : r_.envValue(); }
+  const std::string& endedUnit() const { return started_ ? prev_unit_ : r_.progress().env_unit; }
   void clearStarted() { started_ = false; }
 
  private:
-  SimRunner& r_;
+  WorldRunner& r_;
   GcmscStatus prev_;
+  double prev_env_ = 0.0;
+  std::string prev_unit_;
+  std::string change_;
   bool started_ = false;
 };
 
@@ -80,7 +96,7 @@ int fail(const std::string& msg) {
 
 }  // namespace
 
-int runRemote(const taskfile::Task& scene_task, const RemoteOptions& o) {
+int runRemote(const World& world, const RemoteOptions& o) {
   if (!(o.speed > 0)) return fail("--speed must be > 0");
   if (const std::string e = linkemu::check(o.emu); !e.empty()) return fail(e);
   if (o.key1.empty()) return fail("--key1 FILE is required");
@@ -96,16 +112,14 @@ int runRemote(const taskfile::Task& scene_task, const RemoteOptions& o) {
   host::UdpSocket sock;
   if (!addr || !sock.open(*addr, err)) return fail(err);
 
-  // The scene of the remote site: the task file's env, [scene] and gripper. Its [operator]
-  // script is not used: a station's commands carry no hand-controller input, so the simulated
-  // hand controller stays at rest (dead man held).
-  taskfile::Task scene = scene_task;
-  scene.operator_script = taskfile::OperatorScript{};
+  // The remote site's world is its own configuration (a world file, or SCENE.toml's env,
+  // [scene] and gripper with the hand controller at rest): a station's commands carry only
+  // parameter sets, no scene and no hand-controller input.
   RunOptions ro;
   ro.direct = o.direct;
   ro.out_dir = o.out_dir;
   ro.max_sim_time_s = 1e12;  // the primitives' own time limits end them
-  SimRunner runner(scene, ro);
+  WorldRunner runner(world, ro);
   if (!runner.setup()) {
     std::fprintf(stderr, "gcmsc-sim --remote: %s: %s\n", runner.progress().result.c_str(),
                  runner.progress().error.c_str());
@@ -131,11 +145,20 @@ int runRemote(const taskfile::Task& scene_task, const RemoteOptions& o) {
   }
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
-  std::printf(
-      "gcmsc-sim --remote: listening on %s (scene '%s' from %s, MuJoCo plant, %s path, speed "
-      "%gx real time)\n",
-      host::toString(*addr).c_str(), scene.env.c_str(), scene.file.c_str(),
-      o.direct ? "direct" : "CAN", o.speed);
+  const taskfile::Task& first = *world.parts.front().scene;
+  if (world.file.empty()) {
+    std::printf(
+        "gcmsc-sim --remote: listening on %s (scene '%s' from %s, MuJoCo plant, %s path, speed "
+        "%gx real time)\n",
+        host::toString(*addr).c_str(), first.env.c_str(), first.file.c_str(),
+        o.direct ? "direct" : "CAN", o.speed);
+  } else {
+    std::printf(
+        "gcmsc-sim --remote: listening on %s (world '%s' from %s, %zu parts, first scene '%s', "
+        "MuJoCo plant, %s path, speed %gx real time)\n%s",
+        host::toString(*addr).c_str(), world.name.c_str(), world.file.c_str(), world.parts.size(),
+        first.env.c_str(), o.direct ? "direct" : "CAN", o.speed, world.describe().c_str());
+  }
   std::fflush(stdout);
 
   const double sim0 = runner.time();
@@ -162,8 +185,9 @@ int runRemote(const taskfile::Task& scene_task, const RemoteOptions& o) {
   while (!g_stop) {
     if (!runner.tick()) continue;  // not a Cartesian cycle: the plant only
     if (runner.faulted()) {
-      std::printf("gcmsc-sim --remote: the simulation diverged (%s); stopping\n",
-                  runner.finish().error.c_str());
+      const std::string why =
+          runner.faultText().empty() ? runner.finish().error : runner.faultText();
+      std::printf("gcmsc-sim --remote: the simulation diverged (%s); stopping\n", why.c_str());
       rc = 3;
       break;
     }
@@ -185,10 +209,12 @@ int runRemote(const taskfile::Task& scene_task, const RemoteOptions& o) {
       results_seen = remote->counters().results;
       const GcmscStatus& st = host.ended();
       std::printf("[%8.2f s] result #%u: %s after %.2f s (%u cycles), env %.3f %s\n", now,
-                  running_id, toString(st.result), st.time, unsigned(st.cycle), runner.envValue(),
-                  runner.progress().env_unit.c_str());
+                  running_id, toString(st.result), st.time, unsigned(st.cycle), host.endedEnv(),
+                  host.endedUnit().c_str());
     }
     host.clearStarted();
+    if (const std::string c = host.takeChange(); !c.empty())
+      std::printf("[%8.2f s] world %s\n", now, c.c_str());
     if (remote->state() != last_state || remote->currentCommand() != running_id) {
       last_state = remote->state();
       running_id = remote->currentCommand();

@@ -5,7 +5,7 @@
 
 #include "core/uplink/remote_site.hpp"
 #include "tools/linkemu/link_emu.hpp"
-#include "tools/taskfile/taskfile.hpp"
+#include "host_sim/sim/world.hpp"
 
 namespace gcmsc::sim {
 
@@ -20,8 +20,10 @@ struct RemoteOptions {
   std::string out_dir;         ///< log.csv of every primitive, result.json of the last
 };
 
-/// Serves the stations until SIGINT/SIGTERM or exit_after. Exit code: 0 stopped, 2 bad options
-/// or keys or address, 3 the simulation diverged, 4 the scene could not be built.
-int runRemote(const taskfile::Task& scene, const RemoteOptions& opt);
+/// Serves the stations until SIGINT/SIGTERM or exit_after, on the simulated world `world` (a
+/// world file, or worldOfScene(SCENE.toml)). Exit code: 0 stopped, 2 bad options or keys or
+/// address, 3 the simulation diverged (or a scene change failed), 4 the scene could not be
+/// built.
+int runRemote(const World& world, const RemoteOptions& opt);
 
 }  // namespace gcmsc::sim

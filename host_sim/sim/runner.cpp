@@ -18,6 +18,7 @@
 #include "host_sim/can/can_rig.hpp"
 #include "host_sim/can/candump_log.hpp"
 #include "host_sim/envs/envs.hpp"
+#include "host_sim/envs/scene_util.hpp"
 
 namespace gcmsc::sim {
 
@@ -84,6 +85,45 @@ void writeResult(const std::string& dir, const std::string& json) {
     std::fclose(f);
   }
 }
+
+/// A scene built around an arm carried over from another scene (RunOptions::start_q): the arm
+/// starts at q, and the scene's world bodies sit in a body at D = T6(q) T6(q_scene)^-1, so they
+/// are placed relative to T6(q) as the scene places them relative to T6 at its own start
+/// posture. Everything else is the scene's own.
+class AnchoredEnv final : public TaskEnv {
+ public:
+  AnchoredEnv(std::unique_ptr<TaskEnv> in, const ArmModel<6>& arm, const JointVec<6>& q)
+      : in_(std::move(in)), q_(q) {
+    d_ = forwardKinematics(arm, q) * forwardKinematics(arm, in_->startJoints()).inverse();
+  }
+  const char* name() const override { return in_->name(); }
+  JointVec<6> startJoints() const override { return q_; }
+  SceneSpec scene(const ArmModel<6>& arm) const override {
+    SceneSpec s = in_->scene(arm);
+    if (!s.worldbody_xml.empty()) {
+      s.worldbody_xml = "    <body name=\"world_anchor\" " + posQuat(d_) + ">\n" + s.worldbody_xml +
+                        "    </body>\n";
+    }
+    return s;
+  }
+  bool bind(MujocoSim& sim, std::string* error) override { return in_->bind(sim, error); }
+  void setInitialState(MujocoSim& sim) override { in_->setInitialState(sim); }
+  void beginHold(MujocoSim& sim) override { in_->beginHold(sim); }
+  void hold(MujocoSim& sim) override { in_->hold(sim); }
+  void start(MujocoSim& sim) override { in_->start(sim); }
+  void setGripper(const std::string& action) override { in_->setGripper(action); }
+  bool placeableAtArm() const override { return in_->placeableAtArm(); }
+  void applyForces(MujocoSim& sim) override { in_->applyForces(sim); }
+  double env(const MujocoSim& sim) const override { return in_->env(sim); }
+  const char* envUnit() const override { return in_->envUnit(); }
+  double loadMass(const ArmModel<6>& arm) const override { return in_->loadMass(arm); }
+  Vec3 loadCom(const ArmModel<6>& arm) const override { return in_->loadCom(arm); }
+
+ private:
+  std::unique_ptr<TaskEnv> in_;
+  JointVec<6> q_;
+  Transform d_ = Transform::Identity();
+};
 
 }  // namespace
 
@@ -184,8 +224,10 @@ struct SimRunner::Impl {
   std::unique_ptr<hostsim::CandumpLogger> can_logger;
   std::FILE* can_log = nullptr;
   std::int64_t t_ns = 0;  // bus time of the next SYNC
-  // The scripted operator moves the hand controller from its home posture (tasks/README.md).
+  // The scripted operator moves the hand controller from its home posture (tasks/README.md):
+  // the scene task's [operator] script, or the one setOperator() gave.
   const JointVec<6> hand0 = handControllerHome();
+  taskfile::OperatorScript op;
   std::unique_ptr<JointServo<6>> servo;
   std::chrono::steady_clock::time_point wall0;
   SimFault fault = SimFault::kNone;
@@ -219,7 +261,7 @@ struct SimRunner::Impl {
   bool pending = false;
   Sample pending_smp;
 
-  Impl(const taskfile::Task& t, const RunOptions& o) : task(t), opt(o) {
+  Impl(const taskfile::Task& t, const RunOptions& o) : task(t), opt(o), op(t.operator_script) {
     period =
         opt.cartesian_period_s > 0.0 ? opt.cartesian_period_s : task.params.system.cartesianPeriod;
   }
@@ -235,7 +277,7 @@ struct SimRunner::Impl {
   // Sensors of one servo cycle. CAN path: SYNC, devices sample the plant, drivers decode;
   // returns true when CanSupervisor reports a typed fault that concerns the primitive.
   bool sense(double t_task, Sample& smp) {
-    const JointVec<6> hand_q = hand0 + task.operator_script.offsetAt(t_task);
+    const JointVec<6> hand_q = hand0 + op.offsetAt(t_task);
     if (!rig) {
       smp.q = plant->measuredJoints();
       smp.ft = plant->ftReading();
@@ -343,6 +385,16 @@ bool SimRunner::Impl::setup() {
     rr.error = err;
     rr.result = "env_unavailable";
     return false;
+  }
+  if (opt.start_q) {
+    if (!env->placeableAtArm()) {
+      rr.error = std::string("scene '") + env->name() +
+                 "' cannot be built around an arm carried over from another scene (its force "
+                 "laws use world-fixed geometry)";
+      rr.result = "env_unavailable";
+      return false;
+    }
+    env = std::make_unique<AnchoredEnv>(std::move(env), arm, *opt.start_q);
   }
   plant = ArmPlant::create(arm, *env, defaultPlantSpec(), &err);
   if (!plant) {
@@ -576,8 +628,7 @@ void SimRunner::Impl::frameTask() {
       in.hand = smp.hand;
       in.hand_valid = smp.hand_ok;
       in.hand_age = smp.hand_age;
-      in.operator_stop =
-          task.operator_script.stop_time.has_value() && t_task >= *task.operator_script.stop_time;
+      in.operator_stop = op.stop_time.has_value() && t_task >= *op.stop_time;
       res = prim->step(in, out);
       if (opt.on_cartesian) opt.on_cartesian(in, out, res);
       ++rr.cycles;
@@ -681,6 +732,15 @@ bool SimRunner::setup() {
 }
 ValidationError SimRunner::start(const GcmscParams& p) {
   return impl_->start(p);
+}
+void SimRunner::setOperator(const taskfile::OperatorScript& script) {
+  impl_->op = script;
+}
+void SimRunner::setGripper(const std::string& action) {
+  impl_->env->setGripper(action);
+}
+JointVec<6> SimRunner::armJoints() const {
+  return impl_->plant->trueJoints();
 }
 void SimRunner::abort(GcmscResult cause) {
   impl_->prim->abort(cause);

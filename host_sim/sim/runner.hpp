@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "core/gcmsc/gcmsc.hpp"
@@ -50,6 +51,12 @@ struct RunOptions {
   /// outputs and result.
   std::function<void(const GcmscParams&, const JointVec<6>& q_start)> on_start;
   std::function<void(const GcmscInputs&, const GcmscOutputs&, GcmscResult)> on_cartesian;
+  /// An arm carried over from another scene (a world's scene change, world.hpp): the arm starts
+  /// at these joints [rad] instead of the scene's start posture, and the scene's world bodies
+  /// are placed relative to the arm's T6 there exactly as they are to T6 at the scene's own
+  /// start posture (a simulation convenience: host_sim/envs/README.md, "Worlds"). Refused
+  /// (env_unavailable) for a scene that is not TaskEnv::placeableAtArm().
+  std::optional<JointVec<6>> start_q;
 };
 
 struct RunResult {
@@ -102,6 +109,16 @@ class SimRunner {
   /// Starts p from the current measured joints (Gcmsc::start; trSensor from the plant). The
   /// first successful start biases the F/T sensor with p's massProp. Error: nothing moved.
   [[nodiscard]] ValidationError start(const GcmscParams& p);
+  /// The hand-controller script of the primitives started from now on (the scene task's
+  /// [operator] until then): what the scripted operator does at the simulated hand controller,
+  /// offsets at the primitive's own time.
+  void setOperator(const taskfile::OperatorScript& script);
+  /// The gripper action ("none", "close", "open") of the primitives started from now on
+  /// (TaskEnv::setGripper; the scene task's [task] gripper until then).
+  void setGripper(const std::string& action);
+  /// The arm's joint angles now [rad] (the plant's true state: what a scene change carries
+  /// over).
+  [[nodiscard]] JointVec<6> armJoints() const;
   /// Ends the running primitive with cause (Gcmsc::abort).
   void abort(GcmscResult cause);
   /// One servo period. True if it was a Cartesian cycle (the primitive stepped, or would

@@ -1,17 +1,17 @@
 // gcmsc-umi, the operator station (the paper's User Macro Interface, local site).
 //
 //   gcmsc-umi check SEQ.toml                 load, expand macros, apply overrides, validate
-//   gcmsc-umi simulate SEQ.toml [--plant mujoco|kinematic] [--scene TASK.toml] [--direct]
-//             [--out DIR] [--no-plot]     predicted results before sending: mujoco (default)
-//             runs the sequence on host_sim's MuJoCo plant through gcmsc-sim's runner, as
-//             gcmsc-sim --remote does, with a plot; kinematic runs the real core on
-//             host_sim/uplink's ideal kinematic plant (no contact forces)
+//   gcmsc-umi simulate SEQ.toml [--plant mujoco|kinematic] [--scene TASK.toml | --world W.toml]
+//             [--direct] [--out DIR] [--no-plot]     predicted results before sending: mujoco
+//             (default) runs the sequence on host_sim's MuJoCo plant through gcmsc-sim's runner,
+//             as gcmsc-sim --remote [--world W.toml] does, with a plot; kinematic runs the real
+//             core on host_sim/uplink's ideal kinematic plant (no contact forces)
 //   gcmsc-umi send SEQ.toml --remote HOST:PORT --key KEYFILE [--station 1|2] [--log FILE]
 //             [--delay S] [--jitter S] [--loss P] [--dup P] [--reorder P] [--seed N]
 //             [--timeout S] [--bind HOST:PORT] [--quiet] [--time-scale K] [--handover 1|2]
 //             (--handover N: hand control authority over to station N at the end)
-//             [--predict [--scene TASK.toml] [--direct] [--out DIR]]   simulate first (as
-//             simulate); nothing is sent unless every step is predicted to be accepted
+//             [--predict [--scene TASK.toml | --world W.toml] [--direct] [--out DIR]]   simulate
+//             first (as simulate); nothing is sent unless every step is predicted to be accepted
 //   gcmsc-umi resend LOG --remote HOST:PORT --key KEYFILE [send options]
 //             send the primitives a session log sent (its logged payloads) again
 //   gcmsc-umi monitor --remote HOST:PORT --key KEYFILE [--station 1|2] [--log FILE]
@@ -47,13 +47,15 @@ int usage(const char* msg = nullptr) {
   std::fprintf(
       stderr,
       "usage: gcmsc-umi check SEQ.toml\n"
-      "       gcmsc-umi simulate SEQ.toml [--plant mujoco|kinematic] [--scene TASK.toml]\n"
-      "                 [--direct] [--out DIR] [--no-plot]\n"
+      "       gcmsc-umi simulate SEQ.toml [--plant mujoco|kinematic]\n"
+      "                 [--scene TASK.toml | --world WORLD.toml] [--direct] [--out DIR] "
+      "[--no-plot]\n"
       "       gcmsc-umi send SEQ.toml --remote HOST:PORT --key KEYFILE [--station 1|2]\n"
       "                 [--log FILE] [--delay S] [--jitter S] [--loss P] [--dup P]\n"
       "                 [--reorder P] [--seed N] [--timeout S] [--bind HOST:PORT] [--quiet]\n"
       "                 [--time-scale K] [--handover 1|2]\n"
-      "                 [--predict [--scene TASK.toml] [--direct] [--out DIR]]\n"
+      "                 [--predict [--scene TASK.toml | --world WORLD.toml] [--direct] [--out "
+      "DIR]]\n"
       "       gcmsc-umi resend LOG --remote HOST:PORT --key KEYFILE [send options]\n"
       "       gcmsc-umi monitor --remote HOST:PORT --key KEYFILE [--station 1|2] [--log FILE]\n"
       "                 [--timeout S] [--bind HOST:PORT] [--quiet] [--time-scale K]\n"
@@ -162,6 +164,8 @@ int main(int argc, char** argv) {
         plant = argv[++i];
       else if (a == "--scene" && i + 1 < argc)
         po.scene_file = argv[++i];
+      else if (a == "--world" && i + 1 < argc)
+        po.world_file = argv[++i];
       else if (a == "--out" && i + 1 < argc)
         po.out_dir = argv[++i];
       else if (a == "--direct")
@@ -172,8 +176,11 @@ int main(int argc, char** argv) {
         return usage((std::string("unexpected argument ") + a).c_str());
     }
     if (plant != "mujoco" && plant != "kinematic") return usage("--plant is mujoco or kinematic");
-    if (plant == "kinematic" && (!po.scene_file.empty() || !po.out_dir.empty() || po.direct))
-      return usage("--scene, --out and --direct are for --plant mujoco");
+    if (plant == "kinematic" &&
+        (!po.scene_file.empty() || !po.world_file.empty() || !po.out_dir.empty() || po.direct))
+      return usage("--scene, --world, --out and --direct are for --plant mujoco");
+    if (!po.scene_file.empty() && !po.world_file.empty())
+      return usage("--scene or --world, not both");
     if (const int rc = load(file, seq)) return rc;
     printSequence(seq);
     if (plant == "mujoco") return umi::simulateMujoco(seq, po);
@@ -206,6 +213,9 @@ int main(int argc, char** argv) {
       } else if (a == "--scene" && cmd == "send") {
         if (!(v = val("--scene"))) return 2;
         po.scene_file = v;
+      } else if (a == "--world" && cmd == "send") {
+        if (!(v = val("--world"))) return 2;
+        po.world_file = v;
       } else if (a == "--direct" && cmd == "send") {
         po.direct = true;
       } else if (a == "--out" && cmd == "send") {
@@ -228,8 +238,11 @@ int main(int argc, char** argv) {
       return umi::sendSequence(seq, opt);
     }
     if (const int rc = load(file, seq)) return rc;
-    if (!predict && (!po.scene_file.empty() || po.direct || !po.out_dir.empty()))
-      return usage("--scene, --direct and --out go with --predict");
+    if (!predict &&
+        (!po.scene_file.empty() || !po.world_file.empty() || po.direct || !po.out_dir.empty()))
+      return usage("--scene, --world, --direct and --out go with --predict");
+    if (!po.scene_file.empty() && !po.world_file.empty())
+      return usage("--scene or --world, not both");
     if (predict) {
       // Simulate before send: only a sequence whose every step is predicted to end with an
       // accepted result is sent.

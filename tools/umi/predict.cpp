@@ -9,6 +9,7 @@
 
 #include "core/uplink/messages.hpp"
 #include "host_sim/sim/runner.hpp"
+#include "host_sim/sim/world.hpp"
 
 namespace gcmsc::umi {
 namespace {
@@ -67,34 +68,60 @@ bool plot(const std::string& csv, const std::string& png, const std::string& tit
 }  // namespace
 
 int simulateMujoco(const Sequence& seq, const PredictOptions& opt) {
-  std::optional<taskfile::Task> scene;
-  if (!opt.scene_file.empty()) {
-    const auto r = taskfile::loadFile(opt.scene_file);
-    if (!r.ok()) {
-      std::fprintf(stderr, "%sgcmsc-umi simulate: --scene: invalid task file\n",
-                   r.errorText().c_str());
-      return 2;
-    }
-    scene = *r.task;
-  } else if (!seq.steps.empty()) {
-    scene = seq.steps.front().task;
-  } else {
+  if (seq.steps.empty()) {
     std::fprintf(stderr, "gcmsc-umi simulate: the sequence has no steps\n");
     return 2;
   }
-  // A remote site has one scene: every step must be a task of it.
-  for (std::size_t i = 0; i < seq.steps.size(); ++i) {
-    if (seq.steps[i].task.env != scene->env) {
-      std::fprintf(stderr,
-                   "gcmsc-umi simulate: step %zu (%s) is a task of env '%s', the scene is '%s' "
-                   "(%s): one remote site has one scene\n",
-                   i + 1, seq.steps[i].label.c_str(), seq.steps[i].task.env.c_str(),
-                   scene->env.c_str(), scene->file.c_str());
+  std::optional<sim::World> world;
+  if (!opt.world_file.empty()) {
+    // The remote's own world (gcmsc-sim --remote --world): each step runs in its part's scene.
+    auto w = sim::loadWorld(opt.world_file);
+    if (!w.ok()) {
+      std::fprintf(stderr, "%sgcmsc-umi simulate: --world: invalid world file\n",
+                   w.errorText().c_str());
       return 2;
     }
+    world = std::move(*w.world);
+    for (std::size_t i = 0; i < seq.steps.size(); ++i) {
+      if (seq.steps[i].task.env != world->envAt(i)) {
+        std::fprintf(stderr,
+                     "gcmsc-umi simulate: step %zu (%s) is a task of env '%s', but the world "
+                     "(%s) has scene '%s' live for primitive %zu: the sequence does not fit "
+                     "this remote's world\n",
+                     i + 1, seq.steps[i].label.c_str(), seq.steps[i].task.env.c_str(),
+                     opt.world_file.c_str(), world->envAt(i).c_str(), i + 1);
+        return 2;
+      }
+    }
+  } else {
+    std::optional<taskfile::Task> scene;
+    if (!opt.scene_file.empty()) {
+      const auto r = taskfile::loadFile(opt.scene_file);
+      if (!r.ok()) {
+        std::fprintf(stderr, "%sgcmsc-umi simulate: --scene: invalid task file\n",
+                     r.errorText().c_str());
+        return 2;
+      }
+      scene = *r.task;
+    } else {
+      scene = seq.steps.front().task;
+    }
+    // A remote site started with SCENE.toml has one scene: every step must be a task of it.
+    for (std::size_t i = 0; i < seq.steps.size(); ++i) {
+      if (seq.steps[i].task.env != scene->env) {
+        std::fprintf(stderr,
+                     "gcmsc-umi simulate: step %zu (%s) is a task of env '%s', the scene is '%s' "
+                     "(%s): one remote site has one scene unless it runs a world description "
+                     "(--world, host_sim/envs/README.md \"Worlds\")\n",
+                     i + 1, seq.steps[i].label.c_str(), seq.steps[i].task.env.c_str(),
+                     scene->env.c_str(), scene->file.c_str());
+        return 2;
+      }
+    }
+    // As gcmsc-sim SCENE.toml --remote: the hand controller rests (the commands carry no
+    // script; worldOfScene has none).
+    world = sim::worldOfScene(*scene);
   }
-  // As gcmsc-sim --remote: the commands carry no hand-controller script.
-  scene->operator_script = taskfile::OperatorScript{};
   const std::string out = opt.out_dir.empty() ? seq.name + "-predict" : opt.out_dir;
   if (!makeDirs(out)) {
     std::fprintf(stderr, "gcmsc-umi simulate: cannot create %s\n", out.c_str());
@@ -111,9 +138,16 @@ int simulateMujoco(const Sequence& seq, const PredictOptions& opt) {
   sim::RunOptions ro;
   ro.direct = opt.direct;
   ro.max_sim_time_s = 1e12;  // the primitives' own time limits end them
-  sim::SimRunner runner(*scene, ro);
-  std::printf("predict: scene '%s' from %s, MuJoCo plant, %s path\n", scene->env.c_str(),
-              scene->file.c_str(), opt.direct ? "direct" : "CAN");
+  sim::WorldRunner runner(*world, ro);
+  const taskfile::Task& first = *world->parts.front().scene;
+  if (opt.world_file.empty()) {
+    std::printf("predict: scene '%s' from %s, MuJoCo plant, %s path\n", first.env.c_str(),
+                first.file.c_str(), opt.direct ? "direct" : "CAN");
+  } else {
+    std::printf("predict: world '%s' from %s, %zu parts, MuJoCo plant, %s path\n%s",
+                world->name.c_str(), world->file.c_str(), world->parts.size(),
+                opt.direct ? "direct" : "CAN", world->describe().c_str());
+  }
   if (!runner.setup()) {
     std::printf("predict: the scene cannot be built: %s (%s)\n", runner.progress().result.c_str(),
                 runner.progress().error.c_str());
@@ -127,6 +161,12 @@ int simulateMujoco(const Sequence& seq, const PredictOptions& opt) {
     const double ts = runner.time() - t0;
     if (i > 0) boundaries.push_back(ts);
     const ValidationError e = runner.start(s.task.params);
+    if (!runner.lastChange().empty())
+      std::printf("predict: world %s\n", runner.lastChange().c_str());
+    if (runner.faulted()) {
+      std::printf("predict %zu %s: %s\n", i + 1, s.label.c_str(), runner.faultText().c_str());
+      return 4;
+    }
     if (!e.ok()) {
       std::printf("predict %zu %s: start refused (%s: %s); the rest would be flushed\n", i + 1,
                   s.label.c_str(), toString(e.field), toString(e.reason));
@@ -145,8 +185,9 @@ int simulateMujoco(const Sequence& seq, const PredictOptions& opt) {
       f << line;
     }
     if (runner.faulted()) {
-      std::printf("predict %zu %s: the simulation diverged (%s)\n", i + 1, s.label.c_str(),
-                  runner.finish().error.c_str());
+      std::printf(
+          "predict %zu %s: the simulation diverged (%s)\n", i + 1, s.label.c_str(),
+          runner.faultText().empty() ? runner.finish().error.c_str() : runner.faultText().c_str());
       return 4;
     }
     const GcmscStatus& st = runner.status();

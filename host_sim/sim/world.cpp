@@ -1,0 +1,299 @@
+// World descriptions of the simulated remote site (see world.hpp).
+#include "host_sim/sim/world.hpp"
+
+#include <filesystem>
+#include <set>
+#include <utility>
+
+#include <toml++/toml.h>
+
+#include "host_sim/envs/envs.hpp"
+
+namespace gcmsc::sim {
+namespace fs = std::filesystem;
+
+const WorldPart& World::part(std::size_t k) const {
+  return parts[k < parts.size() ? k : parts.size() - 1];
+}
+
+const std::string& World::envAt(std::size_t k) const {
+  if (k >= parts.size()) k = parts.size() - 1;
+  for (std::size_t i = k + 1; i-- > 0;) {
+    if (parts[i].scene) return parts[i].scene->env;
+  }
+  return parts.front().scene->env;  // parts[0] always has a scene
+}
+
+std::string World::describe() const {
+  std::string s;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    const WorldPart& p = parts[i];
+    s += "part " + std::to_string(i + 1) + " " + p.name + ": ";
+    if (p.scene)
+      s += "scene " + p.scene->env + " (" + p.scene->file + (i ? ", arm carried over)" : ")");
+    else
+      s += "scene " + envAt(i) + " goes on";
+    s += ", gripper " + p.gripper;
+    s += p.operator_file.empty() ? ", hand controller at rest"
+                                 : ", operator script of " + p.operator_file;
+    s += "\n";
+  }
+  s += "(primitives after part " + std::to_string(parts.size()) + " run as part " +
+       std::to_string(parts.size()) + ")\n";
+  return s;
+}
+
+std::string WorldLoad::errorText() const {
+  std::string s;
+  for (const auto& e : errors) s += e + "\n";
+  return s;
+}
+
+namespace {
+
+EnvOptions envOptionsOf(const taskfile::Task& t) {
+  EnvOptions eo;
+  eo.task = t.name;
+  eo.gripper = t.gripper;
+  for (const auto& kv : t.scene) eo.scene[kv.first] = kv.second.value;
+  return eo;
+}
+
+class WorldLoader {
+ public:
+  explicit WorldLoader(std::string file) : file_(std::move(file)) {}
+
+  std::string where(const toml::source_region& r) const {
+    return file_ + ":" + std::to_string(r.begin.line) + ":" + std::to_string(r.begin.column);
+  }
+  void error(const toml::node& n, const std::string& msg) {
+    errors_.push_back(where(n.source()) + ": " + msg);
+  }
+  void error(const std::string& msg) { errors_.push_back(file_ + ": " + msg); }
+  bool checkKeys(const toml::table& t, const std::set<std::string>& allowed, const char* what) {
+    bool ok = true;
+    for (auto&& [k, v] : t) {
+      if (!allowed.count(std::string(k.str()))) {
+        error(v, std::string(what) + ": unknown key '" + std::string(k.str()) + "'");
+        ok = false;
+      }
+    }
+    return ok;
+  }
+  std::optional<taskfile::Task> task(const toml::node& at, const std::string& rel,
+                                     const fs::path& dir, const char* what) {
+    fs::path p = rel;
+    if (p.is_relative()) p = dir / p;
+    const auto l = taskfile::loadFile(p.lexically_normal().string());
+    if (!l.ok()) {
+      std::string msg = l.errorText();
+      while (!msg.empty() && msg.back() == '\n') msg.pop_back();
+      error(at, std::string(what) + ": the task file is not valid:\n  " + msg);
+      return std::nullopt;
+    }
+    return l.task;
+  }
+
+  WorldLoad run() {
+    WorldLoad res;
+    toml::table root;
+    try {
+      root = toml::parse_file(file_);
+    } catch (const toml::parse_error& e) {
+      errors_.push_back(where(e.source()) + ": " + std::string(e.description()));
+      res.errors = errors_;
+      return res;
+    }
+    checkKeys(root, {"world", "part"}, "world file");
+    World w;
+    w.file = file_;
+    fs::path dir = fs::path(file_).parent_path();
+    if (const auto* t = root.get_as<toml::table>("world")) {
+      checkKeys(*t, {"name", "task_dir", "notes"}, "[world]");
+      if (const auto* n = t->get_as<std::string>("name")) w.name = n->get();
+      if (const auto* d = t->get_as<std::string>("task_dir")) {
+        const fs::path dp = d->get();
+        dir = dp.is_relative() ? dir / dp : dp;
+      }
+    } else {
+      error("missing [world] table (name, task_dir)");
+    }
+    const auto* parts = root.get_as<toml::array>("part");
+    if (!parts || parts->empty()) error("no [[part]] entries: a world has at least one scene");
+    if (parts) {
+      for (auto&& n : *parts) {
+        const auto* t = n.as_table();
+        if (!t) {
+          error(n, "[[part]] must be a table");
+          continue;
+        }
+        const std::size_t k = w.parts.size();
+        if (!checkKeys(*t, {"name", "scene", "gripper", "operator", "notes"}, "part")) continue;
+        WorldPart p;
+        const auto* nm = t->get_as<std::string>("name");
+        p.name = nm ? nm->get() : "part " + std::to_string(k + 1);
+        const std::string label = "part " + std::to_string(k + 1) + " (" + p.name + ")";
+        if (const auto* sc = t->get_as<std::string>("scene")) {
+          p.scene = task(*sc, sc->get(), dir, (label + ": scene").c_str());
+          if (!p.scene) continue;
+          p.gripper = p.scene->gripper;
+          // Built once without MuJoCo: a bad [scene] key or value is reported here.
+          std::string err;
+          const auto env = makeEnv(p.scene->env, envOptionsOf(*p.scene), &err);
+          if (!env) {
+            error(*sc, label + ": scene '" + p.scene->env + "': " + err);
+            continue;
+          }
+          if (k > 0 && !env->placeableAtArm()) {
+            error(*sc, label + ": scene '" + p.scene->env +
+                           "' cannot follow another scene (its force laws use world-fixed "
+                           "geometry, so it cannot be built around a carried-over arm); it can "
+                           "only be the first part's");
+            continue;
+          }
+        } else if (t->get("scene")) {
+          error(*t->get("scene"), label + ": scene: a task file name (\"file.toml\")");
+          continue;
+        } else if (k == 0) {
+          error(n, label + ": the first part needs `scene = \"TASK.toml\"` (where the arm starts)");
+          continue;
+        }
+        if (const auto* g = t->get("gripper")) {
+          const auto* gs = g->as_string();
+          if (!gs || (gs->get() != "none" && gs->get() != "close" && gs->get() != "open")) {
+            error(*g, label + ": gripper: one of \"none\", \"close\", \"open\"");
+            continue;
+          }
+          p.gripper = gs->get();
+        }
+        if (const auto* o = t->get("operator")) {
+          const auto* os = o->as_string();
+          if (!os) {
+            error(*o, label + ": operator: a task file name (\"file.toml\")");
+            continue;
+          }
+          const auto ot = task(*o, os->get(), dir, (label + ": operator").c_str());
+          if (!ot) continue;
+          if (ot->operator_script.segments.empty() && !ot->operator_script.stop_time) {
+            error(*o, label + ": operator: " + ot->file + " has no [operator] script");
+            continue;
+          }
+          p.op = ot->operator_script;
+          p.operator_file = ot->file;
+        }
+        w.parts.push_back(std::move(p));
+      }
+    }
+    res.errors = errors_;
+    if (errors_.empty()) res.world = std::move(w);
+    return res;
+  }
+
+ private:
+  std::string file_;
+  std::vector<std::string> errors_;
+};
+
+}  // namespace
+
+WorldLoad loadWorld(const std::string& path) {
+  return WorldLoader(path).run();
+}
+
+World worldOfScene(const taskfile::Task& scene) {
+  World w;
+  w.name = scene.name;
+  WorldPart p;
+  p.name = scene.name;
+  p.scene = scene;
+  p.gripper = scene.gripper;
+  w.parts.push_back(std::move(p));
+  return w;
+}
+
+WorldRunner::WorldRunner(World world, const RunOptions& opt)
+    : world_(std::move(world)), opt_(opt) {}
+WorldRunner::~WorldRunner() = default;
+
+bool WorldRunner::setup() {
+  scene_ = &*world_.parts.front().scene;
+  RunOptions o = opt_;
+  o.start_q.reset();
+  r_ = std::make_unique<SimRunner>(*scene_, o);
+  r_->setOperator(taskfile::OperatorScript{});  // the hand controller rests until a part's start
+  scenes_ = 1;
+  return r_->setup();
+}
+
+ValidationError WorldRunner::start(const GcmscParams& p) {
+  change_.clear();
+  // A set that would be refused changes nothing (no scene change either).
+  const ValidationError ve = validate(p);
+  if (!ve.ok()) return ve;
+  if (!fault_.empty()) return ValidationError{ParamField::kNone, ParamReason::kOutOfRange, -1};
+  const WorldPart& part = world_.part(started_);
+  if (started_ > 0 && started_ < world_.parts.size() && part.scene) {
+    // Scene change: the arm is carried over into the part's scene, built around it.
+    const JointVec<6> q = r_->armJoints();
+    t_off_ += r_->time();
+    (void)r_->finish();
+    RunOptions o = opt_;
+    o.start_q = q;
+    ++scenes_;
+    if (!opt_.out_dir.empty()) o.out_dir = opt_.out_dir + "/scene" + std::to_string(scenes_);
+    scene_ = &*part.scene;
+    r_ = std::make_unique<SimRunner>(*scene_, o);
+    r_->setOperator(taskfile::OperatorScript{});
+    if (!r_->setup()) {
+      fault_ = "part " + std::to_string(started_ + 1) + " (" + part.name + "): scene '" +
+               scene_->env + "' could not be built around the arm: " + r_->progress().result +
+               ": " + r_->progress().error;
+      return ValidationError{ParamField::kNone, ParamReason::kOutOfRange, -1};
+    }
+    change_ = "part " + std::to_string(started_ + 1) + " " + part.name + ": new scene '" +
+              scene_->env + "' from " + scene_->file +
+              ", built around the arm (settled 0.5 s, sensor biased again)";
+  }
+  r_->setOperator(part.op);
+  r_->setGripper(part.gripper);
+  const ValidationError e = r_->start(p);
+  if (e.ok()) ++started_;
+  return e;
+}
+
+void WorldRunner::abort(GcmscResult cause) {
+  r_->abort(cause);
+}
+bool WorldRunner::tick() {
+  return r_->tick();
+}
+bool WorldRunner::running() const {
+  return fault_.empty() && r_->running();
+}
+bool WorldRunner::faulted() const {
+  return !fault_.empty() || r_->faulted();
+}
+std::string WorldRunner::faultText() const {
+  if (!fault_.empty()) return fault_;
+  return r_->progress().error;
+}
+double WorldRunner::time() const {
+  return t_off_ + r_->time();
+}
+double WorldRunner::envValue() const {
+  return r_->envValue();
+}
+const GcmscStatus& WorldRunner::status() const {
+  return r_->status();
+}
+const RunResult& WorldRunner::progress() const {
+  return r_->progress();
+}
+RunResult WorldRunner::finish() {
+  return r_->finish();
+}
+const std::string& WorldRunner::sceneEnv() const {
+  return scene_->env;
+}
+
+}  // namespace gcmsc::sim
