@@ -26,7 +26,7 @@ check "keygen refuses to overwrite" "[ $rc = 2 ] && grep -q exists '$w/e'"
 # sequence files
 $umi check $ex/oru_changeout.toml >"$w/c" 2>&1; rc=$?
 check "check: paper ORU change-out sequence" "[ $rc = 0 ] && grep -c 'tasks/paper' '$w/c' | grep -qx 5"
-check "check: macro labels and overrides shown" "grep -q 'move/move' '$w/c' && grep -q 'override trajectory.timeVelVal = 2' '$w/c'"
+check "check: macro labels and overrides shown" "grep -q 'move/move' '$w/c' && grep -q 'override trajectory.timeVelVal = 4' '$w/c'"
 cat >"$w/bad1.toml" <<'T'
 [sequence]
 name = "bad"
