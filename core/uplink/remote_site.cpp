@@ -166,6 +166,8 @@ void RemoteSite::handle(std::uint8_t src, const Message& m, double now, Primitiv
 void RemoteSite::reply(std::uint8_t station, std::uint32_t id, MsgType cmd, ReplyCode code,
                        double now, DatagramPort& port, const ValidationError& e) {
   ++counters_.replies[static_cast<std::size_t>(code)];
+  if (station >= 1 && station <= kMaxStations)
+    ++counters_.station_replies[station - 1u][static_cast<std::size_t>(code)];
   CommandReply r;
   r.command_id = id;
   r.command = cmd;

@@ -67,7 +67,11 @@ struct RemoteCounters {
   std::uint32_t commands = 0;  ///< reliable commands delivered in order, both stations together
   /// ... per station: [s - 1] counts station s's (commands == the sum)
   std::array<std::uint32_t, kMaxStations> station_commands{};
+  /// Command replies sent, per reply code, both stations together ...
   std::array<std::uint32_t, static_cast<std::size_t>(ReplyCode::kCount)> replies{};
+  /// ... per station: [s - 1][code] counts the replies sent to station s (replies == the sum)
+  std::array<std::array<std::uint32_t, static_cast<std::size_t>(ReplyCode::kCount)>, kMaxStations>
+      station_replies{};
   std::uint32_t started = 0;  ///< primitives started
   std::uint32_t results = 0;  ///< kExecuted results
   std::uint32_t flushed = 0;
@@ -78,6 +82,11 @@ struct RemoteCounters {
   DecodeCounters unrouted;            ///< datagrams with no usable src (too short, unknown src)
   [[nodiscard]] std::uint32_t reply(ReplyCode c) const {
     return replies[static_cast<std::size_t>(c)];
+  }
+  /// Replies with code c sent to station s (kStation1/kStation2; 0 for any other s).
+  [[nodiscard]] std::uint32_t replyTo(std::uint8_t s, ReplyCode c) const {
+    return s >= 1 && s <= kMaxStations ? station_replies[s - 1u][static_cast<std::size_t>(c)]
+                                       : 0u;
   }
   /// Commands delivered from station s (kStation1/kStation2; 0 for any other s).
   [[nodiscard]] std::uint32_t commandsFrom(std::uint8_t s) const {

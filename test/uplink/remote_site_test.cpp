@@ -267,7 +267,7 @@ TEST(RemoteSiteTest, DualStationsAuthorityRefusalAndHandover) {
 TEST(RemoteSiteTest, CommandsAreCountedPerStation) {
   // Station 1 sends 1 (grant) + 3 commands, station 2 sends 6 (status requests, a refused start,
   // a refused release), over the lossy 8 s link: each station's count is its own, duplicates
-  // (retransmissions) are not counted, and the total is the sum.
+  // (retransmissions) are not counted, and the total is the sum; so are the replies.
   SimNet net(groundLink(5));
   ASSERT_TRUE(net.grant(0));
   for (int k = 0; k < 3; ++k) {
@@ -297,6 +297,19 @@ TEST(RemoteSiteTest, CommandsAreCountedPerStation) {
   EXPECT_EQ(c.commandsFrom(3), 0u);
   EXPECT_EQ(c.reply(ReplyCode::kNoAuthority), 1u);
   EXPECT_EQ(c.reply(ReplyCode::kNotHolder), 1u);
+  // The replies per station and code: station 1 got its grant and 3 accepted primitives,
+  // station 2 its 4 accepted status requests and both refusals; the totals are the sums.
+  EXPECT_EQ(c.replyTo(kStation1, ReplyCode::kAuthorityGranted), 1u);
+  EXPECT_EQ(c.replyTo(kStation1, ReplyCode::kAccepted), 3u);
+  EXPECT_EQ(c.replyTo(kStation1, ReplyCode::kNoAuthority), 0u);
+  EXPECT_EQ(c.replyTo(kStation1, ReplyCode::kNotHolder), 0u);
+  EXPECT_EQ(c.replyTo(kStation2, ReplyCode::kAccepted), 4u);
+  EXPECT_EQ(c.replyTo(kStation2, ReplyCode::kNoAuthority), 1u);
+  EXPECT_EQ(c.replyTo(kStation2, ReplyCode::kNotHolder), 1u);
+  EXPECT_EQ(c.replyTo(kStation2, ReplyCode::kAuthorityGranted), 0u);
+  EXPECT_EQ(c.reply(ReplyCode::kAccepted), 7u);
+  EXPECT_EQ(c.replyTo(0, ReplyCode::kAccepted), 0u);
+  EXPECT_EQ(c.replyTo(3, ReplyCode::kAccepted), 0u);
   EXPECT_EQ(tags(net.host.started), (std::vector<int>{0, 1, 2}));
 }
 
