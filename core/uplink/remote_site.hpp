@@ -85,8 +85,7 @@ struct RemoteCounters {
   }
   /// Replies with code c sent to station s (kStation1/kStation2; 0 for any other s).
   [[nodiscard]] std::uint32_t replyTo(std::uint8_t s, ReplyCode c) const {
-    return s >= 1 && s <= kMaxStations ? station_replies[s - 1u][static_cast<std::size_t>(c)]
-                                       : 0u;
+    return s >= 1 && s <= kMaxStations ? station_replies[s - 1u][static_cast<std::size_t>(c)] : 0u;
   }
   /// Commands delivered from station s (kStation1/kStation2; 0 for any other s).
   [[nodiscard]] std::uint32_t commandsFrom(std::uint8_t s) const {
