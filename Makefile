@@ -4,7 +4,8 @@
 #
 #   make deps          install missing Debian packages (idempotent)
 #   make all           build everything for the host
-#   make test          build and run every test (prints "N passed, N failed")
+#   make test          build and run every test (prints "N passed, N failed"); builds the
+#                      benchmarks too, so that they keep compiling (it does not run them)
 #   make bench         Google Benchmark suites
 #   make sim           the main job: the paper's tasks in simulation
 #   make format-check  clang-format dry run over the tree
@@ -44,7 +45,7 @@ deps:
 deps-check:
 	@bash mk/deps.sh --check || bash mk/deps.sh
 
-test: deps-check $(TEST_BINS) $(HOST_BINS)
+test: deps-check $(TEST_BINS) $(HOST_BINS) $(BENCH_BINS)
 	@TEST_LOG_DIR=$(O)/test-logs GCMSC_BIN_DIR=$(HOST)/bin bash test/run.sh $(TEST_BINS) $(TEST_SCRIPTS)
 
 bench: deps-check $(BENCH_BINS)
