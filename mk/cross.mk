@@ -174,6 +174,17 @@ $(WCET_A64_BIN): $(call a64_obj,$(WCET_A64_SRCS)) $(A64_EXEC_LIB) $(A64_CORE_LIB
 	@echo "LD   $@"
 	@$(A64_CXX) $(A64_LDFLAGS) -o $@ $^
 
+# The uplink's remote site per stage and per call in aarch64 instructions
+# (test/uplink/uplink_a64_insn_test.sh): core's RemoteSite with the card's MAC.
+UPLINK_A64_BIN := $(A64)/bin/gcmsc-uplink-a64
+UPLINK_A64_SRCS := tools/wcet/uplink_a64.cpp board/linux/uplink.cpp
+$(UPLINK_A64_BIN): $(call a64_obj,$(UPLINK_A64_SRCS)) $(A64_EXEC_LIB) $(A64_CORE_LIB) $(A64_PORT_LIB)
+	@mkdir -p $(@D)
+	@echo "LD   $@"
+	@$(A64_CXX) $(A64_LDFLAGS) -o $@ $(call a64_obj,$(UPLINK_A64_SRCS)) $(A64_EXEC_LIB) $(A64_CORE_LIB) $(A64_PORT_LIB) $(A64_SODIUM_LIB)
+# test/uplink/uplink_a64_insn_test.sh (make test) runs it.
+test: $(UPLINK_A64_BIN)
+
 .PHONY: wcet
 wcet: $(FW_ELF) $(WCET_HOST_BIN) $(WCET_A64_BIN) $(WCET_PLUGIN)
 	@bash tools/wcet/wcet.sh $(O)

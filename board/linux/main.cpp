@@ -41,6 +41,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <new>
 
 #include "board/executive/driver_faults.hpp"
 #include "board/executive/executive.hpp"
@@ -149,6 +150,40 @@ App g_app;  // the card's one application instance (static, no heap)
 BoardMac g_mac1, g_mac2;
 BoardUdpPort g_uplink_port;
 BoardPrimitiveHost g_uplink_host{g_app.prim, g_app.q};
+// The remote site's static storage (about 200 kB): constructed once for the warm-up, destroyed,
+// then constructed again for service (placement new: no heap).
+alignas(uplink::RemoteSite) unsigned char g_remote_storage[sizeof(uplink::RemoteSite)];
+
+}  // namespace
+}  // namespace gcmsc::board
+
+// Instruction-count markers around the uplink's work (test/uplink/board_remote_test.sh runs the
+// card under qemu-aarch64 with tools/wcet/insn_plugin.c on their addresses, as make wcet does):
+// distinct bodies (no identical-code folding), never inlined, a few instructions each.
+volatile int g_uplink_mark;
+extern "C" {
+__attribute__((noinline)) void gcmsc_uplink_b_rx() {
+  g_uplink_mark = 1;
+}
+__attribute__((noinline)) void gcmsc_uplink_e_rx() {
+  g_uplink_mark = 2;
+}
+__attribute__((noinline)) void gcmsc_uplink_b_tick() {
+  g_uplink_mark = 3;
+}
+__attribute__((noinline)) void gcmsc_uplink_e_tick() {
+  g_uplink_mark = 4;
+}
+__attribute__((noinline)) void gcmsc_uplink_b_frame() {
+  g_uplink_mark = 5;
+}
+__attribute__((noinline)) void gcmsc_uplink_e_frame() {
+  g_uplink_mark = 6;
+}
+}
+
+namespace gcmsc::board {
+namespace {
 
 // The kinematic plant's home posture (host_sim/uplink/kinematic_plant.hpp KinematicPlant::homeQ),
 // so that the card's results can be compared with gcmsc-umi simulate --plant kinematic.
@@ -285,25 +320,78 @@ void startMotion(App* a) {
   }
 }
 
-// Uplink mode: the remote site's datagrams (bounded per frame), then its tick, after the
-// Cartesian task of the frame.
+// Uplink mode: at most kUplinkDatagramsPerFrame datagrams into the remote site (one MAC
+// verify each), then its tick (at most one command, one parameter-set job and two frames per
+// station: core/uplink/remote_site.hpp), after the Cartesian task of the frame. More datagrams
+// wait in the socket's receive buffer for the next frames (1000 a second at 1 ms).
+constexpr int kUplinkDatagramsPerFrame = 1;
 void uplinkCommands(App* a) {
+  gcmsc_uplink_b_frame();
   const double now =
       static_cast<double>(a->clock.nowNs() - a->uplink_t0_ns) * 1e-9;  // [s] since start-up
   g_uplink_host.poll();
   static std::uint8_t buf[uplink::kMaxFrame + 64];
-  for (int i = 0; i < 4; ++i) {
+  for (int i = 0; i < kUplinkDatagramsPerFrame; ++i) {
     sockaddr_in from{};
     socklen_t len = sizeof from;
     const ssize_t n =
         recvfrom(g_uplink_port.fd(), buf, sizeof buf, 0, reinterpret_cast<sockaddr*>(&from), &len);
     if (n < 0) break;
+    gcmsc_uplink_b_rx();
     std::uint8_t src = 0;
-    (void)a->remote->onDatagram(buf, static_cast<std::size_t>(n), now, g_uplink_host, g_uplink_port,
-                                src);
+    (void)a->remote->onDatagram(buf, static_cast<std::size_t>(n), now, src);
+    gcmsc_uplink_e_rx();
     if (src != 0) g_uplink_port.learn(src, from);
   }
+  gcmsc_uplink_b_tick();
   a->remote->tick(now, g_uplink_host, g_uplink_port);
+  gcmsc_uplink_e_tick();
+  gcmsc_uplink_e_frame();
+}
+
+struct DiscardPort final : uplink::DatagramPort {
+  void send(std::uint8_t, const std::uint8_t*, std::size_t) override {}
+};
+
+// Runs the remote site's command path once before the first frame (as warmUp() does for the
+// tasks), on a throwaway instance in the service instance's storage: a start and a queue of the
+// all-sources parameter set from the home posture, status, a stop that flushes. So first-touch
+// page faults and, under qemu, the translation of that code do not land in a frame.
+void warmUpUplink(App& a, const uplink::RemoteConfig& rc) {
+  auto* rs = new (g_remote_storage) uplink::RemoteSite(g_mac1, g_mac2, rc, 1);
+  uplink::GcmscHost host(a.prim);
+  host.setMeasuredJoints(uplinkHomeQ());
+  DiscardPort port;
+  static uplink::PrimitiveCommand cmd;
+  cmd.command_id = 1;
+  cmd.accept_mask = uplink::resultBit(GcmscResult::kEndConditionsMet);
+  cmd.params = scenario::params();
+  static std::uint8_t payload[uplink::kPrimitiveCommandSize];
+  static std::uint8_t frame[uplink::kMaxFrame];
+  const std::size_t n_cmd = uplink::encode(cmd, payload, sizeof payload);
+  const std::uint8_t simple[uplink::kSimpleCommandSize] = {1, 0, 0, 0, 0};
+  const uplink::MsgType seq[] = {uplink::MsgType::kAuthorityRequest, uplink::MsgType::kStart,
+                                 uplink::MsgType::kQueue, uplink::MsgType::kStatusRequest,
+                                 uplink::MsgType::kStop};
+  double now = 0.0;
+  std::uint32_t k = 0;
+  for (const uplink::MsgType t : seq) {
+    uplink::Header h;
+    h.type = t;
+    h.src = uplink::kStation1;
+    h.dst = uplink::kRemote;
+    const bool prim = t == uplink::MsgType::kStart || t == uplink::MsgType::kQueue;
+    h.payload_len = static_cast<std::uint16_t>(prim ? n_cmd : sizeof simple);
+    h.packet = ++k;
+    h.seq = k;
+    const std::size_t n =
+        uplink::encodeFrame(h, prim ? payload : simple, g_mac1, frame, sizeof frame);
+    std::uint8_t src = 0;
+    (void)rs->onDatagram(frame, n, now, src);
+    for (int i = 0; i < 4; ++i) rs->tick(now += 0.001, host, port);
+  }
+  a.prim.abort(GcmscResult::kAborted);
+  rs->~RemoteSite();
 }
 
 void commandTask(void* p) {
@@ -428,6 +516,21 @@ TaskSpec g_tasks[] = {
     {"cartesian", 1, 0, 200 * kUs, 400 * kUs, 700 * kUs, stateBit(ExecState::kRunning),
      cartesianTask, &g_app},
     {"command", 1, 0, 700 * kUs, 50 * kUs, 800 * kUs, kAlwaysStates, commandTask, &g_app},
+    {"telemetry", 10, 0, 800 * kUs, 100 * kUs, 950 * kUs, kAlwaysStates, telemetryTask, &g_app},
+    {"housekeeping", 100, 5, 800 * kUs, 100 * kUs, 950 * kUs, kAlwaysStates, housekeepingTask,
+     &g_app},
+};
+// Uplink mode (--uplink): the command task serves the remote site. Its work per frame is bounded
+// by design (at most one datagram, one MAC verify, one parameter-set decode or start, two MAC'd
+// frames: core/uplink/remote_site.hpp); measured at most 119,836 aarch64 instructions
+// (tools/wcet/uplink_a64.cpp, test/uplink/uplink_a64_insn_test.sh asserts <= 150,000), so it gets
+// a 300 us budget, which needs 0.5 instructions/ns (a Cortex-A53 at 1.2 GHz retires more). The
+// Cartesian task's budget shrinks to 300 us for it (its worst is 16,806 instructions).
+TaskSpec g_uplink_tasks[] = {
+    {"servo", 1, 0, 0, 150 * kUs, 200 * kUs, kActiveStates, servoTask, &g_app},
+    {"cartesian", 1, 0, 200 * kUs, 300 * kUs, 500 * kUs, stateBit(ExecState::kRunning),
+     cartesianTask, &g_app},
+    {"command", 1, 0, 500 * kUs, 300 * kUs, 800 * kUs, kAlwaysStates, commandTask, &g_app},
     {"telemetry", 10, 0, 800 * kUs, 100 * kUs, 950 * kUs, kAlwaysStates, telemetryTask, &g_app},
     {"housekeeping", 100, 5, 800 * kUs, 100 * kUs, 950 * kUs, kAlwaysStates, housekeepingTask,
      &g_app},
@@ -604,9 +707,11 @@ int main(int argc, char** argv) {
   cfg.frame_ns = static_cast<std::uint32_t>(a.opt.frame_us) * 1000u;
   cfg.watchdog_timeout_ns = 3u * cfg.frame_ns;
   a.can_mode = a.opt.can != nullptr;
-  TaskSpec* tasks = a.can_mode ? g_can_tasks : g_tasks;
-  const std::size_t n_tasks =
-      a.can_mode ? sizeof g_can_tasks / sizeof g_can_tasks[0] : sizeof g_tasks / sizeof g_tasks[0];
+  const bool uplink_mode = a.opt.uplink_port != 0;
+  TaskSpec* tasks = a.can_mode ? g_can_tasks : (uplink_mode ? g_uplink_tasks : g_tasks);
+  const std::size_t n_tasks = a.can_mode    ? sizeof g_can_tasks / sizeof g_can_tasks[0]
+                              : uplink_mode ? sizeof g_uplink_tasks / sizeof g_uplink_tasks[0]
+                                            : sizeof g_tasks / sizeof g_tasks[0];
   for (std::size_t i = 0; i < n_tasks; ++i) {
     TaskSpec& t = tasks[i];
     t.offset_ns = t.offset_ns / 1000u * scale;
@@ -655,18 +760,13 @@ int main(int argc, char** argv) {
     const std::uint64_t first_packet = static_cast<std::uint64_t>(rt.tv_sec) * 1000000u +
                                        static_cast<std::uint64_t>(rt.tv_nsec / 1000);
     static const gcmsc::uplink::RemoteConfig rc{};
-    static gcmsc::uplink::RemoteSite remote{g_mac1, g_mac2, rc, first_packet};
-    a.remote = &remote;
+    warmUpUplink(a, rc);
+    a.remote = new (g_remote_storage) gcmsc::uplink::RemoteSite(g_mac1, g_mac2, rc, first_packet);
+    gcmsc::uplink::RemoteSite& remote = *a.remote;
     a.uplink_t0_ns = a.clock.nowNs();
     a.q = uplinkHomeQ();
     a.servo.reset(a.q);
     g_uplink_host.setExecutive(&exec);
-    // Warm-up outside the frames (as warmUp()): the MAC over a full frame and one tick, so that
-    // first-touch page faults (and code translation under qemu) do not land in a frame.
-    static std::uint8_t probe[gcmsc::uplink::kMaxFrame] = {};
-    std::uint8_t tag[gcmsc::uplink::kMacSize];
-    g_mac1.compute(probe, sizeof probe, tag);
-    (void)g_mac1.verify(probe, sizeof probe, tag);
     remote.tick(0.0, g_uplink_host, g_uplink_port);
     std::printf("uplink: remote site on 127.0.0.1:%d\n", a.opt.uplink_port);
   }

@@ -170,6 +170,15 @@ DecodeStatus Link::onDatagram(const std::uint8_t* data, std::size_t len, double 
   return st;
 }
 
+bool Link::peekDelivered(MsgType& type) const {
+  if (released_ >= contiguous_) return false;
+  const std::uint32_t seq = released_ + 1;
+  const RxSlot& s = rx_[seq % kWindow];
+  GCMSC_ASSERT(s.used && s.msg.header.seq == seq);
+  type = s.msg.header.type;
+  return true;
+}
+
 bool Link::popDelivered(Message& out) {
   if (released_ >= contiguous_) return false;
   const std::uint32_t seq = released_ + 1;
@@ -183,9 +192,10 @@ bool Link::popDelivered(Message& out) {
   return true;
 }
 
-void Link::poll(double now, DatagramPort& port) {
+std::size_t Link::poll(double now, DatagramPort& port, std::size_t max_frames) {
+  std::size_t sent = 0;
   const double timeout = rto();
-  for (std::uint32_t i = 0; i < kWindow; ++i) {
+  for (std::uint32_t i = 0; i < kWindow && sent < max_frames; ++i) {
     const std::uint32_t seq = peer_acked_ + 1 + i;
     if (seq >= next_seq_) break;
     TxSlot& s = tx_[seq % kWindow];
@@ -194,15 +204,19 @@ void Link::poll(double now, DatagramPort& port) {
     if (s.tx_count < 0xFFFF) ++s.tx_count;
     ++counters_.retransmissions;
     transmit(s.type, s.seq, s.payload.data(), s.len, now, port);
+    ++sent;
   }
-  if (ack_pending_ && now >= ack_due_) {
+  if (sent < max_frames && ack_pending_ && now >= ack_due_) {
     ++counters_.acks_sent;
     transmit(MsgType::kAck, 0, nullptr, 0, now, port);
+    ++sent;
   }
-  if (now - last_tx_any_ >= cfg_.heartbeat_period) {
+  if (sent < max_frames && now - last_tx_any_ >= cfg_.heartbeat_period) {
     ++counters_.heartbeats_sent;
     transmit(MsgType::kHeartbeat, 0, nullptr, 0, now, port);
+    ++sent;
   }
+  return sent;
 }
 
 bool Link::alive(double now) const {

@@ -74,9 +74,15 @@ class Link {
                                         Message& out, bool& got_unreliable);
   /// Next reliable message in stream order, if it has arrived.
   [[nodiscard]] bool popDelivered(Message& out);
+  /// The type of the message popDelivered() would return next; false if none has arrived.
+  [[nodiscard]] bool peekDelivered(MsgType& type) const;
+  /// Reliable messages that have arrived in order and wait for popDelivered().
+  [[nodiscard]] std::uint32_t deliverable() const { return contiguous_ - released_; }
 
-  /// Retransmits what is due, sends a pending ack, or a heartbeat when the link is quiet.
-  void poll(double now, DatagramPort& port);
+  /// Retransmits what is due, sends a pending ack, or a heartbeat when the link is quiet; at
+  /// most max_frames datagrams (each one MAC), oldest retransmission first; what does not fit
+  /// waits for the next poll. Returns the datagrams sent.
+  std::size_t poll(double now, DatagramPort& port, std::size_t max_frames = kWindow + 2);
 
   [[nodiscard]] bool alive(double now) const;
   [[nodiscard]] bool everHeard() const { return heard_; }

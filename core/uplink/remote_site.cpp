@@ -29,7 +29,7 @@ RemoteState RemoteSite::state() const {
 }
 
 DecodeStatus RemoteSite::onDatagram(const std::uint8_t* data, std::size_t len, double now,
-                                    PrimitiveHost& host, DatagramPort& port, std::uint8_t& src) {
+                                    std::uint8_t& src) {
   src = 0;
   std::uint8_t s = 0;
   if (!peekSource(data, len, s) || len < kHeaderSize + kMacSize) {
@@ -40,23 +40,27 @@ DecodeStatus RemoteSite::onDatagram(const std::uint8_t* data, std::size_t len, d
     counters_.unrouted.count(DecodeStatus::kUnknownSource);
     return DecodeStatus::kUnknownSource;
   }
-  Link& l = linkOf(s);
+  // Conservative: every long datagram counts as a full MAC verify, whatever its outcome.
+  if (len > kHeavyFrame) heavy_rx_ = true;
   bool unreliable = false;
-  const DecodeStatus st = l.onDatagram(data, len, now, scratch_, unreliable);
+  const DecodeStatus st = linkOf(s).onDatagram(data, len, now, scratch_, unreliable);
   if (st == DecodeStatus::kOk || st == DecodeStatus::kDuplicate) src = s;
-  // Commands are handled strictly in stream order, each exactly once.
-  for (std::size_t i = 0; i < Link::kWindow; ++i) {
-    if (!l.popDelivered(scratch_)) break;
-    ++counters_.commands;
-    ++counters_.station_commands[s - 1u];
-    handle(s, scratch_, now, host, port);
-  }
-  drain(s, now, port);
+  // The commands wait in the link's receive window; tick() handles them in stream order.
   return st;
 }
 
-void RemoteSite::handle(std::uint8_t src, const Message& m, double now, PrimitiveHost& host,
-                        DatagramPort& port) {
+std::size_t RemoteSite::pendingCommands() const {
+  std::size_t n = 0;
+  for (const Link& l : links_) n += l.deliverable();
+  return n;
+}
+
+std::size_t RemoteSite::outboxDepth(std::uint8_t station) const {
+  GCMSC_ASSERT(station >= 1 && station <= kMaxStations);
+  return outbox_[station - 1].count;
+}
+
+bool RemoteSite::handle(std::uint8_t src, const Message& m, double now, PrimitiveHost& host) {
   const MsgType t = m.header.type;
   // The command id is the payload's first field in every command layout.
   std::uint32_t id = 0;
@@ -67,29 +71,29 @@ void RemoteSite::handle(std::uint8_t src, const Message& m, double now, Primitiv
   if (t == MsgType::kStart || t == MsgType::kQueue) {
     if (!decode(m, cmd_)) {
       linkOf(src).countBadPayload();
-      reply(src, id, t, ReplyCode::kBadPayload, now, port);
-      return;
+      reply(src, id, t, ReplyCode::kBadPayload);
+      return true;
     }
     if (authority_ != src) {
-      reply(src, id, t, ReplyCode::kNoAuthority, now, port);
-      return;
+      reply(src, id, t, ReplyCode::kNoAuthority);
+      return true;
     }
     const ValidationError e = validate(cmd_.params);
     if (!e.ok()) {
-      reply(src, id, t, ReplyCode::kInvalidParameters, now, port, e);
-      return;
+      reply(src, id, t, ReplyCode::kInvalidParameters, e);
+      return true;
     }
     if (t == MsgType::kStart && (active_ || q_count_ > 0)) {
-      reply(src, id, t, ReplyCode::kBusy, now, port);
-      return;
+      reply(src, id, t, ReplyCode::kBusy);
+      return true;
     }
     if (t == MsgType::kQueue && holding_) {
-      reply(src, id, t, ReplyCode::kHolding, now, port);
-      return;
+      reply(src, id, t, ReplyCode::kHolding);
+      return true;
     }
     if (q_count_ >= kQueueDepth) {
-      reply(src, id, t, ReplyCode::kQueueFull, now, port);
-      return;
+      reply(src, id, t, ReplyCode::kQueueFull);
+      return true;
     }
     if (t == MsgType::kStart) holding_ = false;
     Queued& q = queue_[(q_head_ + q_count_) % kQueueDepth];
@@ -98,73 +102,74 @@ void RemoteSite::handle(std::uint8_t src, const Message& m, double now, Primitiv
     q.station = src;
     q.params = cmd_.params;
     ++q_count_;
-    reply(src, id, t, ReplyCode::kAccepted, now, port);
-    return;
+    reply(src, id, t, ReplyCode::kAccepted);
+    return true;
   }
   SimpleCommand c;
   if (!decode(m, c)) {
     linkOf(src).countBadPayload();
-    reply(src, id, t, ReplyCode::kBadPayload, now, port);
-    return;
+    reply(src, id, t, ReplyCode::kBadPayload);
+    return false;
   }
   switch (t) {
     case MsgType::kStop:
     case MsgType::kAbort:
       if (authority_ != src) {
-        reply(src, id, t, ReplyCode::kNoAuthority, now, port);
-        return;
+        reply(src, id, t, ReplyCode::kNoAuthority);
+        return false;
       }
       if (active_) {
         host.abort(t == MsgType::kStop ? GcmscResult::kOperatorStop : GcmscResult::kAborted);
-        if (host.status().result != GcmscResult::kRunning) finishCurrent(host, now, port);
+        if (host.status().result != GcmscResult::kRunning) finishCurrent(host);
       }
-      reply(src, id, t, ReplyCode::kAccepted, now, port);
-      flushAndHold(now, port);
-      return;
+      reply(src, id, t, ReplyCode::kAccepted);
+      flushAndHold();
+      return false;
     case MsgType::kStatusRequest:
       // Monitoring is open to both stations.
-      reply(src, id, t, ReplyCode::kAccepted, now, port);
-      sendStatus(src, host, now, port);
-      return;
+      reply(src, id, t, ReplyCode::kAccepted);
+      status_due_[src - 1] = true;
+      return false;
     case MsgType::kAuthorityRequest:
       if (authority_ == 0 || authority_ == src) {
         authority_ = src;
-        reply(src, id, t, ReplyCode::kAuthorityGranted, now, port);
-        notifyAuthority(AuthorityEvent::kGranted, src, now, port);
+        reply(src, id, t, ReplyCode::kAuthorityGranted);
+        notifyAuthority(AuthorityEvent::kGranted, src);
       } else {
-        reply(src, id, t, ReplyCode::kAuthorityHeld, now, port);
-        notifyAuthority(AuthorityEvent::kRequested, src, now, port);
+        reply(src, id, t, ReplyCode::kAuthorityHeld);
+        notifyAuthority(AuthorityEvent::kRequested, src);
       }
-      return;
+      return false;
     case MsgType::kAuthorityRelease: {
       if (authority_ != src) {
-        reply(src, id, t, ReplyCode::kNotHolder, now, port);
-        return;
+        reply(src, id, t, ReplyCode::kNotHolder);
+        return false;
       }
       const std::uint8_t to = c.handover_to;
       if (to == 0) {
         authority_ = 0;
-        reply(src, id, t, ReplyCode::kAuthorityReleased, now, port);
-        notifyAuthority(AuthorityEvent::kReleased, src, now, port);
-        return;
+        reply(src, id, t, ReplyCode::kAuthorityReleased);
+        notifyAuthority(AuthorityEvent::kReleased, src);
+        return false;
       }
       if (to == src || !linkOf(to).alive(now)) {
-        reply(src, id, t, ReplyCode::kBadHandoverTarget, now, port);
-        return;
+        reply(src, id, t, ReplyCode::kBadHandoverTarget);
+        return false;
       }
       authority_ = to;
-      reply(src, id, t, ReplyCode::kAuthorityReleased, now, port);
-      notifyAuthority(AuthorityEvent::kHandedOver, src, now, port);
-      return;
+      reply(src, id, t, ReplyCode::kAuthorityReleased);
+      notifyAuthority(AuthorityEvent::kHandedOver, src);
+      return false;
     }
     default:
       // Link only delivers reliable station->remote types; the primitive ones are above.
       GCMSC_ASSERT(false);
   }
+  return false;
 }
 
 void RemoteSite::reply(std::uint8_t station, std::uint32_t id, MsgType cmd, ReplyCode code,
-                       double now, DatagramPort& port, const ValidationError& e) {
+                       const ValidationError& e) {
   ++counters_.replies[static_cast<std::size_t>(code)];
   if (station >= 1 && station <= kMaxStations)
     ++counters_.station_replies[station - 1u][static_cast<std::size_t>(code)];
@@ -175,11 +180,11 @@ void RemoteSite::reply(std::uint8_t station, std::uint32_t id, MsgType cmd, Repl
   r.error = e;
   r.queue_depth = static_cast<std::uint8_t>(q_count_);
   const std::size_t n = encode(r, enc_.data(), enc_.size());
-  post(station, MsgType::kCommandReply, enc_.data(), n, now, port);
+  post(station, MsgType::kCommandReply, enc_.data(), n);
 }
 
-void RemoteSite::post(std::uint8_t station, MsgType t, const std::uint8_t* p, std::size_t n,
-                      double now, DatagramPort& port) {
+// Queues a reliable message; it is framed, MAC'd and sent by sendFrames() within the budget.
+void RemoteSite::post(std::uint8_t station, MsgType t, const std::uint8_t* p, std::size_t n) {
   GCMSC_ASSERT(n > 0 && n <= kMaxOutPayload);
   Outbox& ob = outbox_[station - 1];
   if (ob.count >= kOutboxDepth) {
@@ -191,35 +196,44 @@ void RemoteSite::post(std::uint8_t station, MsgType t, const std::uint8_t* p, st
   o.len = static_cast<std::uint16_t>(n);
   std::memcpy(o.payload.data(), p, n);
   ++ob.count;
-  drain(station, now, port);
 }
 
-void RemoteSite::postAll(MsgType t, const std::uint8_t* p, std::size_t n, double now,
-                         DatagramPort& port) {
+void RemoteSite::postAll(MsgType t, const std::uint8_t* p, std::size_t n) {
   for (std::uint8_t s = 1; s <= kMaxStations; ++s) {
-    if (linkOf(s).everHeard()) post(s, t, p, n, now, port);
+    if (linkOf(s).everHeard()) post(s, t, p, n);
   }
 }
 
-void RemoteSite::drain(std::uint8_t station, double now, DatagramPort& port) {
+// The frames of one station for this tick: outbox (in order, while the link window has room),
+// a due status report, then retransmissions, a pending ack or a heartbeat; at most
+// kFramesPerStationPerTick datagrams (each one MAC).
+void RemoteSite::sendFrames(std::uint8_t station, double now, const PrimitiveHost& host,
+                            DatagramPort& port) {
+  std::size_t budget = kFramesPerStationPerTick;
   Outbox& ob = outbox_[station - 1];
   Link& l = linkOf(station);
-  for (std::size_t i = 0; i < kOutboxDepth && ob.count > 0; ++i) {
+  while (budget > 0 && ob.count > 0) {
     const OutMsg& o = ob.items[ob.head];
     if (l.sendReliable(o.type, o.payload.data(), o.len, now, port) != SendStatus::kOk) break;
     ob.head = (ob.head + 1) % kOutboxDepth;
     --ob.count;
+    --budget;
   }
+  if (budget > 0 && status_due_[station - 1]) {
+    status_due_[station - 1] = false;
+    sendStatus(station, host, now, port);
+    --budget;
+  }
+  if (budget > 0 && l.everHeard()) (void)l.poll(now, port, budget);
 }
 
-void RemoteSite::notifyAuthority(AuthorityEvent ev, std::uint8_t by, double now,
-                                 DatagramPort& port) {
+void RemoteSite::notifyAuthority(AuthorityEvent ev, std::uint8_t by) {
   AuthorityNotice a;
   a.holder = authority_;
   a.event = ev;
   a.by = by;
   const std::size_t n = encode(a, enc_.data(), enc_.size());
-  postAll(MsgType::kAuthority, enc_.data(), n, now, port);
+  postAll(MsgType::kAuthority, enc_.data(), n);
 }
 
 void RemoteSite::sendStatus(std::uint8_t station, const PrimitiveHost& host, double now,
@@ -239,7 +253,7 @@ void RemoteSite::sendStatus(std::uint8_t station, const PrimitiveHost& host, dou
   (void)linkOf(station).sendUnreliable(MsgType::kStatus, enc_.data(), n, now, port);
 }
 
-void RemoteSite::finishCurrent(const PrimitiveHost& host, double now, DatagramPort& port) {
+void RemoteSite::finishCurrent(const PrimitiveHost& host) {
   const GcmscStatus& st = host.status();
   ResultReport r;
   r.command_id = current_.command_id;
@@ -249,29 +263,54 @@ void RemoteSite::finishCurrent(const PrimitiveHost& host, double now, DatagramPo
   active_ = false;
   ++counters_.results;
   const std::size_t n = encode(r, enc_.data(), enc_.size());
-  postAll(MsgType::kResult, enc_.data(), n, now, port);
-  if ((current_.accept_mask & resultBit(st.result)) == 0) flushAndHold(now, port);
+  postAll(MsgType::kResult, enc_.data(), n);
+  if ((current_.accept_mask & resultBit(st.result)) == 0) flushAndHold();
   // The next status report goes out now, so the stations see the stop without delay.
   last_status_ = -1e300;
 }
 
-void RemoteSite::flushAndHold(double now, DatagramPort& port) {
+void RemoteSite::flushAndHold() {
+  // Every flushed result is the same report but for its command id (the payload's first
+  // field): encoded once, the id patched per command (bounded work: no encode per command).
+  std::size_t n = 0;
   for (std::size_t i = 0; i < kQueueDepth && q_count_ > 0; ++i) {
     const Queued& q = queue_[q_head_];
-    ResultReport r;
-    r.command_id = q.command_id;
-    r.kind = ResultKind::kFlushed;
-    r.result = GcmscResult::kIdle;
+    if (n == 0) {
+      ResultReport r;
+      r.kind = ResultKind::kFlushed;
+      r.result = GcmscResult::kIdle;
+      n = encode(r, enc_.data(), enc_.size());
+    }
+    ByteWriter w(enc_.data(), 4);
+    w.u32(q.command_id);
     q_head_ = (q_head_ + 1) % kQueueDepth;
     --q_count_;
     ++counters_.flushed;
-    const std::size_t n = encode(r, enc_.data(), enc_.size());
-    postAll(MsgType::kResult, enc_.data(), n, now, port);
+    postAll(MsgType::kResult, enc_.data(), n);
   }
   holding_ = true;
 }
 
 void RemoteSite::tick(double now, PrimitiveHost& host, DatagramPort& port) {
+  // 0. The next delivered command, in stream order per station; the stations take turns. After
+  //    a heavy datagram a start/queue waits for the next tick (and blocks its station's stream:
+  //    commands run in order). Commands go before starts: what arrived together is queued
+  //    before the next primitive starts, as when every command was handled on arrival.
+  bool heavy = heavy_rx_;
+  heavy_rx_ = false;
+  std::size_t handled = 0;
+  for (int k = 0; k < kMaxStations && handled < kCommandsPerTick; ++k) {
+    const auto s = static_cast<std::uint8_t>((next_station_ - 1 + k) % kMaxStations + 1);
+    MsgType next = MsgType::kHeartbeat;
+    if (!linkOf(s).peekDelivered(next)) continue;
+    if (heavy && (next == MsgType::kStart || next == MsgType::kQueue)) continue;
+    if (!linkOf(s).popDelivered(scratch_)) continue;
+    ++counters_.commands;
+    ++counters_.station_commands[s - 1u];
+    ++handled;
+    if (handle(s, scratch_, now, host)) heavy = true;
+    next_station_ = static_cast<std::uint8_t>(s % kMaxStations + 1);
+  }
   // 1. Link loss of the supervising station.
   const std::uint8_t supervisor = authority_ != 0 ? authority_ : (active_ ? current_.station : 0);
   if (supervisor != 0 && !linkOf(supervisor).alive(now)) {
@@ -279,17 +318,17 @@ void RemoteSite::tick(double now, PrimitiveHost& host, DatagramPort& port) {
       host.abort(GcmscResult::kLinkLoss);
       ++counters_.link_loss_stops;
     }
-    if (active_ && host.status().result != GcmscResult::kRunning) finishCurrent(host, now, port);
-    flushAndHold(now, port);
+    if (active_ && host.status().result != GcmscResult::kRunning) finishCurrent(host);
+    flushAndHold();
     if (authority_ != 0) {
       authority_ = 0;
-      notifyAuthority(AuthorityEvent::kLinkLost, supervisor, now, port);
+      notifyAuthority(AuthorityEvent::kLinkLost, supervisor);
     }
   }
   // 2. The running primitive stopped by itself (or through stop/abort).
-  if (active_ && host.status().result != GcmscResult::kRunning) finishCurrent(host, now, port);
-  // 3. The next queued primitive.
-  if (!active_ && !holding_ && q_count_ > 0) {
+  if (active_ && host.status().result != GcmscResult::kRunning) finishCurrent(host);
+  // 3. The next queued primitive, unless this tick already had its heavy job.
+  if (!heavy && !active_ && !holding_ && q_count_ > 0) {
     const Queued& q = queue_[q_head_];
     current_.command_id = q.command_id;
     current_.accept_mask = q.accept_mask;
@@ -310,8 +349,8 @@ void RemoteSite::tick(double now, PrimitiveHost& host, DatagramPort& port) {
       r.status = toBlock(host.status());
       ++counters_.start_refused;
       const std::size_t n = encode(r, enc_.data(), enc_.size());
-      postAll(MsgType::kResult, enc_.data(), n, now, port);
-      flushAndHold(now, port);
+      postAll(MsgType::kResult, enc_.data(), n);
+      flushAndHold();
     }
   }
   // 4. Decimated status to every station that is listening.
@@ -319,14 +358,11 @@ void RemoteSite::tick(double now, PrimitiveHost& host, DatagramPort& port) {
   if (now - last_status_ >= period) {
     last_status_ = now;
     for (std::uint8_t s = 1; s <= kMaxStations; ++s) {
-      if (linkOf(s).alive(now)) sendStatus(s, host, now, port);
+      if (linkOf(s).alive(now)) status_due_[s - 1] = true;
     }
   }
-  // 5. Outboxes, retransmissions, acks, heartbeats.
-  for (std::uint8_t s = 1; s <= kMaxStations; ++s) {
-    drain(s, now, port);
-    if (linkOf(s).everHeard()) linkOf(s).poll(now, port);
-  }
+  // 5. The frames: replies and results, status, retransmissions, acks, heartbeats (bounded).
+  for (std::uint8_t s = 1; s <= kMaxStations; ++s) sendFrames(s, now, host, port);
 }
 
 }  // namespace gcmsc::uplink

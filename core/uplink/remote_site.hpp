@@ -17,6 +17,27 @@
 //    running primitive with kLinkLoss, flushes, holds, and frees the authority.
 // The same object runs in the board executive and in host_sim's remote mode; the caller steps
 // the primitive and calls tick() once per Cartesian cycle after it.
+//
+// Bounded work per call (docs/uplink.md, "Remote site timing"), so that the card can serve it
+// inside a cyclic executive's command slot of a 1 ms frame: the work of one command is spread
+// over calls instead of being done at once.
+//  * onDatagram(): the link layer only: wire checks, one MAC verify, the replay window, the
+//    acks, and the message buffered in the link's receive window. No command is handled and
+//    nothing is sent here.
+//  * tick(): at most kCommandsPerTick command handled (in stream order; a start/queue is decoded
+//    and validated), at most one heavy job, and at most kFramesPerStationPerTick datagrams built
+//    and MAC'd per station (command replies, results, authority notices, status,
+//    retransmissions, acks, heartbeats in that order); the rest waits in the outbox / link for
+//    the next tick. The heavy jobs are: the MAC verify of a datagram longer than kHeavyFrame
+//    bytes (a start/queue, done by onDatagram since the last tick), a parameter-set decode +
+//    validate, and one PrimitiveHost::start; a tick after a heavy datagram decodes no parameter
+//    set and starts nothing, a tick that decoded one starts nothing. So a start command costs
+//    three ticks (verify, decode + validate, start); commands delivered together are all
+//    decoded, one a tick, before the next primitive starts (at most 16 ticks: the link window). A
+//    flush (stop, abort, link loss, unaccepted result) still encodes its <= kQueueDepth results in
+//    one tick (no MAC).
+// With one datagram per tick (the card), a tick's work is at most one heavy job plus light work.
+// Backlogs are bounded (link windows, kOutboxDepth), so everything goes out a few ticks later.
 #pragma once
 
 #include <array>
@@ -96,20 +117,34 @@ struct RemoteCounters {
 class RemoteSite {
  public:
   static constexpr std::size_t kQueueDepth = 16;
-  static constexpr std::size_t kOutboxDepth = 32;
+  /// Reliable messages waiting for a station's link window or for the next tick's frame
+  /// budget: 32 (a full link window's worth of replies and results) plus the worst one tick can
+  /// add (a flush: kQueueDepth results, the running one's, a reply and an authority notice).
+  static constexpr std::size_t kOutboxDepth = 32 + kQueueDepth + 3;
+  static constexpr std::size_t kCommandsPerTick = 1;
+  static constexpr std::size_t kFramesPerStationPerTick = 1;
+  /// A datagram longer than this [bytes] is a heavy job to verify (start/queue: 1969 bytes;
+  /// every other station->remote frame is at most 65).
+  static constexpr std::size_t kHeavyFrame = 512;
   static constexpr std::size_t kMaxOutPayload = kResultReportSize;
 
   /// @param key1 key shared with station 1, @param key2 with station 2 (both outlive this)
   RemoteSite(const MacPort& key1, const MacPort& key2, const RemoteConfig& cfg,
              std::uint64_t first_packet = 1);
 
-  /// One datagram from the network; src is reported (0 if unusable) for the transport to
+  /// One datagram from the network (link layer only: one MAC verify, nothing sent, no command
+  /// handled; see the top of this file); src is reported (0 if unusable) for the transport to
   /// learn the station's address only from frames that authenticated (kOk/kDuplicate).
   [[nodiscard]] DecodeStatus onDatagram(const std::uint8_t* data, std::size_t len, double now,
-                                        PrimitiveHost& host, DatagramPort& port, std::uint8_t& src);
-  /// Once per Cartesian cycle, after the primitive's step(): link loss, results, the next
-  /// queued primitive, status reports, retransmissions and heartbeats.
+                                        std::uint8_t& src);
+  /// Once per Cartesian cycle, after the primitive's step(): the next delivered command, link
+  /// loss, results, the next queued primitive, status reports, then the frames to send
+  /// (replies, results, status, retransmissions, acks, heartbeats), each bounded per tick.
   void tick(double now, PrimitiveHost& host, DatagramPort& port);
+  /// Commands delivered by the links and not handled yet (they wait for the next ticks).
+  [[nodiscard]] std::size_t pendingCommands() const;
+  /// Reliable messages waiting in the outbox for station (1 or 2).
+  [[nodiscard]] std::size_t outboxDepth(std::uint8_t station) const;
 
   [[nodiscard]] RemoteState state() const;
   [[nodiscard]] std::uint8_t authority() const { return authority_; }
@@ -136,18 +171,17 @@ class RemoteSite {
     std::size_t count = 0;
   };
 
-  void handle(std::uint8_t src, const Message& m, double now, PrimitiveHost& host,
-              DatagramPort& port);
-  void reply(std::uint8_t station, std::uint32_t id, MsgType cmd, ReplyCode code, double now,
-             DatagramPort& port, const ValidationError& e = ValidationError{});
-  void post(std::uint8_t station, MsgType t, const std::uint8_t* p, std::size_t n, double now,
-            DatagramPort& port);
-  void postAll(MsgType t, const std::uint8_t* p, std::size_t n, double now, DatagramPort& port);
-  void drain(std::uint8_t station, double now, DatagramPort& port);
-  void notifyAuthority(AuthorityEvent ev, std::uint8_t by, double now, DatagramPort& port);
+  /// Handles one command; true if it was a start/queue (its parameter set decoded).
+  bool handle(std::uint8_t src, const Message& m, double now, PrimitiveHost& host);
+  void sendFrames(std::uint8_t station, double now, const PrimitiveHost& host, DatagramPort& port);
+  void reply(std::uint8_t station, std::uint32_t id, MsgType cmd, ReplyCode code,
+             const ValidationError& e = ValidationError{});
+  void post(std::uint8_t station, MsgType t, const std::uint8_t* p, std::size_t n);
+  void postAll(MsgType t, const std::uint8_t* p, std::size_t n);
+  void notifyAuthority(AuthorityEvent ev, std::uint8_t by);
   void sendStatus(std::uint8_t station, const PrimitiveHost& host, double now, DatagramPort& port);
-  void finishCurrent(const PrimitiveHost& host, double now, DatagramPort& port);
-  void flushAndHold(double now, DatagramPort& port);
+  void finishCurrent(const PrimitiveHost& host);
+  void flushAndHold();
   [[nodiscard]] Link& linkOf(std::uint8_t station) { return links_[station - 1]; }
 
   RemoteConfig cfg_;
@@ -161,6 +195,9 @@ class RemoteSite {
   bool holding_ = false;
   std::uint8_t authority_ = 0;
   double last_status_ = -1e300;
+  bool status_due_[kMaxStations] = {false, false};  ///< a status report waits for the budget
+  std::uint8_t next_station_ = 1;  ///< the station whose command is looked at first (fairness)
+  bool heavy_rx_ = false;          ///< a heavy datagram was verified since the last tick
   RemoteCounters counters_;
   Message scratch_;
   PrimitiveCommand cmd_;

@@ -174,8 +174,7 @@ int runRemote(const World& world, const RemoteOptions& o) {
     if (n < 0) return false;
     std::uint8_t src = 0;
     port.now = now;
-    const DecodeStatus s =
-        remote->onDatagram(buf, static_cast<std::size_t>(n), now, host, port, src);
+    const DecodeStatus s = remote->onDatagram(buf, static_cast<std::size_t>(n), now, src);
     if (src) rport.learn(src, from);
     if (s != DecodeStatus::kOk && s != DecodeStatus::kDuplicate)
       std::printf("[%8.2f s] rejected datagram from %s: %s\n", now, host::toString(from).c_str(),

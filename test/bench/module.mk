@@ -11,3 +11,9 @@ BENCH_BINS += $(BENCH_ARM)
 BENCH_PLANT := $(HOST)/bench/gcmsc_plant_bench
 $(eval $(call host_prog,$(BENCH_PLANT),test/bench/plant/plant_bench.cpp,$(HOST)/lib/libgcmsc_simrun.a $(HOST)/lib/libgcmsc_executive.a $(HOST)/lib/libgcmsc_taskfile.a $(HOST)/lib/libgcmsc_simenvs.a $(HOST)/lib/libgcmsc_simplant.a $(HOST)/lib/libgcmsc_cansim.a $(HOST)/lib/libgcmsc_candrv.a $(CORE_LIB) $(HOSTPORT_LIB),-lmujoco -ltomlplusplus $(BENCH_LIBS)))
 BENCH_BINS += $(BENCH_PLANT)
+
+# The uplink remote site's work per stage for one start command (test/bench/uplink/): MAC,
+# decode, validate, Gcmsc::start, replies, RemoteSite per call (docs/uplink.md).
+BENCH_UPLINK := $(HOST)/bench/gcmsc_uplink_bench
+$(eval $(call host_prog,$(BENCH_UPLINK),test/bench/uplink/uplink_bench.cpp,$(TASKFILE_LIB) $(UPLINK_HOST_LIB) $(CORE_LIB) $(HOSTPORT_LIB),$(TOML_LIBS) $(SODIUM_LIBS) $(BENCH_LIBS)))
+BENCH_BINS += $(BENCH_UPLINK)

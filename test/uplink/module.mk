@@ -4,7 +4,10 @@
 # (umi_test.sh; sim_remote_test.sh against gcmsc-sim --remote; dual_station_test.sh, two
 # gcmsc-umi monitor stations on one gcmsc-sim --remote; monitor_link_test.sh, a send and a
 # monitor station over the emulated 8 s round trip, handover and session logs; board_remote_test.sh against the
-# cross-built gcmsc-board under qemu-user, skipped without it).
+# cross-built gcmsc-board under qemu-user, skipped without it; uplink_a64_insn_test.sh, the
+# remote site's work per call in aarch64 instructions, tools/wcet/uplink_a64.cpp).
+# remote_bound_test.cpp counts the remote site's work per call (MAC verifies, commands, starts,
+# frames): the bounds that let the card serve it in a 1 ms frame.
 UPLINK_TEST_SRCS := $(sort $(wildcard test/uplink/*_test.cpp))
 UPLINK_TESTS := $(HOST)/test/uplink_tests
 $(eval $(call host_prog,$(UPLINK_TESTS),$(UPLINK_TEST_SRCS),$(TASKFILE_LIB) $(LINKEMU_LIB) $(UPLINK_HOST_LIB) $(CORE_LIB) $(HOSTPORT_LIB),$(TOML_LIBS) $(SODIUM_LIBS) $(GTEST_LIBS)))

@@ -379,7 +379,7 @@ class HostileTest : public ::testing::Test {
   double now = 0;
   DecodeStatus feed(const std::vector<std::uint8_t>& f) {
     std::uint8_t src = 0;
-    const DecodeStatus s = remote->onDatagram(f.data(), f.size(), now, host, to_station, src);
+    const DecodeStatus s = remote->onDatagram(f.data(), f.size(), now, src);
     remote->tick(now, host, to_station);
     return s;
   }

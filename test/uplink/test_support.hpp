@@ -117,7 +117,7 @@ class SimNet {
     for (int i = 0; i < 2; ++i) {
       while (up[i]->pop(now, b)) {
         std::uint8_t src = 0;
-        last_remote_rx = remote->onDatagram(b.data(), b.size(), now, *prim, rport_, src);
+        last_remote_rx = remote->onDatagram(b.data(), b.size(), now, src);
       }
       Station& s = i == 0 ? *st1 : *st2;
       while (down[i]->pop(now, b)) {

@@ -67,7 +67,7 @@ TEST(UdpLoopbackTest, CommandsRunOnceInOrderOverRealSockets) {
       while (up.pop(now(), b)) sport.send(kRemote, b.data(), b.size());
       for (long n; (n = rs.recvFrom(buf, sizeof buf, from, 0)) >= 0;) {
         std::uint8_t src = 0;
-        (void)remote->onDatagram(buf, static_cast<std::size_t>(n), now(), host, rport, src);
+        (void)remote->onDatagram(buf, static_cast<std::size_t>(n), now(), src);
         if (src) rport.learn(src, from);
       }
       for (long n; (n = ss.recvFrom(buf, sizeof buf, from, 0.001)) >= 0;) {

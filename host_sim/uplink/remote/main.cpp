@@ -165,8 +165,7 @@ int main(int argc, char** argv) {
     const long n = sock.recvFrom(buf, sizeof buf, from, std::max(0.0, next_tick - now));
     if (n >= 0) {
       std::uint8_t src = 0;
-      const DecodeStatus s =
-          remote->onDatagram(buf, static_cast<std::size_t>(n), now, plant.host(), port, src);
+      const DecodeStatus s = remote->onDatagram(buf, static_cast<std::size_t>(n), now, src);
       if (src) rport.learn(src, from);
       if (s != DecodeStatus::kOk && s != DecodeStatus::kDuplicate)
         std::printf("[%8.2f s] rejected datagram from %s: %s\n", now, host::toString(from).c_str(),

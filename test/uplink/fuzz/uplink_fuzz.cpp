@@ -97,7 +97,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       auto f = p;
       if (mode == 1) sign(f, k1);
       std::uint8_t src = 0;
-      (void)remote->onDatagram(f.data(), f.size(), now, host, port, src);
+      (void)remote->onDatagram(f.data(), f.size(), now, src);
       remote->tick(now, host, port);
       if (remote->queueDepth() > RemoteSite::kQueueDepth) __builtin_trap();
       now += 0.5;
