@@ -51,14 +51,6 @@ struct OruSpec {
   double tilt_nms_rad = 1.0;
   double seat_n_m = 100000.0;  ///< seat (bottom of the bore)
   double seat_ns_m = 500.0;
-  /// Alignment guide in front of the bore (not in the paper): a frictionless 45 deg cone from
-  /// the bore's mouth, 25 mm deep, so a pin up to 25 mm off the axis is guided in; its wall is
-  /// as stiff as the bore's lateral guide. A world's insertion after a 160 mm pull finds the pin
-  /// about 18 mm off (the removal's lateral drift, README "ORU").
-  double guide_depth_m = 0.025;
-  double guide_half_angle_deg = 45.0;
-  double guide_n_m = 50000.0;
-  double guide_ns_m = 300.0;
   /// Grasp compliance damping (ToolSpec default 300 N s/m). With the heavy ORU hanging on the
   /// compliance, the compliance is what the arm pushes against within a 10 ms cycle, and its
   /// damping feeds the cycle's velocity back as force: gain x damping / period = 0.02 mm/N x
@@ -67,7 +59,14 @@ struct OruSpec {
   /// steady 14 N). Measured rms of the cycle-to-cycle change of Fx after the pin is out
   /// (1 ms run: 1.0 N): 300 -> 18 N, 100 -> 12 N, 50 -> 1.7 N, 30 -> 1.5 N.
   double grasp_damping_ns_m = 50.0;
-  double handover_s = 0.25;     ///< settle: the ORU's weight passes to the gripper (see above)
+  double handover_s = 0.25;  ///< settle: the ORU's weight passes to the gripper (see above)
+  /// Settle before the sensor bias (TaskEnv::settleSeconds; the runner's default is 0.5 s):
+  /// after the weight hand-over the heavy ORU on the grasp compliance and the servoed arm ring
+  /// slowly and lightly damped, and the bias (the settle's last 40 % averaged) took in part of
+  /// it. Error left along T6 x at rest (a position-controlled probe move, --direct): 0.5 s
+  /// -1.06 N, 0.8 s +0.38 N, 1.0 s -0.27 N, 1.5 s -0.08 N. Force control follows such an error:
+  /// with 0.5 s the free pull drifted 13 mm down over 160 mm (1.5 s: 2.9 mm).
+  double settle_s = 1.5;
   double start_travel_m = 0.0;  ///< [scene] oru_travel_mm
 };
 
@@ -76,6 +75,7 @@ class OruEnv : public TaskEnv {
   explicit OruEnv(const OruSpec& s) : spec_(s) {}
   const char* name() const override { return "oru"; }
   const char* envUnit() const override { return "mm"; }
+  double settleSeconds() const override { return spec_.settle_s; }
 
   /// T6 with the ORU seated: 0.6 m in front of the shoulder, level with it, T6 z forward, T6 x
   /// down: q = (0, 46, -179, 0, 43, 0) deg, and the 160 mm pull stays reachable with q5 far from
@@ -219,22 +219,6 @@ class OruEnv : public TaskEnv {
       f.z() = -fa;  // travel is along -z
     } else {
       anchor_ = s;  // out of the bore: the friction contact follows the pin
-      // The alignment guide: the cone's wall is r_wall off the axis at the tip's depth; a pin
-      // farther off is pushed back along the wall's normal (inwards and out of the guide).
-      const double a = spec_.guide_half_angle_deg * kDeg;
-      const double r_wall = (s - spec_.pin_length_m) * std::tan(a);
-      const double rho = std::hypot(e.x(), e.y());
-      const double pen = (rho - r_wall) * std::cos(a);
-      if (s < spec_.pin_length_m + spec_.guide_depth_m && rho > 1e-9 && pen > 0.0) {
-        const double pen_rate = (pen - prev_pen_) / std::max(dt, 1e-9);
-        const double n = std::max(0.0, spec_.guide_n_m * pen + spec_.guide_ns_m * pen_rate);
-        f.x() = -n * std::cos(a) * e.x() / rho;
-        f.y() = -n * std::cos(a) * e.y() / rho;
-        f.z() = -n * std::sin(a);  // out of the guide (travel is along -z)
-        prev_pen_ = pen;
-      } else {
-        prev_pen_ = 0.0;
-      }
     }
     const Mat3 r = rest_.linear();
     const Vec3 fw = r * f;
@@ -264,7 +248,6 @@ class OruEnv : public TaskEnv {
   double anchor_ = 0.0;
   double prev_s_ = 0.0, prev_t_ = 0.0;
   Vec3 prev_e_ = Vec3::Zero(), prev_th_ = Vec3::Zero();
-  double prev_pen_ = 0.0;  ///< alignment guide penetration of the last step
   bool latched_ = false;
   bool engaged_ = false;
 };

@@ -38,6 +38,10 @@ class TaskEnv {
   /// cannot be built around an arm carried over from another scene (SimRunner
   /// RunOptions::start_q places the scene's world bodies relative to the arm's T6 there).
   virtual bool placeableAtArm() const { return true; }
+  /// The settle the scene needs before the F/T sensor is biased [s] (0: the runner's
+  /// RunOptions::settle_s). A scene with a slow, lightly damped mode of its load on the grasp
+  /// compliance needs longer, or the bias takes in part of the ringing.
+  virtual double settleSeconds() const { return 0.0; }
   /// Called before every plant step: writes the environment's own forces (qfrc_applied or
   /// xfrc_applied entries it owns).
   virtual void applyForces(MujocoSim& sim) { (void)sim; }

@@ -113,6 +113,7 @@ class AnchoredEnv final : public TaskEnv {
   void start(MujocoSim& sim) override { in_->start(sim); }
   void setGripper(const std::string& action) override { in_->setGripper(action); }
   bool placeableAtArm() const override { return in_->placeableAtArm(); }
+  double settleSeconds() const override { return in_->settleSeconds(); }
   void applyForces(MujocoSim& sim) override { in_->applyForces(sim); }
   double env(const MujocoSim& sim) const override { return in_->env(sim); }
   const char* envUnit() const override { return in_->envUnit(); }
@@ -468,7 +469,8 @@ bool SimRunner::Impl::setup() {
   // would leave the gripper's weight, which the grasped object then carries, as an apparent
   // contact force.
   env->beginHold(sim);
-  const int settle_ticks = static_cast<int>(std::lround(opt.settle_s / kServoPeriod));
+  const double settle_s = std::max(opt.settle_s, env->settleSeconds());
+  const int settle_ticks = static_cast<int>(std::lround(settle_s / kServoPeriod));
   Vec6 sum = Vec6::Zero();
   int nsum = 0;
   bool settle_can_fault = false;

@@ -252,7 +252,7 @@ ValidationError WorldRunner::start(const GcmscParams& p) {
     }
     change_ = "part " + std::to_string(started_ + 1) + " " + part.name + ": new scene '" +
               scene_->env + "' from " + scene_->file +
-              ", built around the arm (settled 0.5 s, sensor biased again)";
+              ", built around the arm (settled, sensor biased again at the start)";
   }
   r_->setOperator(part.op);
   r_->setGripper(part.gripper);

@@ -9,7 +9,8 @@
 // that Gcmsc::start accepts); primitives beyond the last part run as the last part (its scene
 // goes on, its gripper action and operator script again). A part with a scene builds that scene
 // anew around the arm where the previous primitive left it (SimRunner, RunOptions::start_q): the
-// plant is rebuilt, the arm settles 0.5 s, the F/T sensor is biased again at the start.
+// plant is rebuilt, the arm settles (0.5 s; the oru scene 1.5 s), the F/T sensor is biased again
+// at the start.
 #pragma once
 
 #include <cstddef>
@@ -84,7 +85,7 @@ class WorldRunner {
   /// The fault text of faulted() (a diverged plant or a scene change that failed).
   [[nodiscard]] std::string faultText() const;
   /// World time [s]: the plant times of the scenes so far added up (settles included), so it
-  /// runs on over a scene change (0.5 s of settle later).
+  /// runs on over a scene change (the new scene's settle later).
   [[nodiscard]] double time() const;
   [[nodiscard]] double envValue() const;
   [[nodiscard]] const GcmscStatus& status() const;
