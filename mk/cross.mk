@@ -99,6 +99,16 @@ $(A64_BOARD_BIN): $(call a64_obj,$(A64_BOARD_SRCS)) $(A64_EXEC_LIB) $(A64_CANDRV
 CROSS_OUT += $(A64_BOARD_BIN)
 endif
 
+# A minimal uplink station (board/linux/station/), test equipment beside the card for
+# test/board/board_vcan_test.sh's uplink run (gcmsc-umi cannot run in the emulated card).
+A64_STATION_SRCS := board/linux/station/uplink_station.cpp board/linux/uplink.cpp
+A64_STATION_BIN := $(A64)/bin/gcmsc-uplink-station
+$(A64_STATION_BIN): $(call a64_obj,$(A64_STATION_SRCS)) $(A64_EXEC_LIB) $(A64_CORE_LIB) $(A64_PORT_LIB)
+	@mkdir -p $(@D)
+	@echo "LD   $@"
+	@$(A64_CXX) $(A64_LDFLAGS) -o $@ $(call a64_obj,$(A64_STATION_SRCS)) $(A64_EXEC_LIB) $(A64_CORE_LIB) $(A64_PORT_LIB) $(A64_SODIUM_LIB)
+CROSS_OUT += $(A64_STATION_BIN)
+
 # The device emulators in front of a rigid-body plant (board/linux/emu/), the second aarch64
 # program in the emulated card's kernel (test/board/board_vcan_test.sh). Test equipment, not
 # card code: no no-heap proof.

@@ -11,6 +11,12 @@
 #   ampfault  the same with amplifier 2 faulting (EMCY 0x2310) mid-move -> controlled stop:
 #             state fault, cause amplifier_fault, primitive amplifier_fault (board/executive/
 #             driver_faults.hpp), amplifier_fault in the first fault bits, amplifiers off
+#   uplink    gcmsc-board --uplink at 1 ms frames (issue 7 item 1) with gcmsc-uplink-station
+#             (board/linux/station/: core's Station over UDP loopback in the guest) sending a
+#             start and a queued command: both results and cycle counts equal the station's
+#             prediction on the card's perfect plant, no deadline miss, and the command task
+#             (datagram + RemoteSite tick, kernel socket calls included) within its 300 us
+#             uplink budget in virtual time (1 ns = 1 instruction)
 # qemu runs with -icount shift=0,sleep=off: guest time is virtual (1 instruction = 1 ns, idle
 # time skipped), so the 1 ms frames keep their deadlines whatever the host's load, and the run
 # takes seconds. These are virtual-time deadlines of an emulated CPU, not the card's timing.
@@ -23,11 +29,12 @@ B=${GCMSC_BUILD:-build}
 case "$B" in /*) ;; *) B="$here/$B" ;; esac
 board=$B/aarch64/bin/gcmsc-board
 emu=$B/aarch64/bin/gcmsc-can-emu
+station=$B/aarch64/bin/gcmsc-uplink-station
 pass=0; fail=0
 ok() { pass=$((pass + 1)); echo "ok   $1"; }
 bad() { fail=$((fail + 1)); echo "FAIL $1"; }
 die() { echo "board-vcan: FAILED: $*"; echo "$pass passed, $((fail + 1)) failed"; exit 1; }
-for f in "$board" "$emu"; do [ -f "$f" ] || die "no $f (make cross)"; done
+for f in "$board" "$emu" "$station"; do [ -f "$f" ] || die "no $f (make cross)"; done
 for t in qemu-system-aarch64 cpio gzip dpkg-deb apt-get; do
   command -v "$t" >/dev/null || die "'$t' missing (make deps)"
 done
@@ -74,6 +81,9 @@ for a in sh mount insmod ip sleep cat echo poweroff kill; do ln -s busybox "$ird
 cp "$kdir"/mods/*.ko "$ird/mods/"
 cp "$board" "$ird/bin/gcmsc-board"
 cp "$emu" "$ird/bin/gcmsc-can-emu"
+cp "$station" "$ird/bin/gcmsc-uplink-station"
+# A fixed test key for the uplink run (64 hex digits; any key works).
+echo 00112233445566778899aabbccddeeff00112233445566778899aabbccddeeff >"$ird/key1"
 cat >"$ird/init" <<'INIT'
 #!/bin/sh
 mount -t proc proc /proc; mount -t sysfs sys /sys; mount -t devtmpfs dev /dev 2>/dev/null
@@ -91,6 +101,16 @@ run() {  # name, emulator options
 }
 run move ""
 run ampfault "--amp-fault-at 300"
+echo "== uplink"
+ip link set lo up
+/bin/gcmsc-board --uplink 24000 --key1 /key1 --udp 24001 --prio 80 --cpu 0 > /tmp/board.out 2>&1 &
+board=$!
+sleep 1
+/bin/gcmsc-uplink-station /key1 24000 24001 > /tmp/station.out 2>&1
+echo "station rc=$?"
+wait $board
+echo "board rc=$?"
+cat /tmp/board.out /tmp/station.out
 echo "GCMSC-GUEST-DONE"
 poweroff -f
 INIT
@@ -166,5 +186,19 @@ fi
 st=$(field "$final" step)
 [ "${st:-0}" -ge 237 ] && [ "${st:-0}" -le 242 ] && ok "ampfault: stopped after $st Cartesian cycles (fault at 240)" \
   || bad "ampfault: stopped after ${st:-?} Cartesian cycles, expected 237..242"
+# ---- uplink
+u=$(section uplink)
+final=$(grep '^state=' <<<"$u" | tail -1)
+grep -q '^station rc=0' <<<"$u" && grep -q 'station: 2 of 2 results .* all as predicted' <<<"$u" \
+  && ok "uplink: both results and cycle counts as predicted ($(grep -c '^station: command' <<<"$u") commands)" \
+  || bad "uplink: station: $(grep -E '^station' <<<"$u" | tr '\n' ';')"
+grep -q 'uplink: .* 2 primitives run, 2 results, 0 flushed' <<<"$u" && ok "uplink: the card ran both through its RemoteSite" \
+  || bad "uplink: $(grep '^uplink:' <<<"$u" | tail -1)"
+[ "$(field "$final" misses)" = 0 ] && [ -n "$final" ] && ok "uplink: 1 ms frames, no deadline miss" || bad "uplink: final state: $final"
+cmd=$(grep '^task command ' <<<"$u" | tail -1)
+cmax=$(awk '{print $6}' <<<"$cmd")
+echo "uplink: $cmd"
+[ -n "$cmax" ] && [ "$cmax" -le 300000 ] && ok "uplink: command task at most $cmax ns virtual (budget 300 us)" \
+  || bad "uplink: command task max ${cmax:-?} ns > 300 us"
 echo "$pass passed, $fail failed"
 [ "$fail" = 0 ]
