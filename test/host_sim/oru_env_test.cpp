@@ -3,6 +3,7 @@
 // Cartesian period.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 
 #include "host_sim/envs/envs.hpp"
@@ -66,6 +67,42 @@ TEST(OruPaperOutcomes, InsertionSeatsAtMinus15NAndEndsOnTimeAt10ms) {
 
 TEST(OruPaperOutcomes, InsertionSeatsAtMinus15NAndEndsOnTimeAt1ms) {
   expectInsertion(run("oru_insertion", 0.001));
+}
+
+// The sensor bias holds once the ORU has settled on the grasp (OruSpec::settle_s): a
+// position-controlled move of the free ORU (pin 60 mm out, force control off) reads no lateral
+// force at rest. With the runner's 0.5 s settle the bias kept about -1.06 N along T6 x, which
+// force control followed as a 13 mm drift over the 160 mm pull.
+TEST(OruScene, BiasHoldsAfterTheSettleNoLateralReadingAtRest) {
+  auto l = taskfile::loadFile("tasks/paper/oru_removal.toml");
+  ASSERT_TRUE(l.ok()) << l.errorText();
+  taskfile::Task t = *l.task;
+  t.scene["oru_travel_mm"] = taskfile::SceneValue{60.0, 0, 0};
+  t.params.fusion.force = false;
+  t.params.fusion.trajectory = true;
+  t.params.trajectory.destIsRelative = true;
+  t.params.trajectory.trTnDest = Transform(Eigen::Translation3d(0.0, 0.0, -0.10));
+  t.params.trajectory.timeVelVal = 4.0;
+  t.params.trajectory.accTime = 0.5;
+  t.params.monitor.endTime = 2.0;
+  RunOptions o;
+  o.direct = true;
+  Vec3 sum = Vec3::Zero();
+  int n = 0;
+  o.on_cartesian = [&](const GcmscInputs&, const GcmscOutputs& out, GcmscResult) {
+    if (out.segment == GcmscSegment::kEnding) {
+      sum += out.contact_force.head<3>();
+      ++n;
+    }
+  };
+  const RunResult r = runTask(t, o);
+  ASSERT_TRUE(r.started) << r.error;
+  EXPECT_EQ(r.result, "end_time");
+  ASSERT_GT(n, 100);
+  const Vec3 mean = sum / n;
+  EXPECT_LT(std::abs(mean.x()), 0.3) << mean.transpose();
+  EXPECT_LT(std::abs(mean.y()), 0.3) << mean.transpose();
+  EXPECT_LT(std::abs(mean.z()), 0.5) << mean.transpose();
 }
 
 TEST(OruScene, RejectsATravelOutOfRangeAndAnUnknownKey) {
