@@ -56,6 +56,8 @@ check "simulate refuses a sequence over two scenes (one remote, one scene)" "[ $
 owld=tools/umi/examples/oru_changeout.world.toml
 $umi simulate tools/umi/examples/door.toml --world $owld --out "$w/x" >/dev/null 2>"$w/e"; rc=$?
 check "simulate --world refuses a sequence that does not fit the world" "[ $rc = 2 ] && grep -q 'does not fit' '$w/e'"
+$umi check tools/umi/examples/oru_changeout.toml --world $owld >"$w/c" 2>&1; rc=$?
+check "check --world: the change-out fits its world (two scenes over five parts)" "[ $rc = 0 ] && grep -q 'every step fits' '$w/c' && grep -c 'arm carried over' '$w/c' | grep -qx 2"
 $sim $scene --remote --world $owld --key1 "$w/k" >/dev/null 2>"$w/e"; rc=$?
 check "--world with a SCENE.toml as well refused" "[ $rc = 2 ] && grep -q 'no SCENE.toml as well' '$w/e'"
 printf '[world]\nname = "bad"\ntask_dir = "%s/tasks/paper"\n[[part]]\nscene = "oru_removal.toml"\n[[part]]\nscene = "bolt_unscrew.toml"\nopertor = "x.toml"\n' "$PWD" >"$w/bad.world.toml"

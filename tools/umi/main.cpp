@@ -1,6 +1,7 @@
 // gcmsc-umi, the operator station (the paper's User Macro Interface, local site).
 //
-//   gcmsc-umi check SEQ.toml                 load, expand macros, apply overrides, validate
+//   gcmsc-umi check SEQ.toml [--world W.toml]  load, expand macros, apply overrides, validate;
+//             with a world file: does every step fit the scene the world has live for it
 //   gcmsc-umi simulate SEQ.toml [--plant mujoco|kinematic] [--scene TASK.toml | --world W.toml]
 //             [--direct] [--out DIR] [--no-plot]     predicted results before sending: mujoco
 //             (default) runs the sequence on host_sim's MuJoCo plant through gcmsc-sim's runner,
@@ -46,7 +47,7 @@ int usage(const char* msg = nullptr) {
   if (msg) std::fprintf(stderr, "gcmsc-umi: %s\n", msg);
   std::fprintf(
       stderr,
-      "usage: gcmsc-umi check SEQ.toml\n"
+      "usage: gcmsc-umi check SEQ.toml [--world WORLD.toml]\n"
       "       gcmsc-umi simulate SEQ.toml [--plant mujoco|kinematic]\n"
       "                 [--scene TASK.toml | --world WORLD.toml] [--direct] [--out DIR] "
       "[--no-plot]\n"
@@ -149,10 +150,15 @@ int main(int argc, char** argv) {
   }
   umi::Sequence seq;
   if (cmd == "check") {
-    if (argc != 3) return usage("check takes only the sequence file");
+    std::string world;
+    if (argc == 5 && std::string(argv[3]) == "--world")
+      world = argv[4];
+    else if (argc != 3)
+      return usage("check takes the sequence file and optionally --world WORLD.toml");
     if (const int rc = load(file, seq)) return rc;
     printSequence(seq);
     std::printf("ok: every step's parameter set is valid\n");
+    if (!world.empty()) return umi::checkWorld(seq, world);
     return 0;
   }
   if (cmd == "simulate") {

@@ -65,7 +65,36 @@ bool plot(const std::string& csv, const std::string& png, const std::string& tit
   return ::pclose(p) == 0;
 }
 
+/// The world file, if every step of seq fits it (step k a task of the env live for primitive k);
+/// errors on stderr.
+std::optional<sim::World> loadWorldFor(const Sequence& seq, const std::string& file) {
+  auto w = sim::loadWorld(file);
+  if (!w.ok()) {
+    std::fprintf(stderr, "%sgcmsc-umi: --world: invalid world file\n", w.errorText().c_str());
+    return std::nullopt;
+  }
+  for (std::size_t i = 0; i < seq.steps.size(); ++i) {
+    if (seq.steps[i].task.env != w.world->envAt(i)) {
+      std::fprintf(stderr,
+                   "gcmsc-umi: step %zu (%s) is a task of env '%s', but the world (%s) has scene "
+                   "'%s' live for primitive %zu: the sequence does not fit this remote's world\n",
+                   i + 1, seq.steps[i].label.c_str(), seq.steps[i].task.env.c_str(), file.c_str(),
+                   w.world->envAt(i).c_str(), i + 1);
+      return std::nullopt;
+    }
+  }
+  return std::move(w.world);
+}
+
 }  // namespace
+
+int checkWorld(const Sequence& seq, const std::string& world_file) {
+  const auto w = loadWorldFor(seq, world_file);
+  if (!w) return 2;
+  std::printf("world '%s' (%s):\n%s", w->name.c_str(), world_file.c_str(), w->describe().c_str());
+  std::printf("ok: every step fits the scene the world has live for it\n");
+  return 0;
+}
 
 int simulateMujoco(const Sequence& seq, const PredictOptions& opt) {
   if (seq.steps.empty()) {
@@ -75,24 +104,9 @@ int simulateMujoco(const Sequence& seq, const PredictOptions& opt) {
   std::optional<sim::World> world;
   if (!opt.world_file.empty()) {
     // The remote's own world (gcmsc-sim --remote --world): each step runs in its part's scene.
-    auto w = sim::loadWorld(opt.world_file);
-    if (!w.ok()) {
-      std::fprintf(stderr, "%sgcmsc-umi simulate: --world: invalid world file\n",
-                   w.errorText().c_str());
-      return 2;
-    }
-    world = std::move(*w.world);
-    for (std::size_t i = 0; i < seq.steps.size(); ++i) {
-      if (seq.steps[i].task.env != world->envAt(i)) {
-        std::fprintf(stderr,
-                     "gcmsc-umi simulate: step %zu (%s) is a task of env '%s', but the world "
-                     "(%s) has scene '%s' live for primitive %zu: the sequence does not fit "
-                     "this remote's world\n",
-                     i + 1, seq.steps[i].label.c_str(), seq.steps[i].task.env.c_str(),
-                     opt.world_file.c_str(), world->envAt(i).c_str(), i + 1);
-        return 2;
-      }
-    }
+    auto w = loadWorldFor(seq, opt.world_file);
+    if (!w) return 2;
+    world = std::move(*w);
   } else {
     std::optional<taskfile::Task> scene;
     if (!opt.scene_file.empty()) {

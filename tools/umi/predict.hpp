@@ -24,6 +24,11 @@ struct PredictOptions {
   bool plot = true;     ///< run gnuplot for predict.png
 };
 
+/// Loads the world file and checks that step k of seq is a task of the env the world has live for
+/// primitive k (prints the parts and the fit). 0 fits, 2 a bad world file or a step that does
+/// not fit (named).
+int checkWorld(const Sequence& seq, const std::string& world_file);
+
 /// Exit code: 0 every step ended with an accepted result; 1 a step did not (the rest would be
 /// flushed); 2 bad scene or files; 4 the scene could not be built or the plant diverged.
 int simulateMujoco(const Sequence& seq, const PredictOptions& opt);
