@@ -2,6 +2,7 @@
 // every message delivered exactly once and in order.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <vector>
 
 #include "core/uplink/link.hpp"
@@ -180,6 +181,33 @@ TEST(LinkTest, LinkLossAfterTimeoutAndHeartbeatsKeepItAlive) {
       ASSERT_FALSE(b.alive(now)) << now;
     }
   }
+}
+
+TEST(LinkEmuTest, OutageDropsWhatEntersDuringItOnly) {
+  // A loss of signal from 3 s for 3 s with 0.5 s of delay: datagrams sent at 3, 4 and 5 s are
+  // lost; the one sent at 2.8 s (in flight when the outage starts) and those from 6 s arrive.
+  linkemu::LinkEmuConfig e;
+  e.delay = 0.5;
+  e.outage_start = 3.0;
+  e.outage_length = 3.0;
+  ASSERT_EQ(linkemu::check(e), "");
+  linkemu::LinkEmu emu(e);
+  const double sent[] = {0, 1, 2, 2.8, 3, 4, 5, 5.99, 6, 7};
+  for (double t : sent) {
+    const auto b = static_cast<std::uint8_t>(t * 10);
+    emu.push(t, &b, 1);
+  }
+  std::vector<std::uint8_t> out, got;
+  while (emu.pop(100, out)) got.push_back(out[0]);
+  EXPECT_EQ(got, (std::vector<std::uint8_t>{0, 10, 20, 28, 60, 70}));
+  EXPECT_EQ(emu.counters().outage, 4u);
+  EXPECT_EQ(emu.counters().dropped, 4u);
+  linkemu::LinkEmuConfig bad = e;
+  bad.outage_length = -1;
+  EXPECT_EQ(linkemu::check(bad), "outage length must be >= 0 s");
+  bad = e;
+  bad.outage_start = std::nan("");
+  EXPECT_EQ(linkemu::check(bad), "outage start must be >= 0 s");
 }
 
 }  // namespace

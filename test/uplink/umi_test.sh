@@ -85,6 +85,39 @@ kill "$r2pid"; wait "$r2pid" 2>/dev/null
 grep '"event":"result"' "$w/session2.jsonl" | sed -E 's/.*"text":"result #[0-9]+ ([^:]+): ([a-z_]+) after .*\(([0-9]+) cycles\).*/\1 \2 \3/' >"$w/r2"
 check "resend of the session log: same exit code, results and cycle counts" "[ $rsrc = $src ] && [ -s '$w/r2' ] && diff '$w/r' '$w/r2' >/dev/null"
 check "resend sent the logged payloads unchanged" "diff <(grep -o 'payload_hex\":\"[0-9a-f]*' '$w/session.jsonl' | sed 's/^payload_hex...//') <(grep -o 'payload_hex\":\"[0-9a-f]*' '$w/session2.jsonl' | sed 's/^payload_hex...//') >/dev/null"
+# resend re-sends only what the remote accepted (an operator re-running a saved session re-runs
+# what ran or was planned to run, not what the remote refused); --all re-sends every logged one.
+# The session log, edited as if the remote had refused the queued step (holding) ...
+sed -E 's/("event":"reply","command_id":3,"command":"queue","code":)"accepted"/\1"holding"/' \
+  "$w/session.jsonl" >"$w/refused.jsonl"
+# ... and as if the start's reply had never come (the session ended first).
+grep -v '"event":"reply","command_id":2,' "$w/session.jsonl" >"$w/noreply.jsonl"
+timeout 30 $umi resend "$w/refused.jsonl" --remote 127.0.0.1:1 --key "$w/k1" --timeout 0.3 \
+  --quiet >"$w/rs1" 2>&1; rc=$?
+check "resend leaves out a refused command, saying so" \
+  "[ $rc = 4 ] && grep -qE 'resend: not re-sent: .*refused.jsonl:[0-9]+: queue #3 short_pull/oru_removal: refused \\(holding\\)' '$w/rs1' && grep -q ': 1 steps$' '$w/rs1'"
+timeout 30 $umi resend "$w/noreply.jsonl" --remote 127.0.0.1:1 --key "$w/k1" --timeout 0.3 \
+  --quiet >"$w/rs2" 2>&1; rc=$?
+check "resend leaves out a command with no logged reply" \
+  "[ $rc = 4 ] && grep -qE 'not re-sent: .*: start #2 grasp/compliant_grasp: no reply logged' '$w/rs2' && grep -q ': 1 steps$' '$w/rs2'"
+timeout 30 $umi resend "$w/refused.jsonl" --all --remote 127.0.0.1:1 --key "$w/k1" --timeout 0.3 \
+  --quiet >"$w/rs3" 2>&1; rc=$?
+check "resend --all re-sends the refused one too" \
+  "[ $rc = 4 ] && ! grep -q 'not re-sent' '$w/rs3' && grep -q ': 2 steps$' '$w/rs3'"
+sed -E 's/("event":"reply","command_id":2,"command":"start","code":)"accepted"/\1"no_authority"/' \
+  "$w/refused.jsonl" >"$w/allrefused.jsonl"
+$umi resend "$w/allrefused.jsonl" --remote 127.0.0.1:1 --key "$w/k1" >"$w/rs4" 2>&1; rc=$?
+check "resend with nothing accepted: exit 2, nothing sent" \
+  "[ $rc = 2 ] && grep -q 'no logged start or queue command the remote accepted (2 refused or unanswered; --all re-sends them too); nothing sent' '$w/rs4'"
+# the refused-queue log re-sent to a fresh remote: only the grasp runs
+$remote --listen 127.0.0.1:$((port + 2)) --key1 "$w/k1" --rto 0.5 >"$w/remote3.log" 2>&1 &
+r3pid=$!
+sleep 0.3
+timeout 60 $umi resend "$w/refused.jsonl" --remote 127.0.0.1:$((port + 2)) --key "$w/k1" \
+  --log "$w/session3.jsonl" --quiet >/dev/null 2>&1; rsrc=$?
+kill "$r3pid"; wait "$r3pid" 2>/dev/null
+check "resend of the edited log runs the accepted step only" \
+  "[ $rsrc = 0 ] && [ \$(grep -c '\"event\":\"tx\",\"type\":\"\(start\|queue\)\"' '$w/session3.jsonl') = 1 ] && grep -q '1 primitives run' '$w/remote3.log'"
 printf '{"t":0,"event":"tx","type":"start","payload_hex":"00ff","text":"x"}\n' >"$w/badlog.jsonl"
 $umi resend "$w/badlog.jsonl" --remote 127.0.0.1:1 --key "$w/k1" 2>"$w/e"; brc=$?
 check "resend refuses a log whose command does not decode" "[ $brc = 2 ] && grep -q 'badlog.jsonl:1: logged command does not decode' '$w/e'"

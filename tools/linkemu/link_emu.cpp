@@ -11,6 +11,8 @@ std::string check(const LinkEmuConfig& c) {
   if (bad(c.delay) || c.delay < 0) return "delay must be a finite number of seconds >= 0";
   if (bad(c.jitter) || c.jitter < 0) return "jitter must be a finite number of seconds >= 0";
   if (bad(c.reorder_hold) || c.reorder_hold < 0) return "reorder hold must be >= 0 s";
+  if (bad(c.outage_start) || c.outage_start < 0) return "outage start must be >= 0 s";
+  if (bad(c.outage_length) || c.outage_length < 0) return "outage length must be >= 0 s";
   const std::pair<const char*, double> probs[] = {
       {"loss", c.loss}, {"dup", c.dup}, {"reorder", c.reorder}, {"corrupt", c.corrupt}};
   for (const auto& [name, p] : probs) {
@@ -41,6 +43,11 @@ void LinkEmu::enqueue(double now, std::vector<std::uint8_t> bytes) {
 
 void LinkEmu::push(double now, const std::uint8_t* data, std::size_t len) {
   ++n_.pushed;
+  if (c_.outage_length > 0 && now >= c_.outage_start && now < c_.outage_start + c_.outage_length) {
+    ++n_.dropped;
+    ++n_.outage;
+    return;
+  }
   if (u_(rng_) < c_.loss) {
     ++n_.dropped;
     return;

@@ -8,6 +8,8 @@
 //   dup       probability a second copy is delivered (with its own latency)
 //   reorder   probability a datagram is held back an extra U(0, reorder_hold) [s]
 //   corrupt   probability one random bit of the datagram is flipped
+//   outage    nothing that enters the link in [outage_start, outage_start + outage_length) gets
+//             through (a loss of signal, e.g. a relay satellite's zone of exclusion) [s]
 // Deterministic for a given seed.
 #pragma once
 
@@ -27,6 +29,8 @@ struct LinkEmuConfig {
   double reorder = 0.0;
   double reorder_hold = 1.0;
   double corrupt = 0.0;
+  double outage_start = 0.0;   ///< [s] in the caller's time base
+  double outage_length = 0.0;  ///< [s]; 0 = no outage
   std::uint64_t seed = 1;
 };
 
@@ -36,6 +40,7 @@ std::string check(const LinkEmuConfig& c);
 struct LinkEmuCounters {
   std::uint64_t pushed = 0, dropped = 0, duplicated = 0, reordered = 0, corrupted = 0,
                 delivered = 0;
+  std::uint64_t outage = 0;  ///< of dropped: entered during the outage
 };
 
 class LinkEmu {

@@ -243,6 +243,19 @@ int runConsole(const SendOptions& opt) {
                                       (sig == SIGINT ? "SIGINT" : "SIGTERM") + "; " +
                                       outstanding());
     if (t > opt.timeout) return sl.sayEnd(4, "timeout after " + num(opt.timeout) + " s");
+    // A console keeps monitoring through a link loss (its default reconnect wait is
+    // unbounded): see runConsole in session.hpp for why; --reconnect-wait S bounds it.
+    if (sl.gaveUp(t)) return sl.sayEnd(4, sl.downText(t) + ": giving up; " + outstanding());
+    if (sl.probeDue() && !st.link().windowFull()) {
+      // The remote is heard again: a status request (a live remote's reply resumes the
+      // stream), ahead of the operator's commands still waiting.
+      Pending p;
+      p.type = MsgType::kStatusRequest;
+      p.sc = SimpleCommand{next_id++, 0};
+      names[p.sc.command_id] = "status (link probe)";
+      pending.push_front(p);
+      sl.probed();
+    }
     // Operator input (non-blocking).
     if (stdin_open) {
       pollfd pfd{0, POLLIN, 0};
@@ -282,13 +295,15 @@ int runConsole(const SendOptions& opt) {
     if (quitting) {
       const char* why = stdin_open ? "quit" : "end of input";
       if (pending.empty() && st.link().unacked() == 0) return sl.sayEnd(0, why);
-      // Nothing more can be delivered: the link is lost (or the remote never answered within
-      // the link timeout of the quit).
-      if (sl.linkLost() || t - quit_at > sl.linkTimeout())
+      // Nothing more can be delivered: the link is down (lost, or back without the remote's
+      // stream resumed), or the remote never answered within the link timeout of the quit.
+      if (sl.linkDown() || t - quit_at > sl.linkTimeout())
         return sl.sayEnd(4, std::string(why) +
-                                (sl.linkLost() ? " with the link lost; "
-                                               : " and no acknowledgement within the link "
-                                                 "timeout; ") +
+                                (sl.linkLost()   ? " with the link lost; "
+                                 : sl.linkDown() ? " with the link back but the remote's stream "
+                                                   "not resumed; "
+                                                 : " and no acknowledgement within the link "
+                                                   "timeout; ") +
                                 outstanding());
     }
     sl.exchange(t, 0.002, [&](const Message& m) { onMessage(t, m); });

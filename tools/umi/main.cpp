@@ -9,15 +9,20 @@
 //             core on host_sim/uplink's ideal kinematic plant (no contact forces)
 //   gcmsc-umi send SEQ.toml --remote HOST:PORT --key KEYFILE [--station 1|2] [--log FILE]
 //             [--delay S] [--jitter S] [--loss P] [--dup P] [--reorder P] [--seed N]
-//             [--timeout S] [--bind HOST:PORT] [--quiet] [--time-scale K] [--handover 1|2]
-//             (--handover N: hand control authority over to station N at the end)
+//             [--outage START:LENGTH] [--timeout S] [--reconnect-wait S] [--bind HOST:PORT]
+//             [--quiet] [--time-scale K] [--handover 1|2]
+//             (--handover N: hand control authority over to station N at the end;
+//             --reconnect-wait S: after a link loss, give up (exit 4) unless the remote's
+//             stream resumes within S, default the link timeout, max(20 s, 3 round trips))
 //             [--predict [--scene TASK.toml | --world W.toml] [--direct] [--out DIR]]   simulate
 //             first (as simulate); nothing is sent unless every step is predicted to be accepted
-//   gcmsc-umi resend LOG --remote HOST:PORT --key KEYFILE [send options]
-//             send the primitives a session log sent (its logged payloads) again
+//   gcmsc-umi resend LOG --remote HOST:PORT --key KEYFILE [--all] [send options]
+//             send the primitives a session log sent (its logged payloads) again: those the
+//             remote accepted (--all: every logged start and queue, refused ones too)
 //   gcmsc-umi monitor --remote HOST:PORT --key KEYFILE [--station 1|2] [--log FILE]
 //             [--timeout S] [--bind HOST:PORT] [--quiet] [--time-scale K]
 //             [--delay S] [--jitter S] [--loss P] [--dup P] [--reorder P] [--seed N]
+//             [--outage START:LENGTH] [--reconnect-wait S] (default: keeps monitoring)
 //             dual local sites: a console that shows the remote's telemetry without control
 //             authority (station 2 by default) and takes operator commands on stdin: request,
 //             release [1|2] (release, or hand over), send SEQ.toml, stop, abort, status, quit
@@ -31,6 +36,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -53,14 +59,16 @@ int usage(const char* msg = nullptr) {
       "[--no-plot]\n"
       "       gcmsc-umi send SEQ.toml --remote HOST:PORT --key KEYFILE [--station 1|2]\n"
       "                 [--log FILE] [--delay S] [--jitter S] [--loss P] [--dup P]\n"
-      "                 [--reorder P] [--seed N] [--timeout S] [--bind HOST:PORT] [--quiet]\n"
+      "                 [--reorder P] [--seed N] [--outage START:LENGTH] [--timeout S]\n"
+      "                 [--reconnect-wait S] [--bind HOST:PORT] [--quiet]\n"
       "                 [--time-scale K] [--handover 1|2]\n"
       "                 [--predict [--scene TASK.toml | --world WORLD.toml] [--direct] [--out "
       "DIR]]\n"
-      "       gcmsc-umi resend LOG --remote HOST:PORT --key KEYFILE [send options]\n"
+      "       gcmsc-umi resend LOG --remote HOST:PORT --key KEYFILE [--all] [send options]\n"
       "       gcmsc-umi monitor --remote HOST:PORT --key KEYFILE [--station 1|2] [--log FILE]\n"
       "                 [--timeout S] [--bind HOST:PORT] [--quiet] [--time-scale K]\n"
       "                 [--delay S] [--jitter S] [--loss P] [--dup P] [--reorder P] [--seed N]\n"
+      "                 [--outage START:LENGTH] [--reconnect-wait S]\n"
       "                 (stdin: request | release [1|2] | send SEQ.toml | stop | abort |\n"
       "                  status | quit)\n"
       "       gcmsc-umi replay LOG [--verify]\n"
@@ -128,6 +136,8 @@ int main(int argc, char** argv) {
     umi::SendOptions opt;
     opt.station = uplink::kStation2;
     opt.timeout = 1e9;  // an operator's console: until quit
+    // ... through link losses too, unless --reconnect-wait S (runConsole, session.hpp).
+    opt.reconnect_wait = std::numeric_limits<double>::infinity();
     for (int i = 2; i < argc; ++i) {
       const int r = umi::parseStationOption(argc, argv, i, opt);
       if (r < 0) return 2;
@@ -194,7 +204,7 @@ int main(int argc, char** argv) {
   }
   if (cmd == "send" || cmd == "resend") {
     umi::SendOptions opt;
-    bool predict = false;
+    bool predict = false, resend_all = false;
     umi::PredictOptions po;
     for (int i = 3; i < argc; ++i) {
       const int r = umi::parseStationOption(argc, argv, i, opt);
@@ -214,6 +224,8 @@ int main(int argc, char** argv) {
         if (!(v = val("--handover"))) return 2;
         if (!number(v, x) || (x != 1 && x != 2)) return usage("--handover is 1 or 2");
         opt.handover = static_cast<std::uint8_t>(x);
+      } else if (a == "--all" && cmd == "resend") {
+        resend_all = true;
       } else if (a == "--predict" && cmd == "send") {
         predict = true;
       } else if (a == "--scene" && cmd == "send") {
@@ -235,8 +247,12 @@ int main(int argc, char** argv) {
     if (opt.handover == opt.station) return usage("--handover names the other station");
     if (cmd == "resend") {
       // The commands of a saved session, as they were logged, to a remote again.
+      // By default only the starts and queues the remote accepted (--all: every logged one).
       std::string err;
-      if (!umi::loadLoggedSequence(file, seq, err)) {
+      std::vector<std::string> skipped;
+      const bool loaded = umi::loadLoggedSequence(file, resend_all, seq, skipped, err);
+      for (const auto& k : skipped) std::printf("resend: not re-sent: %s\n", k.c_str());
+      if (!loaded) {
         std::fprintf(stderr, "gcmsc-umi: %s; nothing sent\n", err.c_str());
         return 2;
       }

@@ -45,8 +45,9 @@ std::string txFields(MsgType t, std::uint32_t id, const PrimitiveCommand* pc,
 int parseStationOption(int argc, char** argv, int& i, SendOptions& opt) {
   const std::string a = argv[i];
   static const char* const kOptions[] = {
-      "--remote", "--bind", "--key",     "--log",  "--station", "--delay",     "--jitter",
-      "--loss",   "--dup",  "--reorder", "--seed", "--timeout", "--time-scale"};
+      "--remote", "--bind",    "--key",        "--log",    "--station",
+      "--delay",  "--jitter",  "--loss",       "--dup",    "--reorder",
+      "--seed",   "--timeout", "--time-scale", "--outage", "--reconnect-wait"};
   if (a == "--quiet") {
     opt.quiet = true;
     return 1;
@@ -73,6 +74,25 @@ int parseStationOption(int argc, char** argv, int& i, SendOptions& opt) {
   }
   if (a == "--log") {
     opt.log_file = v;
+    return 1;
+  }
+  if (a == "--outage") {
+    // START:LENGTH [station s]: the emulated link carries nothing sent in that interval.
+    char* end = nullptr;
+    const double t0 = std::strtod(v, &end);
+    const bool colon = end != v && *end == ':';
+    char* end2 = nullptr;
+    const double len = colon ? std::strtod(end + 1, &end2) : 0;
+    if (!colon || end2 == end + 1 || *end2 != '\0' || !(t0 >= 0) || !(len > 0) ||
+        !std::isfinite(t0) || !std::isfinite(len)) {
+      std::fprintf(stderr,
+                   "gcmsc-umi: --outage is START:LENGTH in seconds (START >= 0, LENGTH > 0), "
+                   "not '%s'\n",
+                   v);
+      return -1;
+    }
+    opt.emu.outage_start = t0;
+    opt.emu.outage_length = len;
     return 1;
   }
   char* end = nullptr;
@@ -105,6 +125,13 @@ int parseStationOption(int argc, char** argv, int& i, SendOptions& opt) {
     opt.emu.seed = static_cast<std::uint64_t>(x);
   } else if (a == "--timeout") {
     opt.timeout = x;
+  } else if (a == "--reconnect-wait") {
+    if (!(x >= 0)) {
+      std::fprintf(stderr,
+                   "gcmsc-umi: --reconnect-wait is a number of seconds >= 0 (inf: never)\n");
+      return -1;
+    }
+    opt.reconnect_wait = x;
   } else {  // --time-scale
     if (!(x > 0)) {
       std::fprintf(stderr, "gcmsc-umi: --time-scale must be > 0\n");
@@ -138,6 +165,14 @@ int sendSequence(const Sequence& seq, const SendOptions& opt) {
   const std::uint32_t first_step_id = 2;
   const std::uint32_t release_id = first_step_id + static_cast<std::uint32_t>(seq.steps.size());
   const std::uint32_t plain_release_id = release_id + 1;
+  // Status requests sent as link probes when the remote is heard again after a loss.
+  std::uint32_t next_probe_id = plain_release_id + 1;
+  std::string fail_why;  // the first step that ended without an accepted result, and how
+  // Since when the remote's status reports say it runs and queues nothing while results are
+  // due and every command of ours is acknowledged (-1: not so). A live remote sends a step's
+  // result when the step ends and retransmits it until acknowledged; a restarted one (its
+  // stream does not resynchronise, docs/uplink.md Known limit) never will.
+  double idle_since = -1;
   std::size_t next_step = 0;
   bool granted = false, refused = false, released = false, release_sent = false;
   bool plain_release_due = false;
@@ -152,6 +187,7 @@ int sendSequence(const Sequence& seq, const SendOptions& opt) {
     if (id == release_id)
       return opt.handover ? "handover to station " + std::to_string(opt.handover) : "release";
     if (id == plain_release_id) return "release";
+    if (id > plain_release_id && id < next_probe_id) return "status request (link probe)";
     return "?";
   };
   auto sendCommand = [&](MsgType t, std::uint32_t id, const PrimitiveCommand* pc,
@@ -176,6 +212,10 @@ int sendSequence(const Sequence& seq, const SendOptions& opt) {
     ResultReport rr;
     AuthorityNotice an;
     if (m.header.type == MsgType::kStatus && decode(m, sr)) {
+      if (sr.state == RemoteState::kRunning || sr.queue_depth > 0)
+        idle_since = -1;
+      else if (idle_since < 0)
+        idle_since = t;
       // Every report goes to the log; one a progress period is printed.
       const bool print = t - last_progress >= opt.progress_period;
       if (print) last_progress = t;
@@ -208,7 +248,12 @@ int sendSequence(const Sequence& seq, const SendOptions& opt) {
       } else if (cr.command_id == release_id || cr.command_id == plain_release_id) {
         released = true;
       } else if (cr.code != ReplyCode::kAccepted) {
-        exit_code = 3;
+        // A refusal is the outcome (3) unless a step already failed (e.g. ended with link_loss)
+        // and this is the remote refusing what came after it (holding).
+        if (!failed_step) {
+          exit_code = 3;
+          fail_why = stepName(cr.command_id) + " refused: " + toString(cr.code);
+        }
         failed_step = true;
         // Nothing further will run: the remaining steps are not sent.
         results = seq.steps.size();
@@ -224,6 +269,9 @@ int sendSequence(const Sequence& seq, const SendOptions& opt) {
         const std::uint32_t idx = rr.command_id - first_step_id;
         if (idx < seq.steps.size() && !(seq.steps[idx].accept_mask & resultBit(rr.result))) {
           txt += " -- not accepted: the remote flushed the rest and holds";
+          if (fail_why.empty())
+            fail_why = "step " + stepName(rr.command_id) + " ended with " + toString(rr.result) +
+                       ", not accepted: the remote flushed the rest and holds";
           failed_step = true;
           if (exit_code == 0) exit_code = 1;
         }
@@ -232,10 +280,13 @@ int sendSequence(const Sequence& seq, const SendOptions& opt) {
         if (rr.kind == ResultKind::kStartRefused)
           txt +=
               std::string(" (") + toString(rr.error.field) + ": " + toString(rr.error.reason) + ")";
+        if (fail_why.empty())
+          fail_why = "step " + stepName(rr.command_id) + " " + toString(rr.kind);
         failed_step = true;
         if (exit_code == 0) exit_code = 1;
       }
       say(t, "result", resultJson(rr), txt);
+      idle_since = -1;
       if (rr.command_id >= first_step_id && rr.command_id < release_id) ++results;
       if (failed_step && next_step < seq.steps.size()) {
         // Steps never sent count as not run.
@@ -259,6 +310,32 @@ int sendSequence(const Sequence& seq, const SendOptions& opt) {
     if (t > opt.timeout)
       return sl.sayEnd(
           4, "timeout after " + num(opt.timeout) + " s: giving up (the remote keeps its state)");
+    if (sl.gaveUp(t)) {
+      const std::size_t due = results < seq.steps.size() ? seq.steps.size() - results : 0;
+      return sl.sayEnd(4, sl.downText(t) + ": giving up with " +
+                              std::to_string(st.link().unacked()) +
+                              " command(s) unacknowledged and " + std::to_string(due) +
+                              " step result(s) not received; the remote ends a running "
+                              "primitive with link_loss and holds (docs/uplink.md, Link loss)");
+    }
+    // Results due from a remote that says it is idle, for as long as a link loss may last.
+    if (!granted || results >= seq.steps.size() || next_step == 0 || st.link().unacked() > 0)
+      idle_since = -1;
+    if (idle_since >= 0 && t - idle_since > sl.reconnectWait())
+      return sl.sayEnd(4, "the remote reports it runs and queues nothing since " + num(idle_since) +
+                              " s, but " + std::to_string(seq.steps.size() - results) +
+                              " step result(s) never arrived: giving up (a restarted remote? "
+                              "its stream does not resynchronise: docs/uplink.md, Known limit)");
+    if (sl.probeDue()) {
+      // The remote is heard again: a status request that a live remote answers (its reply
+      // resumes the stream) even when it has nothing else to send.
+      SimpleCommand probe{next_probe_id, 0};
+      ++next_probe_id;
+      if (sendCommand(MsgType::kStatusRequest, probe.command_id, nullptr, &probe))
+        sl.probed();
+      else
+        --next_probe_id;  // window full: the unacknowledged commands probe already
+    }
     // Queue the steps as the window allows (after the authority was granted).
     while (granted && !failed_step && next_step < seq.steps.size() && !st.link().windowFull()) {
       PrimitiveCommand pc;
@@ -283,7 +360,9 @@ int sendSequence(const Sequence& seq, const SendOptions& opt) {
     sl.exchange(t, 0.002, [&](const Message& m) { onMessage(t, m); });
     sl.poll(t);
   }
-  return sl.sayEnd(exit_code, exit_code == 0 ? "every step accepted" : "done");
+  return sl.sayEnd(exit_code, exit_code == 0     ? "every step accepted"
+                              : fail_why.empty() ? "done"
+                                                 : fail_why);
 }
 
 int simulateKinematic(const Sequence& seq) {
@@ -409,15 +488,26 @@ int replayLog(const std::string& path, bool verify) {
   return exit_code;
 }
 
-bool loadLoggedSequence(const std::string& path, Sequence& seq, std::string& err) {
+bool loadLoggedSequence(const std::string& path, bool all, Sequence& seq,
+                        std::vector<std::string>& skipped, std::string& err) {
   std::ifstream f(path);
   if (!f) {
     err = "cannot open session log " + path;
     return false;
   }
+  // First pass: the remote's reply to each command (one each; command ids are unique within a
+  // session, and each station numbers its own).
+  std::map<std::string, std::string> reply_code;  // command_id -> reply code
+  std::string line;
+  while (std::getline(f, line)) {
+    if (logField(line, "event") == "reply")
+      reply_code.emplace(logField(line, "command_id"), logField(line, "code"));
+  }
+  f.clear();
+  f.seekg(0);
   seq = Sequence{};
   seq.file = path;
-  std::string line;
+  skipped.clear();
   int lineno = 0;
   while (std::getline(f, line)) {
     ++lineno;
@@ -444,13 +534,29 @@ bool loadLoggedSequence(const std::string& path, Sequence& seq, std::string& err
     Step s;
     s.label = logField(line, "step");
     if (s.label.empty()) s.label = "command " + std::to_string(pc.command_id);
+    if (!all) {
+      // Only what the remote accepted: a refused command (no_authority, invalid_parameters,
+      // busy, holding, queue_full, bad_payload) or one never answered was not part of what
+      // the remote ran or planned to run.
+      const auto r = reply_code.find(logField(line, "command_id"));
+      if (r == reply_code.end() || r->second != "accepted") {
+        skipped.push_back(path + ":" + std::to_string(lineno) + ": " + logField(line, "type") +
+                          " #" + std::to_string(pc.command_id) + " " + s.label + ": " +
+                          (r == reply_code.end() ? std::string("no reply logged")
+                                                 : "refused (" + r->second + ")"));
+        continue;
+      }
+    }
     s.task_path = path + ":" + std::to_string(lineno);
     s.accept_mask = pc.accept_mask;
     s.task.params = pc.params;
     seq.steps.push_back(s);
   }
   if (seq.steps.empty()) {
-    err = path + ": no logged start or queue command to re-send";
+    err = skipped.empty() ? path + ": no logged start or queue command to re-send"
+                          : path + ": no logged start or queue command the remote accepted (" +
+                                std::to_string(skipped.size()) +
+                                " refused or unanswered; --all re-sends them too)";
     return false;
   }
   return true;

@@ -28,7 +28,12 @@ struct SendOptions {
   std::uint8_t station = uplink::kStation1;
   linkemu::LinkEmuConfig emu;  ///< applied to both directions (each its own seed)
   std::string log_file;
-  double timeout = 900.0;        ///< give up after this long [s]
+  double timeout = 900.0;  ///< give up after this long [s]
+  /// After the link is lost, give up (exit 4) if the remote's reliable stream has not resumed
+  /// within this long [s]. Negative: the default, the station's link timeout (max(20 s, 3 round
+  /// trips)) + its retransmission timeout + one round trip (station_link.cpp says why);
+  /// infinity: never (monitor's default).
+  double reconnect_wait = -1.0;
   double progress_period = 1.0;  ///< one progress line per this many seconds [s]
   bool quiet = false;
   /// Station seconds per wall-clock second: with a remote paced likewise (gcmsc-sim --remote
@@ -40,7 +45,8 @@ struct SendOptions {
 };
 
 /// Parses one option both `send` and `monitor` take (--remote --bind --key --log --station
-/// --delay --jitter --loss --dup --reorder --seed --timeout --time-scale --quiet) at argv[i],
+/// --delay --jitter --loss --dup --reorder --seed --outage START:LENGTH --timeout
+/// --reconnect-wait --time-scale --quiet) at argv[i],
 /// advancing i past its value. Returns 1 if it was one (opt set), 0 if argv[i] is not one of
 /// them, -1 if it was one with a bad or missing value (the message is printed; exit 2).
 int parseStationOption(int argc, char** argv, int& i, SendOptions& opt);
@@ -48,7 +54,10 @@ int parseStationOption(int argc, char** argv, int& i, SendOptions& opt);
 /// Runs a sequence on a remote site. Returns the process exit code: 0 every step ran and ended
 /// with an accepted result; 1 a step ended otherwise (the rest were flushed); 2 bad options;
 /// 3 the remote refused (authority, parameters); 4 timeout or link lost; 128 + the signal on
-/// SIGINT/SIGTERM. Every way out ends the session log with an "end" record.
+/// SIGINT/SIGTERM. Every way out ends the session log with an "end" record. On link loss it
+/// keeps the reliable stream alive (retransmissions, a status request as a probe when the
+/// remote is heard again) for opt.reconnect_wait: if the stream resumes, the remote's results
+/// (link_loss, flushed) end it as usual (1); otherwise it ends with 4 at the end of that wait.
 int sendSequence(const Sequence& seq, const SendOptions& opt);
 
 /// The operator console for dual local sites (tools/umi/console.cpp): one station's session
@@ -63,6 +72,15 @@ int sendSequence(const Sequence& seq, const SendOptions& opt);
 /// once everything sent is acknowledged; 4 timeout, or quit/end of input while the link is lost
 /// with commands unacknowledged (after waiting link_timeout for it); 128 + the signal on
 /// SIGINT/SIGTERM; 2 bad options.
+///
+/// Link loss: reported at once (with what the remote does about it), and the console keeps
+/// monitoring and retransmitting, printing "link back" and "link resumed" when the remote's
+/// stream returns (a status request probes it). It does not end by itself by default
+/// (reconnect_wait infinity) because it is an operator's session for a whole shift, attended,
+/// that cannot be restarted against the running remote (docs/uplink.md, Known limit): ending it
+/// on a loss would lose this station's link to the remote for good, while the operator can
+/// quit at any time (quit with the link down ends at once, 4). An explicit --reconnect-wait S
+/// ends it with 4 after S without the stream resumed (for an unattended console).
 int runConsole(const SendOptions& opt);
 
 /// Runs the sequence in order on the kinematic plant (host_sim/uplink/kinematic_plant.hpp),
@@ -72,8 +90,11 @@ int simulateKinematic(const Sequence& seq);
 
 /// The primitives a session log sent (its "tx" start/queue records, in order: parameter sets
 /// and accept masks decoded from the logged payloads and validated again) as a sequence that
-/// sendSequence() can send again. False and err (file:line) if the log has none or one is bad.
-bool loadLoggedSequence(const std::string& path, Sequence& seq, std::string& err);
+/// sendSequence() can send again: only those the remote accepted (a logged reply "accepted";
+/// each one left out is described in skipped, file:line), or with all every one. False and
+/// err (file:line) if none is left or one is bad (then nothing is sent).
+bool loadLoggedSequence(const std::string& path, bool all, Sequence& seq,
+                        std::vector<std::string>& skipped, std::string& err);
 
 /// Prints a session log back (every record's text, with its time). Exit code as above.
 int replayLog(const std::string& path, bool verify);

@@ -26,7 +26,8 @@ double wallNow() {
 }
 
 bool anyImpairment(const linkemu::LinkEmuConfig& e) {
-  return e.delay > 0 || e.jitter > 0 || e.loss > 0 || e.dup > 0 || e.reorder > 0 || e.corrupt > 0;
+  return e.delay > 0 || e.jitter > 0 || e.loss > 0 || e.dup > 0 || e.reorder > 0 || e.corrupt > 0 ||
+         e.outage_length > 0;
 }
 
 }  // namespace
@@ -176,6 +177,14 @@ bool StationLink::open(const SendOptions& opt) {
                                      std::chrono::system_clock::now().time_since_epoch())
                                      .count());
   link_timeout_ = lc.link_timeout;
+  // Reconnect wait (default): the link timeout again (max(20 s, 3 round trips)) for the link
+  // to come back, plus one retransmission timeout and one round trip for a live remote's
+  // retransmitted results to arrive (the remote retransmits on its own timer, the same
+  // estimator as this station's, and does not know when the link returns): 44 s at the 8 s
+  // ground round trip, 20.3 s on loopback. By then the remote's own link timeout (20 s by
+  // default) has ended a running primitive with link_loss and it holds; a longer wait mostly
+  // waits for a link that is not coming back.
+  reconnect_wait_ = opt.reconnect_wait >= 0 ? opt.reconnect_wait : link_timeout_ + lc.rto + rtt;
   st_ = std::make_unique<Station>(opt.station, *mac_, lc, first_packet);
   direct_ = std::make_unique<host::UdpStationPort>(*sock_, *remote);
   emulate_ = anyImpairment(e);
@@ -226,16 +235,59 @@ void StationLink::exchange(double t, double wait_s, const std::function<void(con
 void StationLink::poll(double t) {
   st_->poll(t, port(t));
   const Link& l = st_->link();
-  if (!l.everHeard()) return;
-  const bool lost = !l.alive(t);
-  if (lost != lost_) {
-    lost_ = lost;
-    if (lost)
-      say(t, "link", "\"alive\":false",
-          "link lost: nothing authenticated from the remote for " + num(link_timeout_) + " s");
-    else
-      say(t, "link", "\"alive\":true", "link back: the remote is heard again");
+  const bool heard = l.everHeard();
+  // Never heard: the session's start counts as the last time the remote was heard.
+  const bool lost = heard ? !l.alive(t) : t > link_timeout_;
+  if (lost && !lost_) {
+    lost_ = true;
+    if (down_since_ < 0) {
+      down_since_ = t;
+      delivered_mark_ = l.counters().delivered;
+    }
+    const std::string wait =
+        std::isfinite(reconnect_wait_)
+            ? "waiting up to " + num(reconnect_wait_) +
+                  " s for it to come back (--reconnect-wait), retransmitting"
+            : "still listening and retransmitting until quit (--reconnect-wait S gives up)";
+    say(t, "link",
+        "\"alive\":false,\"heard\":" + std::string(heard ? "true" : "false") +
+            ",\"reconnect_wait\":" + num(reconnect_wait_),
+        "link lost: nothing authenticated from the remote " +
+            (heard ? "for " + num(link_timeout_) + " s"
+                   : "since the session started (" + num(link_timeout_) + " s)") +
+            "; the remote ends a primitive this station supervises with link_loss once its own "
+            "link timeout passes, flushes its queue and holds (docs/uplink.md, Link loss); " +
+            wait);
+  } else if (!lost && lost_) {
+    lost_ = false;
+    probe_due_ = true;
+    say(t, "link", "\"alive\":true",
+        "link back: the remote is heard again; waiting for its reliable stream to resume");
   }
+  if (down_since_ >= 0 && !lost_ && l.counters().delivered > delivered_mark_) {
+    say(t, "link", "\"alive\":true,\"resumed\":true",
+        "link resumed: the remote's messages are delivered again, " + num(t - down_since_) +
+            " s after the loss");
+    down_since_ = -1;
+    probe_due_ = false;
+  }
+}
+
+std::string StationLink::downText(double t) const {
+  if (down_since_ < 0) return "link up";
+  const Link& l = st_->link();
+  std::string s = "link lost at " + num(down_since_) + " s (" +
+                  (l.everHeard() ? "remote last heard at " + num(l.lastHeard()) + " s"
+                                 : std::string("remote never heard")) +
+                  ")";
+  if (lost_)
+    s += " and not back within " + num(t - down_since_) + " s";
+  else
+    s += "; the remote is heard again but its reliable stream did not resume within " +
+         num(t - down_since_) +
+         " s (a restarted remote? its stream does not resynchronise: docs/uplink.md, Known "
+         "limit)";
+  return s;
 }
 
 void StationLink::say(double t, const char* event, const std::string& fields,
@@ -254,11 +306,15 @@ void StationLink::sayStart(const std::string& fields, const std::string& text, b
     << ",\"remote\":\"" << jsonEscape(opt_->remote) << "\",\"delay\":" << num(e.delay)
     << ",\"jitter\":" << num(e.jitter) << ",\"loss\":" << num(e.loss) << ",\"dup\":" << num(e.dup)
     << ",\"reorder\":" << num(e.reorder) << ",\"seed\":" << e.seed
+    << ",\"outage_start\":" << num(e.outage_start) << ",\"outage_length\":" << num(e.outage_length)
+    << ",\"link_timeout\":" << num(link_timeout_) << ",\"reconnect_wait\":" << num(reconnect_wait_)
     << ",\"time_scale\":" << num(opt_->time_scale);
   std::string t = text + " to " + opt_->remote + " as station " + std::to_string(opt_->station);
   if (emulate_)
     t += " through link emulation delay " + num(e.delay) + " s jitter " + num(e.jitter) +
          " s loss " + num(e.loss);
+  if (e.outage_length > 0)
+    t += " outage " + num(e.outage_start) + " s for " + num(e.outage_length) + " s";
   say(0, "session", f.str(), t, print);
 }
 
@@ -267,7 +323,9 @@ int StationLink::sayEnd(int exit_code, const std::string& why) {
   std::ostringstream e;
   e << "\"tx_frames\":" << c.tx_frames << ",\"retransmissions\":" << c.retransmissions
     << ",\"rx_rejected\":" << c.rx.rejected() << ",\"emu_dropped_up\":" << up_->counters().dropped
-    << ",\"emu_dropped_down\":" << down_->counters().dropped << ",\"exit\":" << exit_code
+    << ",\"emu_dropped_down\":" << down_->counters().dropped
+    << ",\"emu_outage_up\":" << up_->counters().outage
+    << ",\"emu_outage_down\":" << down_->counters().outage << ",\"exit\":" << exit_code
     << ",\"why\":\"" << jsonEscape(why) << "\"";
   say(now(), "end", e.str(),
       "end: " + why + ", exit " + std::to_string(exit_code) + ", " + std::to_string(c.tx_frames) +

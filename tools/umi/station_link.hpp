@@ -69,11 +69,31 @@ class StationLink {
   /// and gives every message due at t to on(): the status report of an unreliable frame and
   /// each reliable message released in order. Rejected frames are logged ("rejected").
   void exchange(double t, double wait_s, const std::function<void(const uplink::Message&)>& on);
-  /// The station's retransmissions, acks, heartbeats; notes link loss and its return in the
-  /// log ("link" records) once the remote has been heard.
+  /// The station's retransmissions, acks, heartbeats; notes link loss, its return and the
+  /// resumption of the remote's reliable stream ("link" records, printed).
+  ///
+  /// Link loss: nothing authenticated from the remote for the link timeout (since the session
+  /// started, if the remote was never heard). The link is *down* from then until the remote's
+  /// stream resumes: the remote is heard again (link back) *and* a reliable message from it is
+  /// delivered in order after that. A restarted remote is heard (fresh packet numbers) but its
+  /// stream starts again at seq 1, which this station drops as duplicates, so it never
+  /// resumes (docs/uplink.md, "Known limit"). When the link comes back, probeDue() asks the
+  /// caller for a status request: a live remote answers it (a delivered reply) even when it
+  /// has nothing else to send.
   void poll(double t);
   [[nodiscard]] bool linkLost() const { return lost_; }
+  /// Lost, or back without the stream resumed.
+  [[nodiscard]] bool linkDown() const { return down_since_ >= 0; }
+  /// The link has been down for longer than the reconnect wait: time to give up.
+  [[nodiscard]] bool gaveUp(double t) const {
+    return down_since_ >= 0 && t - down_since_ > reconnect_wait_;
+  }
+  /// Why the link is down, for the end record ("link lost at 39.2 s and not back within ...").
+  [[nodiscard]] std::string downText(double t) const;
+  [[nodiscard]] bool probeDue() const { return probe_due_; }
+  void probed() { probe_due_ = false; }
   [[nodiscard]] double linkTimeout() const { return link_timeout_; }
+  [[nodiscard]] double reconnectWait() const { return reconnect_wait_; }
 
   /// A log record, printed as "[   t s] text" on stdout when print is set.
   void say(double t, const char* event, const std::string& fields, const std::string& text,
@@ -101,6 +121,10 @@ class StationLink {
   bool emulate_ = false;
   bool lost_ = false;
   double link_timeout_ = 0;
+  double reconnect_wait_ = 0;
+  double down_since_ = -1;            ///< when the link was lost (down until resumed), or -1
+  std::uint32_t delivered_mark_ = 0;  ///< the link's delivered count when it was lost
+  bool probe_due_ = false;
   double t0_ = 0;
   std::vector<std::uint8_t> b_;
 };
