@@ -2,11 +2,12 @@
 # gcmsc-umi on link loss (issue 7: "link loss in the middle of a task ends safely with its result
 # code"; docs/uplink.md "Link loss"), on real UDP loopback to `gcmsc-sim SCENE.toml --remote`
 # (the MuJoCo door) over the emulated 8 s round trip (--delay 4, jitter, 5 % loss):
-#  A. the link comes back: send's emulated link has an outage (--outage 14:30, station s) in the
-#     middle of the opening; the remote (--link-timeout 4) ends it with link_loss, flushes the
-#     queued close and holds; the station reports "link lost", keeps its stream alive, and when
-#     the link returns receives the link_loss result and the flushed close and exits 1 (a step
-#     ended with a result it does not accept) with a complete log;
+#  A. the link comes back: send's emulated link (no random loss here) has an outage
+#     (--outage 14:30, station s) in the middle of the opening; the remote (--link-timeout 4)
+#     ends it with link_loss, flushes the queued close and holds (a remote lagging the station's
+#     clock on a loaded machine may end the close instead); the station reports "link lost",
+#     keeps its stream alive, and when the link returns receives the link_loss result (and the
+#     flushed close) and exits 1 (a step ended with a result it does not accept), log complete;
 #  B. the link does not come back: the remote is killed mid-opening; send reports the loss and
 #     exits 4 after the default reconnect wait (link timeout + retransmission timeout + a round
 #     trip = 44.3 s here), its log ended;
@@ -22,7 +23,7 @@
 # Each log is replayed with `gcmsc-umi replay --verify`. No run may get near send's 900 s
 # default --timeout: that is asserted on the logged station time (not on wall time), and each
 # run is capped at 60 s of wall time (= 600 station s) so that a hang fails fast. Stations and
-# remotes run K = $SPEED times faster than the wall clock; about 20 s of wall time.
+# remotes run K = $SPEED times faster than the wall clock; about 25 s of wall time.
 set -u
 O=${TEST_LOG_DIR:-build/test-logs}
 O=${O%/test-logs}
@@ -120,7 +121,7 @@ waitfor "$w/e.out" "status idle"
 kill -KILL "$re"; wait "$re" 2>/dev/null
 
 wait "$apid"; arc=$?
-check "A: exit 1 (the opening ended with link_loss, not accepted)" "[ $arc = 1 ]"
+check "A: exit 1 (a step ended with link_loss, not accepted)" "[ $arc = 1 ]"
 check "A: link lost reported, then back, then the stream resumed" \
   "grep -q '\"event\":\"link\",\"alive\":false,\"heard\":true' '$w/a.jsonl' && grep -q 'link back: the remote is heard again' '$w/a.jsonl' && grep -q '\"resumed\":true' '$w/a.jsonl'"
 # Which step the remote ends with link_loss depends on how its clock keeps up with the

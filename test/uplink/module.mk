@@ -3,7 +3,9 @@
 # message decoder (brief run in make test, long run in make fuzz-uplink) and shell tests
 # (umi_test.sh; sim_remote_test.sh against gcmsc-sim --remote; dual_station_test.sh, two
 # gcmsc-umi monitor stations on one gcmsc-sim --remote; monitor_link_test.sh, a send and a
-# monitor station over the emulated 8 s round trip, handover and session logs; board_remote_test.sh against the
+# monitor station over the emulated 8 s round trip, handover and session logs; link_loss_test.sh,
+# send and monitor losing the link mid-task (outage, killed and restarted remotes);
+# board_remote_test.sh against the
 # cross-built gcmsc-board under qemu-user, skipped without it; uplink_a64_insn_test.sh, the
 # remote site's work per call in aarch64 instructions, tools/wcet/uplink_a64.cpp).
 # remote_bound_test.cpp counts the remote site's work per call (MAC verifies, commands, starts,
