@@ -120,6 +120,19 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "gcmsc-sim: --listen, --key1, --speed, --world, ... need --remote\n");
     return 2;
   }
+  // Both remote forms (--world FILE, SCENE.toml --remote): the stations send the parameter
+  // sets, so a run's own period and CAN log do not apply; the plant path and output do.
+  const auto remoteOptionsOk = [&]() {
+    if (!can_log.empty() || period_ms > 0) {
+      std::fprintf(stderr,
+                   "gcmsc-sim: --remote runs the stations' parameter sets: no --can-log or "
+                   "--cartesian-period-ms\n");
+      return false;
+    }
+    ro.direct = direct;
+    ro.out_dir = out;
+    return true;
+  };
   if (remote && !world_file.empty()) {
     if (!path.empty()) {
       std::fprintf(stderr,
@@ -133,14 +146,7 @@ int main(int argc, char** argv) {
                    w.errorText().c_str());
       return 2;
     }
-    if (!can_log.empty() || period_ms > 0) {
-      std::fprintf(stderr,
-                   "gcmsc-sim: --remote runs the stations' parameter sets: no --can-log or "
-                   "--cartesian-period-ms\n");
-      return 2;
-    }
-    ro.direct = direct;
-    ro.out_dir = out;
+    if (!remoteOptionsOk()) return 2;
     return gcmsc::sim::runRemote(*w.world, ro);
   }
   if (path.empty()) {
@@ -156,14 +162,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (remote) {
-    if (!can_log.empty() || period_ms > 0) {
-      std::fprintf(stderr,
-                   "gcmsc-sim: --remote runs the stations' parameter sets: no --can-log or "
-                   "--cartesian-period-ms\n");
-      return 2;
-    }
-    ro.direct = direct;
-    ro.out_dir = out;
+    if (!remoteOptionsOk()) return 2;
     return gcmsc::sim::runRemote(gcmsc::sim::worldOfScene(*loaded.task), ro);
   }
   if (direct && !can_log.empty()) {

@@ -8,6 +8,7 @@
 #include <toml++/toml.h>
 
 #include "host_sim/envs/envs.hpp"
+#include "tools/taskfile/toml_errors.hpp"
 
 namespace gcmsc::sim {
 namespace fs = std::filesystem;
@@ -59,17 +60,9 @@ EnvOptions envOptionsOf(const taskfile::Task& t) {
   return eo;
 }
 
-class WorldLoader {
+class WorldLoader : public taskfile::TomlFileErrors {
  public:
-  explicit WorldLoader(std::string file) : file_(std::move(file)) {}
-
-  std::string where(const toml::source_region& r) const {
-    return file_ + ":" + std::to_string(r.begin.line) + ":" + std::to_string(r.begin.column);
-  }
-  void error(const toml::node& n, const std::string& msg) {
-    errors_.push_back(where(n.source()) + ": " + msg);
-  }
-  void error(const std::string& msg) { errors_.push_back(file_ + ": " + msg); }
+  explicit WorldLoader(std::string file) : TomlFileErrors(std::move(file)) {}
   bool checkKeys(const toml::table& t, const std::set<std::string>& allowed, const char* what) {
     bool ok = true;
     for (auto&& [k, v] : t) {
@@ -100,8 +93,8 @@ class WorldLoader {
     try {
       root = toml::parse_file(file_);
     } catch (const toml::parse_error& e) {
-      errors_.push_back(where(e.source()) + ": " + std::string(e.description()));
-      res.errors = errors_;
+      errors.push_back(where(e.source()) + ": " + std::string(e.description()));
+      res.errors = errors;
       return res;
     }
     checkKeys(root, {"world", "part"}, "world file");
@@ -184,14 +177,10 @@ class WorldLoader {
         w.parts.push_back(std::move(p));
       }
     }
-    res.errors = errors_;
-    if (errors_.empty()) res.world = std::move(w);
+    res.errors = errors;
+    if (errors.empty()) res.world = std::move(w);
     return res;
   }
-
- private:
-  std::string file_;
-  std::vector<std::string> errors_;
 };
 
 }  // namespace

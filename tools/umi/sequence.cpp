@@ -9,6 +9,7 @@
 #include <toml++/toml.h>
 
 #include "core/uplink/messages.hpp"
+#include "tools/taskfile/toml_errors.hpp"
 
 namespace gcmsc::umi {
 namespace fs = std::filesystem;
@@ -48,17 +49,9 @@ std::string acceptNames(std::uint32_t mask) {
 
 namespace {
 
-class Loader {
+class Loader : public taskfile::TomlFileErrors {
  public:
-  explicit Loader(std::string file) : file_(std::move(file)) {}
-
-  std::string where(const toml::source_region& r) const {
-    return file_ + ":" + std::to_string(r.begin.line) + ":" + std::to_string(r.begin.column);
-  }
-  void error(const toml::node& n, const std::string& msg) {
-    errors.push_back(where(n.source()) + ": " + msg);
-  }
-  void error(const std::string& msg) { errors.push_back(file_ + ": " + msg); }
+  explicit Loader(std::string file) : TomlFileErrors(std::move(file)) {}
 
   /// Leaf (dotted path, node) pairs of an override table; tables are descended into.
   void flatten(const toml::table& t, const std::string& prefix,
@@ -280,11 +273,6 @@ class Loader {
     if (res.ok) res.sequence = std::move(seq);
     return res;
   }
-
-  std::vector<std::string> errors;
-
- private:
-  std::string file_;
 };
 
 }  // namespace
