@@ -63,16 +63,6 @@ EnvOptions envOptionsOf(const taskfile::Task& t) {
 class WorldLoader : public taskfile::TomlFileErrors {
  public:
   explicit WorldLoader(std::string file) : TomlFileErrors(std::move(file)) {}
-  bool checkKeys(const toml::table& t, const std::set<std::string>& allowed, const char* what) {
-    bool ok = true;
-    for (auto&& [k, v] : t) {
-      if (!allowed.count(std::string(k.str()))) {
-        error(v, std::string(what) + ": unknown key '" + std::string(k.str()) + "'");
-        ok = false;
-      }
-    }
-    return ok;
-  }
   std::optional<taskfile::Task> task(const toml::node& at, const std::string& rel,
                                      const fs::path& dir, const char* what) {
     fs::path p = rel;

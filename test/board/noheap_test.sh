@@ -90,8 +90,10 @@ if [ -f "$fw" ] && bash board/check_noheap.sh --nm arm-none-eabi-nm "$fw" \
 else
   bad "cortex-m7: the firmware ELF $fw is missing or holds a forbidden symbol"
 fi
-# (board/linux/emu is gcmsc-can-emu, test equipment with its own main, not card code)
-a64objs=$(find "$B/aarch64/obj/core" "$B/aarch64/obj/board" -name '*.o' -not -path '*/board/linux/emu/*' 2>/dev/null | sort)
+# (board/linux/emu is gcmsc-can-emu and board/linux/station the vcan test's uplink station:
+# test equipment with mains of their own, not card code)
+a64objs=$(find "$B/aarch64/obj/core" "$B/aarch64/obj/board" -name '*.o' -not -path '*/board/linux/emu/*' \
+  -not -path '*/board/linux/station/*' 2>/dev/null | sort)
 if [ -n "$a64objs" ]; then
   # shellcheck disable=SC2086
   aarch64-linux-gnu-ld -r -o "$tmp/a64_all.o" $a64objs

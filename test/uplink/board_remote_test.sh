@@ -16,19 +16,13 @@
 # primitives step once per Cartesian cycle, so cycle counts compare, only slower (~20 s).
 # Needs build/aarch64/bin/gcmsc-board (make cross) and qemu-aarch64; reports 0 tests otherwise.
 set -u
-O=${TEST_LOG_DIR:-build/test-logs}
-O=${O%/test-logs}
-umi=$O/host/bin/gcmsc-umi
+. "$(dirname "$0")/lib.sh"
 board=$O/aarch64/bin/gcmsc-board
 if [ ! -x "$board" ] || ! command -v qemu-aarch64 >/dev/null; then
   echo "skipped: $board (make cross) or qemu-aarch64 missing"
   echo "0 passed, 0 failed"
   exit 0
 fi
-pass=0; fail=0
-ok() { echo "ok   $1"; pass=$((pass + 1)); }
-bad() { echo "FAIL $1"; fail=$((fail + 1)); }
-check() { if eval "$2"; then ok "$1"; else bad "$1"; fi; }
 w=$(mktemp -d)
 bpid=""
 cleanup() { [ -n "$bpid" ] && kill "$bpid" 2>/dev/null; rm -rf "$w"; }

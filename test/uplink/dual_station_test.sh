@@ -12,17 +12,7 @@
 #  6. A's release while B holds authority is refused (not_holder); B hands it over to A.
 # Both ends run K = $SPEED times faster than the wall clock. About 10 s of wall time.
 set -u
-O=${TEST_LOG_DIR:-build/test-logs}
-O=${O%/test-logs}
-umi=$O/host/bin/gcmsc-umi
-sim=$O/host/bin/gcmsc-sim
-SPEED=${SPEED:-10}
-pass=0; fail=0
-ok() { echo "ok   $1"; pass=$((pass + 1)); }
-bad() { echo "FAIL $1"; fail=$((fail + 1)); }
-check() { if eval "$2"; then ok "$1"; else bad "$1"; fi; }
-# Waits (up to 20 s wall) until file $1 has a line matching $2 (extended regex).
-waitfor() { local i; for i in $(seq 200); do grep -qE "$2" "$1" 2>/dev/null && return 0; sleep 0.1; done; echo "(timed out waiting for '$2' in $1)"; return 1; }
+. "$(dirname "$0")/lib.sh"
 w=$(mktemp -d)
 rpid=""; apid=""; bpid=""
 cleanup() {

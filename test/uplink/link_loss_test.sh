@@ -25,17 +25,8 @@
 # run is capped at 60 s of wall time (= 600 station s) so that a hang fails fast. Stations and
 # remotes run K = $SPEED times faster than the wall clock; about 25 s of wall time.
 set -u
-O=${TEST_LOG_DIR:-build/test-logs}
-O=${O%/test-logs}
-umi=$O/host/bin/gcmsc-umi
-sim=$O/host/bin/gcmsc-sim
-SPEED=${SPEED:-10}
-pass=0; fail=0
-ok() { echo "ok   $1"; pass=$((pass + 1)); }
-bad() { echo "FAIL $1"; fail=$((fail + 1)); }
-check() { if eval "$2"; then ok "$1"; else bad "$1"; fi; }
-# Waits (up to 30 s wall) until file $1 has a line matching $2 (extended regex).
-waitfor() { local i; for i in $(seq 300); do grep -qE "$2" "$1" 2>/dev/null && return 0; sleep 0.1; done; echo "(timed out waiting for '$2' in $1)"; return 1; }
+WAITFOR_S=30
+. "$(dirname "$0")/lib.sh"
 w=$(mktemp -d)
 pids=""
 cleanup() {

@@ -1,7 +1,7 @@
 # test/uplink/: uplink_tests (GoogleTest: wire codec, replay window, reliable link under the
 # link emulator in simulated time, remote site, UDP loopback), the libFuzzer target of the
 # message decoder (brief run in make test, long run in make fuzz-uplink) and shell tests
-# (umi_test.sh; sim_remote_test.sh against gcmsc-sim --remote; dual_station_test.sh, two
+# (helpers shared by the scripts: lib.sh; umi_test.sh; sim_remote_test.sh against gcmsc-sim --remote; dual_station_test.sh, two
 # gcmsc-umi monitor stations on one gcmsc-sim --remote; monitor_link_test.sh, a send and a
 # monitor station over the emulated 8 s round trip, handover and session logs; link_loss_test.sh,
 # send and monitor losing the link mid-task (outage, killed and restarted remotes);

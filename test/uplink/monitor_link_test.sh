@@ -17,18 +17,9 @@
 # Both stations and the remote run K = $SPEED times faster than the wall clock. About 15 s of
 # wall time.
 set -u
-O=${TEST_LOG_DIR:-build/test-logs}
-O=${O%/test-logs}
-umi=$O/host/bin/gcmsc-umi
-sim=$O/host/bin/gcmsc-sim
+WAITFOR_S=30
+. "$(dirname "$0")/lib.sh"
 kin=$O/host/bin/gcmsc-uplink-remote
-SPEED=${SPEED:-10}
-pass=0; fail=0
-ok() { echo "ok   $1"; pass=$((pass + 1)); }
-bad() { echo "FAIL $1"; fail=$((fail + 1)); }
-check() { if eval "$2"; then ok "$1"; else bad "$1"; fi; }
-# Waits (up to 30 s wall) until file $1 has a line matching $2 (extended regex).
-waitfor() { local i; for i in $(seq 300); do grep -qE "$2" "$1" 2>/dev/null && return 0; sleep 0.1; done; echo "(timed out waiting for '$2' in $1)"; return 1; }
 w=$(mktemp -d)
 rpid=""; apid=""; bpid=""; cpid=""; dpid=""; kpid=""
 cleanup() {
@@ -92,6 +83,9 @@ echo status >&4
 echo release >&4
 waitfor "$w/b.out" "authority release: "
 check "B released authority" "grep -q 'reply #200005 authority release: authority_released' '$w/b.out'"
+# The remote's authority notice follows its reply on the same lossy stream: quit once it is in
+# (quitting on the reply alone lost the notice when the link dropped it once).
+waitfor "$w/b.out" "authority: released by station 2"
 echo quit >&4
 wait "$bpid"; brc=$?; bpid=""
 exec 4>&-

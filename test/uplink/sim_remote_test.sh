@@ -23,17 +23,7 @@
 # The door and card scenes each hold a whole sequence of paper tasks; the ORU change-out spans
 # two scenes (grapple_lug, oru): the remote runs it from a world file. About 45 s of wall time.
 set -u
-O=${TEST_LOG_DIR:-build/test-logs}
-O=${O%/test-logs}
-umi=$O/host/bin/gcmsc-umi
-sim=$O/host/bin/gcmsc-sim
-SPEED=${SPEED:-10}
-pass=0; fail=0
-ok() { echo "ok   $1"; pass=$((pass + 1)); }
-bad() { echo "FAIL $1"; fail=$((fail + 1)); }
-check() { if eval "$2"; then ok "$1"; else bad "$1"; fi; }
-# Waits (up to 20 s wall) until file $1 has a line matching $2.
-waitfor() { local i; for i in $(seq 200); do grep -q "$2" "$1" 2>/dev/null && return 0; sleep 0.1; done; return 1; }
+. "$(dirname "$0")/lib.sh"
 w=$(mktemp -d)
 rpid=""
 cleanup() { [ -n "$rpid" ] && kill "$rpid" 2>/dev/null; rm -rf "$w"; }

@@ -4,14 +4,8 @@
 # gcmsc-uplink-remote through emulated delay and loss whose results must equal the prediction,
 # and the session log's replay. Wall time: a few seconds.
 set -u
-O=${TEST_LOG_DIR:-build/test-logs}
-O=${O%/test-logs}
-umi=$O/host/bin/gcmsc-umi
-remote=$O/host/bin/gcmsc-uplink-remote
-pass=0; fail=0
-ok() { echo "ok   $1"; pass=$((pass + 1)); }
-bad() { echo "FAIL $1"; fail=$((fail + 1)); }
-check() { if eval "$2"; then ok "$1"; else bad "$1"; fi; }
+. "$(dirname "$0")/lib.sh"
+remote=$uplink_remote
 w=$(mktemp -d)
 rpid=""
 cleanup() { [ -n "$rpid" ] && kill "$rpid" 2>/dev/null; rm -rf "$w"; }

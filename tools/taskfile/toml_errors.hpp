@@ -2,6 +2,7 @@
 // sequence files, host_sim's world files): the one base their loaders share.
 #pragma once
 
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -21,6 +22,17 @@ class TomlFileErrors {
     errors.push_back(where(n.source()) + ": " + msg);
   }
   void error(const std::string& msg) { errors.push_back(file_ + ": " + msg); }
+  /// An error at each key of t not in allowed ("<what>: unknown key 'k'"); false if any.
+  bool checkKeys(const toml::table& t, const std::set<std::string>& allowed, const char* what) {
+    bool ok = true;
+    for (auto&& [k, v] : t) {
+      if (!allowed.count(std::string(k.str()))) {
+        error(v, std::string(what) + ": unknown key '" + std::string(k.str()) + "'");
+        ok = false;
+      }
+    }
+    return ok;
+  }
 
   std::vector<std::string> errors;  ///< in the order found
 

@@ -130,17 +130,6 @@ class Loader : public taskfile::TomlFileErrors {
     return ok;
   }
 
-  bool checkKeys(const toml::table& t, const std::set<std::string>& allowed, const char* what) {
-    bool ok = true;
-    for (auto&& [k, v] : t) {
-      if (!allowed.count(std::string(k.str()))) {
-        error(v, std::string(what) + ": unknown key '" + std::string(k.str()) + "'");
-        ok = false;
-      }
-    }
-    return ok;
-  }
-
   void buildStep(const RawStep& rs, const fs::path& task_dir, Sequence& seq) {
     const toml::table& t = *rs.t;
     if (!checkKeys(t, {"task", "name", "accept", "override", "use"}, "step")) return;
