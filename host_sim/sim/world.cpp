@@ -80,10 +80,7 @@ class WorldLoader : public taskfile::TomlFileErrors {
   WorldLoad run() {
     WorldLoad res;
     toml::table root;
-    try {
-      root = toml::parse_file(file_);
-    } catch (const toml::parse_error& e) {
-      errors.push_back(where(e.source()) + ": " + std::string(e.description()));
+    if (!parse(root)) {
       res.errors = errors;
       return res;
     }

@@ -22,6 +22,16 @@ class TomlFileErrors {
     errors.push_back(where(n.source()) + ": " + msg);
   }
   void error(const std::string& msg) { errors.push_back(file_ + ": " + msg); }
+  /// Parses the file into root; false (and the syntax error recorded) if it does not parse.
+  bool parse(toml::table& root) {
+    try {
+      root = toml::parse_file(file_);
+      return true;
+    } catch (const toml::parse_error& e) {
+      errors.push_back(where(e.source()) + ": " + std::string(e.description()));
+      return false;
+    }
+  }
   /// An error at each key of t not in allowed ("<what>: unknown key 'k'"); false if any.
   bool checkKeys(const toml::table& t, const std::set<std::string>& allowed, const char* what) {
     bool ok = true;

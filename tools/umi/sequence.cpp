@@ -186,10 +186,7 @@ class Loader : public taskfile::TomlFileErrors {
   SequenceResult run() {
     SequenceResult res;
     toml::table root;
-    try {
-      root = toml::parse_file(file_);
-    } catch (const toml::parse_error& e) {
-      errors.push_back(where(e.source()) + ": " + std::string(e.description()));
+    if (!parse(root)) {
       res.errors = errors;
       return res;
     }
