@@ -11,7 +11,6 @@
 #include <sstream>
 #include <string>
 
-#include "core/assert.hpp"
 #include "core/geometry/geometry.hpp"
 #include "host_sim/envs/dry_friction.hpp"
 #include "host_sim/envs/envs.hpp"
@@ -66,10 +65,7 @@ class CardEnv : public TaskEnv {
   const char* envUnit() const override { return "mm"; }
 
   JointVec<6> startJoints() const override {
-    JointVec<6> q;
-    const bool ok = startFromPose(trans(spec_.initial_depth_m, 0.0, 0.0) * t6AtDepthZero(spec_), q);
-    GCMSC_ASSERT(ok);
-    return q;
+    return startJointsAt(trans(spec_.initial_depth_m, 0.0, 0.0) * t6AtDepthZero(spec_));
   }
 
   SceneSpec scene(const ArmModel<6>& arm) const override {

@@ -13,7 +13,6 @@
 #include <sstream>
 #include <string>
 
-#include "core/assert.hpp"
 #include "core/geometry/geometry.hpp"
 #include "host_sim/envs/envs.hpp"
 #include "host_sim/envs/scene_util.hpp"
@@ -48,12 +47,7 @@ class DomeEnv : public TaskEnv {
     return padStart() + (spec_.radius_m + spec_.gap_m) * n;
   }
 
-  JointVec<6> startJoints() const override {
-    JointVec<6> q;
-    const bool ok = startFromPose(startT6(), q);
-    GCMSC_ASSERT(ok);
-    return q;
-  }
+  JointVec<6> startJoints() const override { return startJointsAt(startT6()); }
 
   SceneSpec scene(const ArmModel<6>& arm) const override {
     (void)arm;

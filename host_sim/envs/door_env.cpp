@@ -39,12 +39,8 @@ class DoorEnv : public TaskEnv {
   const char* envUnit() const override { return "deg"; }
 
   JointVec<6> startJoints() const override {
-    JointVec<6> q;
-    const Transform t6 =
-        hingeWorld() * rotZ(spec_.initial_open_deg * kDeg) * hingeWorld().inverse() * closedT6();
-    const bool ok = startFromPose(t6, q);
-    GCMSC_ASSERT(ok);
-    return q;
+    return startJointsAt(hingeWorld() * rotZ(spec_.initial_open_deg * kDeg) *
+                         hingeWorld().inverse() * closedT6());
   }
 
   SceneSpec scene(const ArmModel<6>& arm) const override {
@@ -136,10 +132,13 @@ class DoorEnv : public TaskEnv {
 
 }  // namespace
 
-bool startFromPose(const Transform& t6, JointVec<6>& q) {
+JointVec<6> startJointsAt(const Transform& t6) {
   JointVec<6> qn;
   qn << 0.0, 45.0 * kDeg, -180.0 * kDeg, 0.0, 45.0 * kDeg, 0.0;  // Corke's qn, q3 in limits
-  return puma560::ik(puma560::model(), t6, qn, q) == puma560::IkStatus::kOk;
+  JointVec<6> q;
+  const bool ok = puma560::ik(puma560::model(), t6, qn, q) == puma560::IkStatus::kOk;
+  GCMSC_ASSERT(ok);
+  return q;
 }
 
 std::unique_ptr<TaskEnv> makeDoorEnv(const DoorSpec& spec) {

@@ -100,8 +100,9 @@ std::unique_ptr<TaskEnv> makeBoltEnv(const EnvOptions& o, std::string* error);
 std::unique_ptr<TaskEnv> makeDomeEnv(const EnvOptions& o, std::string* error);
 std::unique_ptr<TaskEnv> makeLugEnv(const EnvOptions& o, std::string* error);
 
-/// Joint angles for a T6 pose [rad]: the right-arm, elbow-up, no-flip branch nearest to
-/// Corke's qn. False if unreachable or beyond a joint limit.
-bool startFromPose(const Transform& t6, JointVec<6>& q);
+/// A scene's start joint angles for a T6 pose [rad]: the right-arm, elbow-up, no-flip branch
+/// nearest to Corke's qn. The pose must be reachable within the joint limits (each scene's
+/// [scene] ranges keep it so); it asserts otherwise.
+JointVec<6> startJointsAt(const Transform& t6);
 
 }  // namespace gcmsc::sim

@@ -17,7 +17,6 @@
 #include <cmath>
 #include <sstream>
 
-#include "core/assert.hpp"
 #include "core/geometry/geometry.hpp"
 #include "host_sim/envs/envs.hpp"
 #include "host_sim/envs/scene_util.hpp"
@@ -78,12 +77,7 @@ class LugEnv : public TaskEnv {
   /// Finger travel at which the inner faces touch the (aligned) lug.
   double contactTravel() const { return spec_.open_half_m - spec_.half_width_m; }
 
-  JointVec<6> startJoints() const override {
-    JointVec<6> q;
-    const bool ok = startFromPose(startT6(), q);
-    GCMSC_ASSERT(ok);
-    return q;
-  }
+  JointVec<6> startJoints() const override { return startJointsAt(startT6()); }
 
   SceneSpec scene(const ArmModel<6>& arm) const override {
     (void)arm;

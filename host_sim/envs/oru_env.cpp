@@ -22,7 +22,6 @@
 #include <cmath>
 #include <sstream>
 
-#include "core/assert.hpp"
 #include "core/geometry/geometry.hpp"
 #include "host_sim/envs/envs.hpp"
 #include "host_sim/envs/scene_util.hpp"
@@ -92,12 +91,7 @@ class OruEnv : public TaskEnv {
   static Transform connector() { return seatedT6() * trans(0.0, 0.0, kOruPinZ); }
   Transform startT6() const { return seatedT6() * trans(0.0, 0.0, -spec_.start_travel_m); }
 
-  JointVec<6> startJoints() const override {
-    JointVec<6> q;
-    const bool ok = startFromPose(startT6(), q);
-    GCMSC_ASSERT(ok);
-    return q;
-  }
+  JointVec<6> startJoints() const override { return startJointsAt(startT6()); }
 
   SceneSpec scene(const ArmModel<6>& arm) const override {
     (void)arm;

@@ -13,22 +13,10 @@
 #include "core/gcmsc/hand_controller.hpp"
 #include "host_sim/sim/runner.hpp"
 #include "tools/taskfile/taskfile.hpp"
+#include "test/host_sim/paper_task.hpp"
 
 namespace gcmsc::sim {
 namespace {
-
-taskfile::Task loadBolt(const std::string& task) {
-  const auto l = taskfile::loadFile("tasks/paper/" + task + ".toml");
-  EXPECT_TRUE(l.ok()) << l.errorText();
-  return l.ok() ? *l.task : taskfile::Task{};
-}
-
-RunResult runBolt(const taskfile::Task& t, double period_s, const std::string& out = "") {
-  RunOptions o;
-  o.cartesian_period_s = period_s;
-  o.out_dir = out;
-  return runTask(t, o);
-}
 
 /// Column `name` of a run's log.csv against t.
 std::vector<std::pair<double, double>> logSeries(const std::string& dir, const std::string& name) {
@@ -74,10 +62,10 @@ void expectUnscrew(const RunResult& r) {
   EXPECT_GT(r.t_end_s, 10.0);  // turned against friction at the force-control rate, not at once
 }
 TEST(BoltPaperOutcomes, UnscrewStopsAt90DegOnOrientThresholdAt10ms) {
-  expectUnscrew(runBolt(loadBolt("bolt_unscrew"), 0.010));
+  expectUnscrew(runPaper(paperTask("bolt_unscrew"), 0.010));
 }
 TEST(BoltPaperOutcomes, UnscrewStopsAt90DegOnOrientThresholdAt1ms) {
-  expectUnscrew(runBolt(loadBolt("bolt_unscrew"), 0.001));
+  expectUnscrew(runPaper(paperTask("bolt_unscrew"), 0.001));
 }
 
 // bolt_screw as the task file states it (bolt 60 deg out): -6000 N-mm turns it in until the head
@@ -92,17 +80,17 @@ void expectScrewTight(const RunResult& r) {
   EXPECT_LT(r.trdel_angle_deg, 80.0);
 }
 TEST(BoltPaperOutcomes, ScrewEndsOnTimeWhenTheThreadIsTightAt10ms) {
-  expectScrewTight(runBolt(loadBolt("bolt_screw"), 0.010));
+  expectScrewTight(runPaper(paperTask("bolt_screw"), 0.010));
 }
 TEST(BoltPaperOutcomes, ScrewEndsOnTimeWhenTheThreadIsTightAt1ms) {
-  expectScrewTight(runBolt(loadBolt("bolt_screw"), 0.001));
+  expectScrewTight(runPaper(paperTask("bolt_screw"), 0.001));
 }
 
 // The other ending of the paper's bolt screw: a bolt 180 deg out turns the full 90 deg.
 TEST(BoltPaperOutcomes, ScrewOfALooseBoltStopsAt90DegOnOrientThreshold) {
-  taskfile::Task t = loadBolt("bolt_screw");
+  taskfile::Task t = paperTask("bolt_screw");
   t.scene["bolt_angle_deg"].value = 180.0;
-  const RunResult r = runBolt(t, 0.010);
+  const RunResult r = runPaper(t, 0.010);
   ASSERT_TRUE(r.started) << r.error;
   EXPECT_EQ(r.result, "orient_threshold");
   EXPECT_LT(r.env_final, 95.0);
@@ -127,18 +115,18 @@ void expectSeating(const RunResult& r, const std::string& dir) {
 }
 TEST(BoltPaperOutcomes, SeatingPutsTheSocketOnTheHexAt10ms) {
   const std::string dir = ::testing::TempDir() + "gcmsc_bolt_seating10";
-  expectSeating(runBolt(loadBolt("bolt_seating"), 0.010, dir), dir);
+  expectSeating(runPaper(paperTask("bolt_seating"), 0.010, dir), dir);
 }
 TEST(BoltPaperOutcomes, SeatingPutsTheSocketOnTheHexAt1ms) {
   const std::string dir = ::testing::TempDir() + "gcmsc_bolt_seating1";
-  expectSeating(runBolt(loadBolt("bolt_seating"), 0.001, dir), dir);
+  expectSeating(runPaper(paperTask("bolt_seating"), 0.001, dir), dir);
 }
 
 // The script does what its note says at the current hand-controller home: summed as the
 // primitive sums it (Jacobian x joint increments, 1 ms), the grip goes 27 mm straight down and
 // turns 15 deg about HC-BASE Z (= WORLD Z through the level camera).
 TEST(BoltOperatorScript, Lowers27mmAndTurns15DegAboutTheVertical) {
-  const taskfile::Task t = loadBolt("bolt_seating");
+  const taskfile::Task t = paperTask("bolt_seating");
   const ArmModel<6> hc = handControllerModel();
   const JointVec<6> h0 = handControllerHome();
   Vec6 sum = Vec6::Zero();
@@ -161,7 +149,7 @@ TEST(BoltOperatorScript, Lowers27mmAndTurns15DegAboutTheVertical) {
 }
 
 TEST(BoltScene, ATurnedSocketCannotStartOnTheHex) {
-  taskfile::Task t = loadBolt("bolt_unscrew");
+  taskfile::Task t = paperTask("bolt_unscrew");
   t.scene["socket_turn_deg"] = taskfile::SceneValue{10.0, 1, 1};
   const RunResult r = runTask(t, RunOptions{});
   EXPECT_FALSE(r.started);

@@ -12,19 +12,10 @@
 #include "core/gcmsc/hand_controller.hpp"
 #include "host_sim/sim/runner.hpp"
 #include "tools/taskfile/taskfile.hpp"
+#include "test/host_sim/paper_task.hpp"
 
 namespace gcmsc::sim {
 namespace {
-
-RunResult runCard(const std::string& task, double period_s, const std::string& out = "") {
-  const auto l = taskfile::loadFile("tasks/paper/" + task + ".toml");
-  EXPECT_TRUE(l.ok()) << l.errorText();
-  if (!l.ok()) return RunResult{};
-  RunOptions o;
-  o.cartesian_period_s = period_s;
-  o.out_dir = out;
-  return runTask(*l.task, o);
-}
 
 /// (t, env) of every row of a run's log.csv.
 std::vector<std::pair<double, double>> envSeries(const std::string& dir) {
@@ -71,10 +62,10 @@ void expectSlide(const RunResult& r) {
   EXPECT_LT(r.max_abs_force_z_n, 20.0);
 }
 TEST(CardPaperOutcomes, SlideStopsAtTheBackplaneAt15NAt10ms) {
-  expectSlide(runCard("card_slide", 0.010));
+  expectSlide(runPaper("card_slide", 0.010));
 }
 TEST(CardPaperOutcomes, SlideStopsAtTheBackplaneAt15NAt1ms) {
-  expectSlide(runCard("card_slide", 0.001));
+  expectSlide(runPaper("card_slide", 0.001));
 }
 
 // Fig. 7: -60 N pushes the card through the connector's pin friction and seating detent (55.8 N)
@@ -87,10 +78,10 @@ void expectSeat(const RunResult& r) {
   EXPECT_NEAR(r.final_force_z_n, -60.0, 5.0);
 }
 TEST(CardPaperOutcomes, SeatPushesTheCardHomeAt60NAt10ms) {
-  expectSeat(runCard("card_seat", 0.010));
+  expectSeat(runPaper("card_seat", 0.010));
 }
 TEST(CardPaperOutcomes, SeatPushesTheCardHomeAt60NAt1ms) {
-  expectSeat(runCard("card_seat", 0.001));
+  expectSeat(runPaper("card_seat", 0.001));
 }
 
 // Fig. 8: +60 N builds up until the seating detent lets go (break-free near 60 N, below the
@@ -116,11 +107,11 @@ void expectUnseat(const RunResult& r, const std::string& dir) {
 }
 TEST(CardPaperOutcomes, UnseatBreaksFreeThenPullsOutAt2_5mmPerSAt10ms) {
   const std::string dir = ::testing::TempDir() + "gcmsc_card_unseat10";
-  expectUnseat(runCard("card_unseat", 0.010, dir), dir);
+  expectUnseat(runPaper("card_unseat", 0.010, dir), dir);
 }
 TEST(CardPaperOutcomes, UnseatBreaksFreeThenPullsOutAt2_5mmPerSAt1ms) {
   const std::string dir = ::testing::TempDir() + "gcmsc_card_unseat1";
-  expectUnseat(runCard("card_unseat", 0.001, dir), dir);
+  expectUnseat(runPaper("card_unseat", 0.001, dir), dir);
 }
 
 // Fig. 4, first task: the scripted operator pushes the card about 40 mm into the slot in camera
@@ -134,10 +125,10 @@ void expectInsertion(const RunResult& r) {
   EXPECT_LT(r.max_abs_force_z_n, 10.0);     // nulled: far below the 60 N seating force
 }
 TEST(CardPaperOutcomes, InsertionByTheOperatorMovesTheCardAbout40mmAt10ms) {
-  expectInsertion(runCard("card_insertion", 0.010));
+  expectInsertion(runPaper("card_insertion", 0.010));
 }
 TEST(CardPaperOutcomes, InsertionByTheOperatorMovesTheCardAbout40mmAt1ms) {
-  expectInsertion(runCard("card_insertion", 0.001));
+  expectInsertion(runPaper("card_insertion", 0.001));
 }
 
 // The script does what its note says at the current hand-controller home: the grip moves 60 mm

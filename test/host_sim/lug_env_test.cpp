@@ -9,6 +9,7 @@
 #include "host_sim/envs/envs.hpp"
 #include "host_sim/sim/runner.hpp"
 #include "tools/taskfile/taskfile.hpp"
+#include "test/host_sim/paper_task.hpp"
 
 namespace gcmsc::sim {
 namespace {
@@ -21,10 +22,8 @@ struct LugRun {
 
 LugRun run(const std::string& task, double period_s, bool springs = true) {
   LugRun out;
-  const auto l = taskfile::loadFile("tasks/paper/" + task + ".toml");
-  EXPECT_TRUE(l.ok()) << l.errorText();
-  if (!l.ok()) return out;
-  taskfile::Task t = *l.task;
+  taskfile::Task t = paperTask(task);
+  if (t.name.empty()) return out;
   t.params.fusion.springs = t.params.fusion.springs && springs;
   RunOptions o;
   o.cartesian_period_s = period_s;

@@ -9,18 +9,10 @@
 #include "host_sim/envs/envs.hpp"
 #include "host_sim/sim/runner.hpp"
 #include "tools/taskfile/taskfile.hpp"
+#include "test/host_sim/paper_task.hpp"
 
 namespace gcmsc::sim {
 namespace {
-
-RunResult run(const std::string& task, double period_s) {
-  const auto l = taskfile::loadFile("tasks/paper/" + task + ".toml");
-  EXPECT_TRUE(l.ok()) << l.errorText();
-  if (!l.ok()) return RunResult{};
-  RunOptions o;
-  o.cartesian_period_s = period_s;
-  return runTask(*l.task, o);
-}
 
 // Removal: the pin breaks free below the 15 N setpoint, then the ORU moves with the
 // force-driven speed at its 30 mm/s cap (so the force never reaches 15 N) until trDel is 160 mm.
@@ -40,11 +32,11 @@ void expectRemoval(const RunResult& r) {
 }
 
 TEST(OruPaperOutcomes, RemovalStopsOnPosThresholdWithSpeedCappedAt10ms) {
-  expectRemoval(run("oru_removal", 0.010));
+  expectRemoval(runPaper("oru_removal", 0.010));
 }
 
 TEST(OruPaperOutcomes, RemovalStopsOnPosThresholdWithSpeedCappedAt1ms) {
-  expectRemoval(run("oru_removal", 0.001));
+  expectRemoval(runPaper("oru_removal", 0.001));
 }
 
 // Insertion from 40 mm out: free motion, the pin slides in, seats, and the force settles at the
@@ -62,11 +54,11 @@ void expectInsertion(const RunResult& r) {
 }
 
 TEST(OruPaperOutcomes, InsertionSeatsAtMinus15NAndEndsOnTimeAt10ms) {
-  expectInsertion(run("oru_insertion", 0.010));
+  expectInsertion(runPaper("oru_insertion", 0.010));
 }
 
 TEST(OruPaperOutcomes, InsertionSeatsAtMinus15NAndEndsOnTimeAt1ms) {
-  expectInsertion(run("oru_insertion", 0.001));
+  expectInsertion(runPaper("oru_insertion", 0.001));
 }
 
 // The sensor bias holds once the ORU has settled on the grasp (OruSpec::settle_s): a

@@ -10,19 +10,10 @@
 
 #include "host_sim/sim/runner.hpp"
 #include "tools/taskfile/taskfile.hpp"
+#include "test/host_sim/paper_task.hpp"
 
 namespace gcmsc::sim {
 namespace {
-
-RunResult run(const std::string& task, double period_s, const std::string& out = "") {
-  const auto l = taskfile::loadFile("tasks/paper/" + task + ".toml");
-  EXPECT_TRUE(l.ok()) << l.errorText();
-  if (!l.ok()) return RunResult{};
-  RunOptions o;
-  o.cartesian_period_s = period_s;
-  o.out_dir = out;
-  return runTask(*l.task, o);
-}
 
 void expectSpringsOutcome(const RunResult& r) {
   ASSERT_TRUE(r.started) << r.error;
@@ -35,11 +26,11 @@ void expectSpringsOutcome(const RunResult& r) {
 }
 
 TEST(DoorPaperOutcomes, WithSpringsTheDoorOpens30DegAndStopsOnEndAngErrAt10ms) {
-  expectSpringsOutcome(run("door_open_auto", 0.010));
+  expectSpringsOutcome(runPaper("door_open_auto", 0.010));
 }
 
 TEST(DoorPaperOutcomes, WithSpringsTheDoorOpens30DegAndStopsOnEndAngErrAt1ms) {
-  expectSpringsOutcome(run("door_open_auto", 0.001));
+  expectSpringsOutcome(runPaper("door_open_auto", 0.001));
 }
 
 void expectNoSpringsOutcome(const RunResult& r) {
@@ -51,11 +42,11 @@ void expectNoSpringsOutcome(const RunResult& r) {
 }
 
 TEST(DoorPaperOutcomes, WithoutSpringsFallsShortAndSagsAt10ms) {
-  expectNoSpringsOutcome(run("door_open_auto_nosprings", 0.010));
+  expectNoSpringsOutcome(runPaper("door_open_auto_nosprings", 0.010));
 }
 
 TEST(DoorPaperOutcomes, WithoutSpringsFallsShortAndSagsAt1ms) {
-  expectNoSpringsOutcome(run("door_open_auto_nosprings", 0.001));
+  expectNoSpringsOutcome(runPaper("door_open_auto_nosprings", 0.001));
 }
 
 void expectCloseOutcome(const RunResult& r) {
@@ -68,15 +59,15 @@ void expectCloseOutcome(const RunResult& r) {
 }
 
 TEST(DoorPaperOutcomes, ClosingBy32DegClosesTheDoorAt10ms) {
-  expectCloseOutcome(run("door_close", 0.010));
+  expectCloseOutcome(runPaper("door_close", 0.010));
 }
 
 TEST(DoorPaperOutcomes, ClosingBy32DegClosesTheDoorAt1ms) {
-  expectCloseOutcome(run("door_close", 0.001));
+  expectCloseOutcome(runPaper("door_close", 0.001));
 }
 
 TEST(DoorPaperOutcomes, TeleoperatedDoorFollowsTheGripRotation) {
-  const RunResult r = run("door_open_teleop", 0.010);
+  const RunResult r = runPaper("door_open_teleop", 0.010);
   ASSERT_TRUE(r.started) << r.error;
   // The operator rolls the grip 30 deg; force control (no springs) lets the door lag behind.
   EXPECT_GT(r.env_max, 15.0);

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "host_sim/sim/world.hpp"
+#include "test/host_sim/paper_task.hpp"
 
 namespace gcmsc::sim {
 namespace {
@@ -60,12 +61,6 @@ TEST(WorldFile, BadFilesAreRefusedNamingThePlace) {
   EXPECT_TRUE(w.ok()) << w.errorText();
 }
 
-taskfile::Task task(const std::string& name) {
-  const auto l = taskfile::loadFile("tasks/paper/" + name + ".toml");
-  EXPECT_TRUE(l.ok()) << l.errorText();
-  return *l.task;
-}
-
 GcmscResult runToEnd(WorldRunner& r, const GcmscParams& p) {
   const ValidationError e = r.start(p);
   EXPECT_TRUE(e.ok()) << toString(e.field) << " " << toString(e.reason);
@@ -81,11 +76,11 @@ TEST(WorldRunner, SceneChangeCarriesTheArmIntoTheOruSceneAndTheRemovalPullsItOut
   o.direct = true;
   WorldRunner r(*w.world, o);
   ASSERT_TRUE(r.setup()) << r.progress().error;
-  EXPECT_EQ(runToEnd(r, task("compliant_grasp").params), GcmscResult::kEndConditionsMet);
+  EXPECT_EQ(runToEnd(r, paperTask("compliant_grasp").params), GcmscResult::kEndConditionsMet);
   EXPECT_NEAR(r.envValue(), 0.0, 0.5);  // the lug centred
   EXPECT_EQ(r.sceneEnv(), "grapple_lug");
   const double t_grasp = r.time();
-  EXPECT_EQ(runToEnd(r, task("oru_removal").params), GcmscResult::kPosThreshold);
+  EXPECT_EQ(runToEnd(r, paperTask("oru_removal").params), GcmscResult::kPosThreshold);
   EXPECT_EQ(r.sceneEnv(), "oru");
   EXPECT_EQ(r.scenes(), 2);
   EXPECT_NE(r.lastChange().find("new scene 'oru'"), std::string::npos) << r.lastChange();
@@ -102,7 +97,7 @@ TEST(WorldRunner, AnInvalidSetChangesNothing) {
   o.direct = true;
   WorldRunner r(*w.world, o);
   ASSERT_TRUE(r.setup());
-  GcmscParams p = task("compliant_grasp").params;
+  GcmscParams p = paperTask("compliant_grasp").params;
   p.force.forceGains(0) = -1.0;
   EXPECT_FALSE(r.start(p).ok());
   EXPECT_EQ(r.started(), 0u);
@@ -116,12 +111,12 @@ TEST(WorldRunner, ThePartsOperatorScriptDrivesTheHandController) {
   ASSERT_TRUE(w.ok()) << w.errorText();
   RunOptions o;
   o.direct = true;
-  const GcmscParams p = task("card_insertion").params;
+  const GcmscParams p = paperTask("card_insertion").params;
   WorldRunner scripted(*w.world, o);
   ASSERT_TRUE(scripted.setup());
   EXPECT_EQ(runToEnd(scripted, p), GcmscResult::kEndTime);
   EXPECT_GT(scripted.envValue(), 40.0);
-  WorldRunner still(worldOfScene(task("card_insertion")), o);
+  WorldRunner still(worldOfScene(paperTask("card_insertion")), o);
   ASSERT_TRUE(still.setup());
   EXPECT_EQ(runToEnd(still, p), GcmscResult::kEndTime);
   EXPECT_NEAR(still.envValue(), 10.0, 1.0);
