@@ -11,7 +11,7 @@ SIM_CAN_LIBS := $(HOST)/lib/libgcmsc_cansim.a $(HOST)/lib/libgcmsc_candrv.a
 # The task-file library is defined in tools/ (included after host_sim/): name it by path here.
 SIM_TASKFILE_LIB := $(HOST)/lib/libgcmsc_taskfile.a
 # --remote: core's RemoteSite over UDP (host_sim/uplink, tools/linkemu, libsodium).
-SIM_UPLINK_LIBS := $(HOST)/lib/libgcmsc_linkemu.a $(HOST)/lib/libgcmsc_uplink_host.a
+SIM_UPLINK_LIBS := $(HOST)/lib/libgcmsc_uplink_host.a $(HOST)/lib/libgcmsc_linkemu.a
 $(eval $(call host_prog,$(SIM_BIN),host_sim/sim/main.cpp host_sim/sim/remote.cpp,$(SIMRUN_LIB) $(HOST)/lib/libgcmsc_executive.a $(SIM_TASKFILE_LIB) $(HOST)/lib/libgcmsc_simenvs.a $(HOST)/lib/libgcmsc_simplant.a $(SIM_CAN_LIBS) $(SIM_UPLINK_LIBS) $(CORE_LIB) $(HOSTPORT_LIB),-lmujoco -ltomlplusplus -lsodium))
 HOST_BINS += $(SIM_BIN)
 

@@ -9,36 +9,20 @@
 // round trip costs 8/K s of wall time.
 #include "host_sim/sim/remote.hpp"
 
-#include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <cstdlib>
-#include <memory>
-#include <optional>
 #include <utility>
-#include <vector>
 
 #include "core/uplink/remote_site.hpp"
 #include "host_sim/sim/runner.hpp"
 #include "host_sim/sim/world.hpp"
-#include "host_sim/uplink/sodium_mac.hpp"
-#include "host_sim/uplink/udp.hpp"
-#include "tools/linkemu/link_emu.hpp"
+#include "host_sim/uplink/remote_transport.hpp"
 
 namespace gcmsc::sim {
 namespace {
 
-volatile std::sig_atomic_t g_stop = 0;
-void onSignal(int) {
-  g_stop = 1;
-}
-
-double wallNow() {
-  using namespace std::chrono;
-  return duration<double>(steady_clock::now().time_since_epoch()).count();
-}
-
 using namespace gcmsc::uplink;
+using host::wallNow;
 
 /// The remote's PrimitiveHost: the world runner's primitive on the MuJoCo plant.
 class RunnerHost final : public PrimitiveHost {
@@ -75,20 +59,6 @@ class RunnerHost final : public PrimitiveHost {
   bool started_ = false;
 };
 
-/// Downlink: to the stations directly, or through a link emulator per station.
-struct DownPort final : DatagramPort {
-  host::UdpRemotePort& direct;
-  linkemu::LinkEmu* emu[kMaxStations] = {nullptr, nullptr};
-  double now = 0;
-  explicit DownPort(host::UdpRemotePort& d) : direct(d) {}
-  void send(std::uint8_t dst, const std::uint8_t* d, std::size_t n) override {
-    if (dst >= 1 && dst <= kMaxStations && emu[dst - 1])
-      emu[dst - 1]->push(now, d, n);
-    else
-      direct.send(dst, d, n);
-  }
-};
-
 int fail(const std::string& msg) {
   std::fprintf(stderr, "gcmsc-sim --remote: %s\n", msg.c_str());
   return 2;
@@ -98,19 +68,9 @@ int fail(const std::string& msg) {
 
 int runRemote(const World& world, const RemoteOptions& o) {
   if (!(o.speed > 0)) return fail("--speed must be > 0");
-  if (const std::string e = linkemu::check(o.emu); !e.empty()) return fail(e);
-  if (o.key1.empty()) return fail("--key1 FILE is required");
+  host::RemoteTransport link;
   std::string err;
-  if (!host::sodiumInit()) return fail("libsodium cannot be initialised");
-  const auto k1 = host::loadKeyFile(o.key1, err);
-  if (!k1) return fail(err);
-  // Without a second station key, station 2 gets a random key nobody knows (it cannot talk).
-  const std::optional<host::Key> k2 = o.key2.empty() ? std::optional<host::Key>(host::generateKey())
-                                                     : host::loadKeyFile(o.key2, err);
-  if (!k2) return fail(err);
-  const auto addr = host::parseAddress(o.listen, err);
-  host::UdpSocket sock;
-  if (!addr || !sock.open(*addr, err)) return fail(err);
+  if (!link.open({o.listen, o.key1, o.key2, o.remote, o.emu}, err)) return fail(err);
 
   // The remote site's world is its own configuration (a world file, or SCENE.toml's env,
   // [scene] and gripper with the hand controller at rest): a station's commands carry only
@@ -126,62 +86,30 @@ int runRemote(const World& world, const RemoteOptions& o) {
     return 4;
   }
   RunnerHost host(runner);
-  host::SodiumMac m1(*k1), m2(*k2);
-  const auto first_packet =
-      static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::microseconds>(
-                                     std::chrono::system_clock::now().time_since_epoch())
-                                     .count());
-  auto remote = std::make_unique<RemoteSite>(m1, m2, o.remote, first_packet);
-  host::UdpRemotePort rport(sock);
-  DownPort port(rport);
-  linkemu::LinkEmuConfig e2 = o.emu;
-  e2.seed = o.emu.seed + 1;
-  linkemu::LinkEmu d1(o.emu), d2(e2);
-  const bool emulate = o.emu.delay > 0 || o.emu.jitter > 0 || o.emu.loss > 0 || o.emu.dup > 0 ||
-                       o.emu.reorder > 0 || o.emu.corrupt > 0;
-  if (emulate) {
-    port.emu[0] = &d1;
-    port.emu[1] = &d2;
-  }
-  std::signal(SIGINT, onSignal);
-  std::signal(SIGTERM, onSignal);
+  RemoteSite* remote = &link.site();
+  host::installStopSignals();
   const taskfile::Task& first = *world.parts.front().scene;
   if (world.file.empty()) {
     std::printf(
         "gcmsc-sim --remote: listening on %s (scene '%s' from %s, MuJoCo plant, %s path, speed "
         "%gx real time)\n",
-        host::toString(*addr).c_str(), first.env.c_str(), first.file.c_str(),
-        o.direct ? "direct" : "CAN", o.speed);
+        link.address().c_str(), first.env.c_str(), first.file.c_str(), o.direct ? "direct" : "CAN",
+        o.speed);
   } else {
     std::printf(
         "gcmsc-sim --remote: listening on %s (world '%s' from %s, %zu parts, first scene '%s', "
         "MuJoCo plant, %s path, speed %gx real time)\n%s",
-        host::toString(*addr).c_str(), world.name.c_str(), world.file.c_str(), world.parts.size(),
+        link.address().c_str(), world.name.c_str(), world.file.c_str(), world.parts.size(),
         first.env.c_str(), o.direct ? "direct" : "CAN", o.speed, world.describe().c_str());
   }
   std::fflush(stdout);
 
   const double sim0 = runner.time();
   const double wall0 = wallNow();
-  std::uint8_t buf[kMaxFrame + 64];
-  sockaddr_in from{};
-  std::vector<std::uint8_t> b;
   RemoteState last_state = RemoteState::kIdle;
   std::uint32_t running_id = 0, results_seen = 0;
   int rc = 0;
-  auto receive = [&](double now, double timeout_wall) {
-    const long n = sock.recvFrom(buf, sizeof buf, from, timeout_wall);
-    if (n < 0) return false;
-    std::uint8_t src = 0;
-    port.now = now;
-    const DecodeStatus s = remote->onDatagram(buf, static_cast<std::size_t>(n), now, src);
-    if (src) rport.learn(src, from);
-    if (s != DecodeStatus::kOk && s != DecodeStatus::kDuplicate)
-      std::printf("[%8.2f s] rejected datagram from %s: %s\n", now, host::toString(from).c_str(),
-                  toString(s));
-    return true;
-  };
-  while (!g_stop) {
+  while (!host::stopRequested()) {
     if (!runner.tick()) continue;  // not a Cartesian cycle: the plant only
     if (runner.faulted()) {
       const std::string why =
@@ -196,14 +124,10 @@ int runRemote(const World& world, const RemoteOptions& o) {
     const double target = wall0 + now / o.speed;
     for (;;) {
       const double wait = target - wallNow();
-      if (!receive(now, wait > 0 ? wait : 0.0) && wait <= 0) break;
+      if (!link.receive(now, wait > 0 ? wait : 0.0) && wait <= 0) break;
     }
-    port.now = now;
-    for (int i = 0; i < kMaxStations; ++i) {
-      auto& e = i ? d2 : d1;
-      while (e.pop(now, b)) rport.send(static_cast<std::uint8_t>(i + 1), b.data(), b.size());
-    }
-    remote->tick(now, host, port);
+    link.flush(now);
+    remote->tick(now, host, link.port());
     if (remote->counters().results != results_seen) {
       results_seen = remote->counters().results;
       const GcmscStatus& st = host.ended();
@@ -224,18 +148,13 @@ int runRemote(const World& world, const RemoteOptions& o) {
     std::fflush(stdout);
   }
   if (rc == 0 && !o.out_dir.empty()) (void)runner.finish();  // result.json of the last primitive
-  const auto& c1 = remote->link(kStation1).counters();
-  const auto& c2 = remote->link(kStation2).counters();
   const RemoteCounters& n = remote->counters();
   std::printf(
-      "gcmsc-sim --remote: stopped at %.2f s simulated (%.2f s wall), env %.3f %s; station 1: "
-      "%u commands, %u frames rejected, %u retransmissions; station 2: %u commands, %u frames "
-      "rejected, %u retransmissions; %u primitives run, %u results, %u flushed, %u link-loss "
-      "stops\n",
+      "gcmsc-sim --remote: stopped at %.2f s simulated (%.2f s wall), env %.3f %s; %s; %u "
+      "primitives run, %u results, %u flushed, %u link-loss stops\n",
       runner.time() - sim0, wallNow() - wall0, runner.envValue(),
-      runner.progress().env_unit.c_str(), n.commandsFrom(kStation1), c1.rx.rejected(),
-      c1.retransmissions, n.commandsFrom(kStation2), c2.rx.rejected(), c2.retransmissions,
-      n.started, n.results, n.flushed, n.link_loss_stops);
+      runner.progress().env_unit.c_str(), link.stationSummary().c_str(), n.started, n.results,
+      n.flushed, n.link_loss_stops);
   std::fflush(stdout);
   return rc;
 }

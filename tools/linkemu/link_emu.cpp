@@ -6,6 +6,11 @@
 
 namespace gcmsc::linkemu {
 
+bool impairs(const LinkEmuConfig& c) {
+  return c.delay > 0 || c.jitter > 0 || c.loss > 0 || c.dup > 0 || c.reorder > 0 || c.corrupt > 0 ||
+         c.outage_length > 0;
+}
+
 std::string check(const LinkEmuConfig& c) {
   auto bad = [](double v) { return !std::isfinite(v); };
   if (bad(c.delay) || c.delay < 0) return "delay must be a finite number of seconds >= 0";

@@ -36,6 +36,9 @@ struct LinkEmuConfig {
 
 /// Empty if c is usable, else what is wrong ("loss must be in [0, 1]").
 std::string check(const LinkEmuConfig& c);
+/// True if c changes anything (delay, jitter, loss, duplication, reordering, corruption or an
+/// outage): a perfect link needs no emulator.
+bool impairs(const LinkEmuConfig& c);
 
 struct LinkEmuCounters {
   std::uint64_t pushed = 0, dropped = 0, duplicated = 0, reordered = 0, corrupted = 0,

@@ -25,11 +25,6 @@ double wallNow() {
   return duration<double>(steady_clock::now().time_since_epoch()).count();
 }
 
-bool anyImpairment(const linkemu::LinkEmuConfig& e) {
-  return e.delay > 0 || e.jitter > 0 || e.loss > 0 || e.dup > 0 || e.reorder > 0 || e.corrupt > 0 ||
-         e.outage_length > 0;
-}
-
 }  // namespace
 
 std::string jsonEscape(const std::string& s) {
@@ -187,7 +182,7 @@ bool StationLink::open(const SendOptions& opt) {
   reconnect_wait_ = opt.reconnect_wait >= 0 ? opt.reconnect_wait : link_timeout_ + lc.rto + rtt;
   st_ = std::make_unique<Station>(opt.station, *mac_, lc, first_packet);
   direct_ = std::make_unique<host::UdpStationPort>(*sock_, *remote);
-  emulate_ = anyImpairment(e);
+  emulate_ = linkemu::impairs(e);
   linkemu::LinkEmuConfig upc = e, downc = e;
   downc.seed = e.seed + 7919;  // each direction its own random stream
   up_ = std::make_unique<linkemu::LinkEmu>(upc);

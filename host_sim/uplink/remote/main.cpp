@@ -7,45 +7,18 @@
 //       [--link-timeout S] [--delay S] [--jitter S] [--loss P] [--seed N] [--exit-after S]
 // --delay/--jitter/--loss emulate the downlink (remote -> stations); the stations emulate
 // their uplink themselves (gcmsc-umi send --delay ...).
-#include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
-#include <thread>
 
 #include "core/uplink/remote_site.hpp"
 #include "host_sim/uplink/kinematic_plant.hpp"
-#include "host_sim/uplink/sodium_mac.hpp"
-#include "host_sim/uplink/udp.hpp"
-#include "tools/linkemu/link_emu.hpp"
+#include "host_sim/uplink/remote_transport.hpp"
 
 namespace {
 
-volatile std::sig_atomic_t g_stop = 0;
-void onSignal(int) {
-  g_stop = 1;
-}
-
-double wallNow() {
-  using namespace std::chrono;
-  return duration<double>(steady_clock::now().time_since_epoch()).count();
-}
-
 using namespace gcmsc::uplink;
-
-struct DownPort final : DatagramPort {
-  host::UdpRemotePort& direct;
-  gcmsc::linkemu::LinkEmu* emu[kMaxStations] = {nullptr, nullptr};
-  double now = 0;
-  explicit DownPort(host::UdpRemotePort& d) : direct(d) {}
-  void send(std::uint8_t dst, const std::uint8_t* d, std::size_t n) override {
-    if (dst >= 1 && dst <= kMaxStations && emu[dst - 1])
-      emu[dst - 1]->push(now, d, n);
-    else
-      direct.send(dst, d, n);
-  }
-};
+using host::wallNow;
 
 }  // namespace
 
@@ -102,86 +75,33 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  if (const std::string e = gcmsc::linkemu::check(emu); !e.empty()) {
-    std::fprintf(stderr, "gcmsc-uplink-remote: %s\n", e.c_str());
-    return 2;
-  }
-  if (key1.empty()) {
-    std::fprintf(stderr, "gcmsc-uplink-remote: --key1 FILE is required\n");
-    return 2;
-  }
+  host::RemoteTransport link;
   std::string err;
-  if (!host::sodiumInit()) return 2;
-  const auto k1 = host::loadKeyFile(key1, err);
-  if (!k1) {
+  if (!link.open({listen, key1, key2, rc, emu}, err)) {
     std::fprintf(stderr, "gcmsc-uplink-remote: %s\n", err.c_str());
     return 2;
   }
-  // Without a second station key, station 2 gets a random key nobody knows (it cannot talk).
-  std::optional<host::Key> k2 =
-      key2.empty() ? std::optional<host::Key>(host::generateKey()) : host::loadKeyFile(key2, err);
-  if (!k2) {
-    std::fprintf(stderr, "gcmsc-uplink-remote: %s\n", err.c_str());
-    return 2;
-  }
-  const auto addr = host::parseAddress(listen, err);
-  host::UdpSocket sock;
-  if (!addr || !sock.open(*addr, err)) {
-    std::fprintf(stderr, "gcmsc-uplink-remote: %s\n", err.c_str());
-    return 2;
-  }
-  std::signal(SIGINT, onSignal);
-  std::signal(SIGTERM, onSignal);
-  host::SodiumMac m1(*k1), m2(*k2);
-  const auto first_packet =
-      static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::microseconds>(
-                                     std::chrono::system_clock::now().time_since_epoch())
-                                     .count());
-  auto remote = std::make_unique<RemoteSite>(m1, m2, rc, first_packet);
+  host::installStopSignals();
+  RemoteSite* remote = &link.site();
   host::KinematicPlant plant;
-  host::UdpRemotePort rport(sock);
-  DownPort port(rport);
-  const bool emulate = emu.delay > 0 || emu.jitter > 0 || emu.loss > 0;
-  gcmsc::linkemu::LinkEmuConfig e2 = emu;
-  e2.seed = emu.seed + 1;
-  gcmsc::linkemu::LinkEmu d1(emu), d2(e2);
-  if (emulate) {
-    port.emu[0] = &d1;
-    port.emu[1] = &d2;
-  }
   std::printf("gcmsc-uplink-remote: listening on %s (kinematic plant, real gcmsc core)\n",
-              host::toString(*addr).c_str());
+              link.address().c_str());
   std::fflush(stdout);
   const double t0 = wallNow();
   double next_tick = 0;
-  std::uint8_t buf[kMaxFrame + 64];
-  sockaddr_in from{};
-  std::vector<std::uint8_t> b;
   RemoteState last_state = RemoteState::kIdle;
-  while (!g_stop) {
+  while (!host::stopRequested()) {
     const double now = wallNow() - t0;
     if (exit_after > 0 && now > exit_after) break;
-    port.now = now;
-    const long n = sock.recvFrom(buf, sizeof buf, from, std::max(0.0, next_tick - now));
-    if (n >= 0) {
-      std::uint8_t src = 0;
-      const DecodeStatus s = remote->onDatagram(buf, static_cast<std::size_t>(n), now, src);
-      if (src) rport.learn(src, from);
-      if (s != DecodeStatus::kOk && s != DecodeStatus::kDuplicate)
-        std::printf("[%8.2f s] rejected datagram from %s: %s\n", now, host::toString(from).c_str(),
-                    toString(s));
-    }
-    for (int i = 0; i < 2; ++i) {
-      auto& e = i ? d2 : d1;
-      while (e.pop(now, b)) rport.send(static_cast<std::uint8_t>(i + 1), b.data(), b.size());
-    }
+    (void)link.receive(now, std::max(0.0, next_tick - now));
+    link.flush(now);
     if (now >= next_tick) {
       const double period =
           plant.primitive().running() ? plant.primitive().params().system.cartesianPeriod : 0.01;
       next_tick += period;
       if (next_tick < now) next_tick = now + period;  // overrun: do not try to catch up
       (void)plant.step();
-      remote->tick(now, plant.host(), port);
+      remote->tick(now, plant.host(), link.port());
       if (remote->state() != last_state) {
         last_state = remote->state();
         std::printf("[%8.2f s] remote %s (command %u, authority %u, queue %zu)\n", now,
@@ -191,14 +111,8 @@ int main(int argc, char** argv) {
       }
     }
   }
-  const auto& c1 = remote->link(kStation1).counters();
-  const auto& c2 = remote->link(kStation2).counters();
   const RemoteCounters& n = remote->counters();
-  std::printf(
-      "gcmsc-uplink-remote: stopped; station 1: %u commands, %u frames rejected, %u "
-      "retransmissions; station 2: %u commands, %u frames rejected, %u retransmissions; %u "
-      "primitives run, %u link-loss stops\n",
-      n.commandsFrom(kStation1), c1.rx.rejected(), c1.retransmissions, n.commandsFrom(kStation2),
-      c2.rx.rejected(), c2.retransmissions, n.started, n.link_loss_stops);
+  std::printf("gcmsc-uplink-remote: stopped; %s; %u primitives run, %u link-loss stops\n",
+              link.stationSummary().c_str(), n.started, n.link_loss_stops);
   return 0;
 }
