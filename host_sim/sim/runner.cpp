@@ -1,10 +1,10 @@
 #include "host_sim/sim/runner.hpp"
 
+#include <filesystem>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <deque>
-#include <sys/stat.h>
 
 #include "core/arm/kinematics.hpp"
 #include "core/arm/puma560.hpp"
@@ -66,15 +66,9 @@ void writePose(std::FILE* f, const Transform& t) {
 }
 
 bool makeDirs(const std::string& dir) {
-  std::string cur;
-  for (std::size_t i = 0; i <= dir.size(); ++i) {
-    if (i == dir.size() || dir[i] == '/') {
-      if (!cur.empty()) ::mkdir(cur.c_str(), 0755);
-    }
-    if (i < dir.size()) cur += dir[i];
-  }
-  struct stat st;
-  return ::stat(dir.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  return std::filesystem::is_directory(dir, ec);
 }
 
 void writeResult(const std::string& dir, const std::string& json) {

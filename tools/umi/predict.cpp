@@ -1,7 +1,7 @@
 // Simulate before send on the MuJoCo plant (see predict.hpp).
 #include "tools/umi/predict.hpp"
 
-#include <sys/stat.h>
+#include <filesystem>
 
 #include <cstdio>
 #include <fstream>
@@ -15,15 +15,9 @@ namespace gcmsc::umi {
 namespace {
 
 bool makeDirs(const std::string& dir) {
-  std::string cur;
-  for (std::size_t i = 0; i <= dir.size(); ++i) {
-    if (i == dir.size() || dir[i] == '/') {
-      if (!cur.empty()) ::mkdir(cur.c_str(), 0755);
-    }
-    if (i < dir.size()) cur += dir[i];
-  }
-  struct stat st;
-  return ::stat(dir.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  return std::filesystem::is_directory(dir, ec);
 }
 
 std::string quoteForGnuplot(const std::string& s) {
