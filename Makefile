@@ -1,6 +1,7 @@
 # GCMSC root Makefile (GNU Make). Out-of-tree builds under $(O)/<target>/.
-# Each part of the tree adds itself through its own module.mk; each target
-# (host, aarch64 card, Cortex-M7 firmware) has its own rules file in mk/.
+# Each part of the tree declares its libraries and programs in its own module.mk (mk/rules.mk
+# says how); the targets' rules are in board/linux/module.mk (aarch64 card) and
+# board/firmware/module.mk (Cortex-M7 firmware).
 #
 #   make deps          install missing Debian packages (idempotent)
 #   make all           build everything for the host
@@ -8,15 +9,25 @@
 #                      benchmarks too, so that they keep compiling (it does not run them)
 #   make bench         Google Benchmark suites
 #   make sim           the main job: the paper's tasks in simulation
+#   make cross         the aarch64 card's binaries and cross-built unit tests
+#   make firmware      the Cortex-M7 self-test image
+#   make wcet          instruction counts and stack per executive task
+#   make fuzz          the libFuzzer targets, FUZZ_TIME seconds each
 #   make format-check  clang-format dry run over the tree
 #   make clean
+# Builds in parallel on every core unless -j is given (make -j1 builds serially).
 SHELL := /bin/bash
 .DEFAULT_GOAL := all
 O ?= build
 HOST := $(O)/host
+# A -j on the command line overrides this.
+MAKEFLAGS += -j$(shell nproc)
 
 include mk/toolchain-host.mk
+include mk/toolchain-aarch64.mk
+include mk/toolchain-cortexm7.mk
 include mk/rules.mk
+include mk/cross-rules.mk
 
 # Filled in by the module.mk files.
 HOST_LIBS :=
@@ -25,14 +36,14 @@ TEST_BINS :=
 TEST_SCRIPTS :=
 BENCH_BINS :=
 
+# In dependency order (docs/architecture.md): a module names only libraries declared above it.
 include core/module.mk
-include host_sim/module.mk
 include drivers/module.mk
+include executive/module.mk
+include host_sim/module.mk
 include board/module.mk
 include tools/module.mk
 include test/module.mk
-# Cross targets (aarch64 card, Cortex-M7 firmware, WCET): make cross, make firmware, make wcet.
-include mk/cross.mk
 
 .PHONY: all deps test bench sim clean format-check
 all: deps-check $(HOST_LIBS) $(HOST_BINS) $(TEST_BINS) $(BENCH_BINS)
@@ -54,15 +65,6 @@ bench: deps-check $(BENCH_BINS)
 format-check:
 	@files=$$(git ls-files '*.cpp' '*.hpp' '*.h' '*.cc'); \
 	  clang-format --dry-run --Werror $$files && echo "format-check: $$(echo $$files | wc -w) files clean"
-
-# Until host_sim exists (issue #4) 'make sim' runs a kinematics demo. host_sim's module.mk
-# replaces this by defining SIM_RECIPE_DEFINED and its own 'sim' rule.
-ifndef SIM_RECIPE_DEFINED
-sim: deps-check $(KIN_BIN)
-	@echo "make sim: host_sim is not built yet; running the PUMA 560 kinematics demo instead."
-	@for q in "0 0 0 0 0 0" "0 1.5708 -1.5708 0 0 0" "0 0.7854 3.1416 0 0.7854 0"; do \
-	  echo "gcmsc-kin fk $$q"; $(KIN_BIN) fk $$q; done
-endif
 
 clean:
 	rm -rf $(O)

@@ -1,2 +1,3 @@
-# board/: cyclic executive and start-up for the arm controller card (see board/README.md).
-include $(sort $(wildcard board/*/module.mk))
+# board/: the targets (board/README.md): the aarch64 card and the Cortex-M7 firmware.
+include board/linux/module.mk
+include board/firmware/module.mk

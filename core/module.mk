@@ -1,4 +1,3 @@
-# core/: the GCMSC primitive and the arm model. Every .cpp below core/ goes into one library.
-CORE_SRCS := $(shell find core -name '*.cpp' | sort)
-CORE_LIB := $(HOST)/lib/libgcmsc_core.a
-$(eval $(call host_lib,$(CORE_LIB),$(CORE_SRCS)))
+# core/: the primitive, the arm model, the joint servo and the uplink protocol; one library with
+# no dependencies (core/README.md).
+$(eval $(call library,core,$(shell find core -name '*.cpp' | sort),,))

@@ -1,2 +1,4 @@
-# drivers/: CAN bus interface and device drivers (see drivers/README.md).
-include $(sort $(wildcard drivers/*/module.mk))
+# drivers/ (drivers/README.md), in dependency order.
+include drivers/devices/module.mk
+include drivers/socketcan/module.mk
+include drivers/emu/module.mk

@@ -1,6 +1,9 @@
-# host_sim/: host implementations of the ports (assert hook, ...) and the simulated plant.
-# Subfolders other than port/ add themselves through their own module.mk.
-HOSTPORT_SRCS := $(shell find host_sim/port -name '*.cpp' | sort)
-HOSTPORT_LIB := $(HOST)/lib/libgcmsc_hostport.a
-$(eval $(call host_lib,$(HOSTPORT_LIB),$(HOSTPORT_SRCS)))
-include $(sort $(wildcard host_sim/*/module.mk))
+# host_sim/ (host_sim/README.md), in dependency order.
+$(eval $(call library,hostport,$(sort $(wildcard host_sim/port/*.cpp)),,))
+include host_sim/plant/module.mk
+include host_sim/envs/module.mk
+include host_sim/can/module.mk
+include host_sim/taskfile/module.mk
+include host_sim/linkemu/module.mk
+include host_sim/uplink/module.mk
+include host_sim/sim/module.mk

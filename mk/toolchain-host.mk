@@ -19,6 +19,7 @@ CORE_RT := -fno-exceptions -fno-rtti -fno-threadsafe-statics -DEIGEN_NO_MALLOC \
 # Per top-level directory flags, picked by the first path component of the source.
 FLAGS_core := $(CORE_WARN) $(CORE_RT)
 FLAGS_drivers := $(CORE_WARN) $(CORE_RT)
+FLAGS_executive := $(CORE_WARN) $(CORE_RT)
 FLAGS_board := $(CORE_WARN) $(CORE_RT)
 FLAGS_host_sim := -Wall -Wextra -Werror
 FLAGS_tools := -Wall -Wextra -Werror

@@ -1,4 +1,10 @@
-# test/: each subfolder has its own module.mk (owned by whoever owns that part of the tree).
-# Shell tests anywhere below test/ named *_test.sh are run too.
-include $(sort $(wildcard test/*/module.mk))
+# test/: one folder per part of the tree, mirroring it; each has its own module.mk. Shell tests
+# anywhere below test/ named *_test.sh are run too (test/run.sh).
+include test/core/module.mk
+include test/drivers/module.mk
+include test/executive/module.mk
+include test/host_sim/module.mk
+include test/board/module.mk
+include test/tools/module.mk
+include test/bench/module.mk
 TEST_SCRIPTS += $(sort $(shell find test -name '*_test.sh'))

@@ -2,7 +2,7 @@
 // (board/firmware/loopback_can.hpp: MPS2 AN500 has no CAN controller, so the port is the
 // documented in-memory loopback). On three loopback networks laid out as the arm's buses: the
 // drivers' CanMaster and CanSupervisor (port 0 of each bus) and host_sim's fourteen device
-// emulators (host_sim/can/devices.cpp, compiled for the Cortex-M7 as the far end of the loopback:
+// emulators (drivers/emu/devices.cpp, compiled for the Cortex-M7 as the far end of the loopback:
 // test equipment, not card code). Executive tasks on the SysTick tick: "sync" (SYNC k at the
 // frame start), "devices" (the far end answers: TPDOs, heartbeats; RPDOs latched), "servo"
 // (drain, supervise, joint servo with gravity compensation, amplifier RPDOs with the CiA 402
@@ -11,16 +11,16 @@
 // emulated plant's, no frame rejected or dropped, no deadline miss.
 #include <cmath>
 
-#include "board/executive/executive.hpp"
+#include "executive/executive.hpp"
 #include "board/firmware/can_selftest.hpp"
 #include "board/firmware/loopback_can.hpp"
-#include "board/firmware/scenario.hpp"
+#include "executive/scenario.hpp"
 #include "board/firmware/semihosting.hpp"
 #include "board/firmware/systick.hpp"
 #include "core/arm/puma560.hpp"
 #include "core/servo/joint_servo.hpp"
 #include "drivers/devices/can_master.hpp"
-#include "host_sim/can/devices.hpp"
+#include "drivers/emu/devices.hpp"
 
 namespace gcmsc::board {
 namespace {

@@ -10,7 +10,7 @@
 // Run by an executive (servo, cartesian) on the SysTick tick.
 #include <cmath>
 
-#include "board/executive/executive.hpp"
+#include "executive/executive.hpp"
 #include "board/firmware/door_selftest.hpp"
 #include "board/firmware/door_task.hpp"
 #include "board/firmware/semihosting.hpp"

@@ -39,7 +39,8 @@ inline GcmscParams params(const Transform& tr_sensor) {
   p.trajectory.timeVelVal = 10.0;
   p.trajectory.accTime = 1.0;
   p.force.trForce = trans(0.0, 0.5, 0.0) * rpy(0, -90, 0);
-  p.force.trSense = p.force.trForce;  // the task file gives no trSense: tools/taskfile uses trForce
+  p.force.trSense =
+      p.force.trForce;  // the task file gives no trSense: host_sim/taskfile uses trForce
   p.force.selVectFc = {true, true, true, true, true, true};
   p.force.forceSetpoints.setZero();
   const double rot_gain = 0.00002 * kDeg / 0.001;  // deg/(N mm) -> rad/(N m)

@@ -1,5 +1,5 @@
 // Inputs of the firmware self-test, shared by the firmware and by the host program that computes
-// the expected outputs with the host build of core (board/firmware/gen/gen_expected.cpp).
+// the expected outputs with the host build of core (test/board/gen/gen_expected.cpp).
 #pragma once
 
 #include <array>

@@ -16,12 +16,12 @@
 // to show part 4 (recorded door inputs: q_cmd and servo torques) can fail.
 #include <cstring>
 
-#include "board/executive/executive.hpp"
-#include "board/executive/primitive_stop.hpp"
+#include "executive/executive.hpp"
+#include "executive/primitive_stop.hpp"
 #include "board/firmware/can_selftest.hpp"
 #include "board/firmware/door_selftest.hpp"
 #include "board/firmware/emergency.hpp"
-#include "board/firmware/scenario.hpp"
+#include "executive/scenario.hpp"
 #include "board/firmware/selftest_cases.hpp"
 #include "board/firmware/semihosting.hpp"
 #include "board/firmware/systick.hpp"

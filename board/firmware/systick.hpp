@@ -6,7 +6,7 @@
 
 #include <cstdint>
 
-#include "board/executive/executive.hpp"
+#include "executive/executive.hpp"
 
 namespace gcmsc::board {
 

@@ -23,7 +23,7 @@
 namespace gcmsc::board {
 
 /// The F/T calibration of the card's sensor: can::exampleForceCalibration (drivers/devices),
-/// the same the device emulator program (board/linux/emu/) inverts to make gauge counts.
+/// the same the device emulator program (test/board/emu/) inverts to make gauge counts.
 inline can::ForceCalibration cardForceCalibration() noexcept {
   return can::exampleForceCalibration();
 }

@@ -9,14 +9,14 @@
 //    the layout, the drivers' CanMaster/CanSupervisor; task "sync" sends SYNC at the frame start,
 //    task "servo" reads the encoders and the F/T sensor after the sensor window (45 % of the
 //    frame), supervises (a typed fault stops the arm with its own cause and the primitive with its
-//    own result code, board/executive/driver_faults.hpp), runs the joint servo and sends the
+//    own result code, executive/driver_faults.hpp), runs the joint servo and sends the
 //    amplifier RPDOs (CiA 402 enable sequence while the executive has the amplifiers enabled,
 //    Shutdown otherwise); the Cartesian task runs the card's guarded move
 //    (board/linux/move_task.hpp) on the encoders' angles and the calibrated wrench. Run against the
 //    device emulators (gcmsc-can-emu) on vcan under qemu-system-aarch64 by
 //    test/board/board_vcan_test.sh.
 //  - without --can: a perfect plant (measured = commanded) with the firmware's all-sources
-//    scenario (board/firmware/scenario.hpp), for qemu-user (no AF_CAN there).
+//    scenario (executive/scenario.hpp), for qemu-user (no AF_CAN there).
 //
 //  - --uplink PORT --key1 FILE [--key2 FILE] (without --can): the remote site of the uplink
 //    (board/linux/uplink.hpp, docs/uplink.md): core's RemoteSite, the same code as in
@@ -43,10 +43,10 @@
 #include <cstring>
 #include <new>
 
-#include "board/executive/driver_faults.hpp"
-#include "board/executive/executive.hpp"
-#include "board/executive/primitive_stop.hpp"
-#include "board/firmware/scenario.hpp"
+#include "executive/driver_faults.hpp"
+#include "executive/executive.hpp"
+#include "executive/primitive_stop.hpp"
+#include "executive/scenario.hpp"
 #include "board/linux/can_arm.hpp"
 #include "board/linux/move_task.hpp"
 #include "board/linux/uplink.hpp"
@@ -157,7 +157,7 @@ alignas(uplink::RemoteSite) unsigned char g_remote_storage[sizeof(uplink::Remote
 }  // namespace
 }  // namespace gcmsc::board
 
-// Instruction-count markers around the uplink's work (test/uplink/board_remote_test.sh runs the
+// Instruction-count markers around the uplink's work (test/board/board_remote_test.sh runs the
 // card under qemu-aarch64 with tools/wcet/insn_plugin.c on their addresses, as make wcet does):
 // distinct bodies (no identical-code folding), never inlined, a few instructions each.
 volatile int g_uplink_mark;
@@ -523,7 +523,7 @@ TaskSpec g_tasks[] = {
 // Uplink mode (--uplink): the command task serves the remote site. Its work per frame is bounded
 // by design (at most one datagram, one MAC verify, one parameter-set decode or start, two MAC'd
 // frames: core/uplink/remote_site.hpp); measured at most 119,836 aarch64 instructions
-// (tools/wcet/uplink_a64.cpp, test/uplink/uplink_a64_insn_test.sh asserts <= 150,000), so it gets
+// (tools/wcet/uplink_a64.cpp, test/board/uplink_a64_insn_test.sh asserts <= 150,000), so it gets
 // a 300 us budget, which needs 0.5 instructions/ns (a Cortex-A53 at 1.2 GHz retires more). The
 // Cartesian task's budget shrinks to 300 us for it (its worst is 16,806 instructions).
 TaskSpec g_uplink_tasks[] = {

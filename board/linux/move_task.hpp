@@ -1,6 +1,6 @@
 // The card's built-in task for the CAN path (gcmsc-board --can): a guarded free-space move with
 // force control holding zero contact force, shared by the board and by the device emulators'
-// plant (board/linux/emu/), so that both agree on the payload and the sensor mounting. The card
+// plant (test/board/emu/), so that both agree on the payload and the sensor mounting. The card
 // has no task-file parser (no heap); the paper's tasks need contact scenes host_sim has and the
 // emulator's plant does not.
 //

@@ -18,7 +18,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "board/executive/executive.hpp"
+#include "executive/executive.hpp"
 #include "core/gcmsc/gcmsc.hpp"
 #include "core/uplink/remote_site.hpp"
 #include "core/uplink/wire.hpp"

@@ -44,7 +44,7 @@ enum class GcmscResult : std::uint8_t {
   kLinkLoss,           ///< set by the executive/uplink through abort()
   kAborted,            ///< any other external abort
   // Set by the executive through abort() when a typed driver fault stops the arm
-  // (board/executive/driver_faults.hpp maps can::FaultSet to these).
+  // (executive/driver_faults.hpp maps can::FaultSet to these).
   kSensorStale,         ///< an encoder, amplifier or F/T sample missed its servo cycle
   kAmplifierFault,      ///< an amplifier reported a fault (statusword fault bit or EMCY)
   kHeartbeatLost,       ///< a node's heartbeat missed its consumer time, or it left operational

@@ -20,7 +20,7 @@
 #include <cstdint>
 
 #include "drivers/devices/can_master.hpp"
-#include "host_sim/can/devices.hpp"
+#include "drivers/emu/devices.hpp"
 #include "host_sim/can/sim_bus.hpp"
 
 namespace gcmsc::hostsim {

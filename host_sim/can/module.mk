@@ -1,5 +1,3 @@
-# host_sim/can: simulated CAN bus with frame timing, device emulators, the CAN rig and the
-# candump logger. One library; linked by the drivers tests, gcmsc-busload, and gcmsc-sim.
-CANSIM_SRCS := $(sort $(wildcard host_sim/can/*.cpp))
-CANSIM_LIB := $(HOST)/lib/libgcmsc_cansim.a
-$(eval $(call host_lib,$(CANSIM_LIB),$(CANSIM_SRCS)))
+# host_sim/can: the simulated CAN bus with frame timing, the bus schedule, the CAN rig (drivers
+# and emulators on one simulated bus) and the candump logger.
+$(eval $(call library,cansim,$(sort $(wildcard host_sim/can/*.cpp)),devemu candrv core,))

@@ -20,7 +20,7 @@
 #include "host_sim/sim/remote.hpp"
 #include "host_sim/sim/runner.hpp"
 #include "host_sim/sim/world.hpp"
-#include "tools/taskfile/taskfile.hpp"
+#include "host_sim/taskfile/taskfile.hpp"
 
 int main(int argc, char** argv) {
   std::string path, out, can_log, world_file;

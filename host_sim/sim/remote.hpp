@@ -4,7 +4,7 @@
 #include <string>
 
 #include "core/uplink/remote_site.hpp"
-#include "tools/linkemu/link_emu.hpp"
+#include "host_sim/linkemu/link_emu.hpp"
 #include "host_sim/sim/world.hpp"
 
 namespace gcmsc::sim {

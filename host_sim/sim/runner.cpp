@@ -11,9 +11,9 @@
 #include "core/geometry/geometry.hpp"
 #include "core/gcmsc/hand_controller.hpp"
 #include "core/servo/joint_servo.hpp"
-#include "board/executive/driver_faults.hpp"
-#include "board/executive/executive.hpp"
-#include "board/executive/primitive_stop.hpp"
+#include "executive/driver_faults.hpp"
+#include "executive/executive.hpp"
+#include "executive/primitive_stop.hpp"
 #include "drivers/devices/can_master.hpp"
 #include "host_sim/can/can_rig.hpp"
 #include "host_sim/can/candump_log.hpp"
@@ -232,7 +232,7 @@ struct SimRunner::Impl {
   bool hand_in_use = true;  ///< the running primitive teleoperates (hand-controller faults stop it)
   Vec6 bias = Vec6::Zero();
   std::unique_ptr<Gcmsc> prim;
-  // The cyclic executive (board/executive, the board's code): one task per 1 ms frame; driver
+  // The cyclic executive (executive/, the board's code): one task per 1 ms frame; driver
   // faults and deadline overruns stop the primitive through it.
   SimClock clock;
   SimSafety safety;
@@ -596,7 +596,7 @@ void SimRunner::Impl::frameTask() {
   const double t_task = prim->status().time;
   if (sense(t_task, smp)) {
     // A typed CAN fault goes to the executive, whose stop hook ends the primitive with the
-    // fault's own code in this servo cycle (board/executive/driver_faults.hpp).
+    // fault's own code in this servo cycle (executive/driver_faults.hpp).
     const board::StopCause cause = board::reportDriverFaults(*exec, faults());
     if (running) {
       // The executive was not running the arm (a restart during its safe stop): same code.

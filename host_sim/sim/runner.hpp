@@ -7,7 +7,7 @@
 // the decoded samples, the torque commands go back over the bus to the amplifier emulators,
 // whose applied torques drive the plant (CiA 402 cyclic synchronous torque: a command sent in
 // cycle k is applied from SYNC k+1, one servo period later than on the direct path). Typed
-// faults of CanSupervisor go to the cyclic executive (board/executive, one 1 ms frame per servo
+// faults of CanSupervisor go to the cyclic executive (executive/, one 1 ms frame per servo
 // tick), whose stop ends the primitive with the fault's own code (bus_off, amplifier_fault,
 // heartbeat_lost, sensor_stale, hand_controller_lost; a frame overrun: deadline_missed). Direct
 // path (--direct): the plant's outputs are copied into the core's inputs and the servo torques
@@ -22,7 +22,7 @@
 
 #include "core/gcmsc/gcmsc.hpp"
 #include "host_sim/plant/arm_plant.hpp"
-#include "tools/taskfile/taskfile.hpp"
+#include "host_sim/taskfile/taskfile.hpp"
 
 namespace gcmsc::hostsim {
 class CanRig;

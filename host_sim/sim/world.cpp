@@ -8,7 +8,7 @@
 #include <toml++/toml.h>
 
 #include "host_sim/envs/envs.hpp"
-#include "tools/taskfile/toml_errors.hpp"
+#include "host_sim/taskfile/toml_errors.hpp"
 
 namespace gcmsc::sim {
 namespace fs = std::filesystem;

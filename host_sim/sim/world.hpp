@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "host_sim/sim/runner.hpp"
-#include "tools/taskfile/taskfile.hpp"
+#include "host_sim/taskfile/taskfile.hpp"
 
 namespace gcmsc::sim {
 

@@ -16,7 +16,7 @@
 #include "core/uplink/remote_site.hpp"
 #include "host_sim/uplink/sodium_mac.hpp"
 #include "host_sim/uplink/udp.hpp"
-#include "tools/linkemu/link_emu.hpp"
+#include "host_sim/linkemu/link_emu.hpp"
 
 namespace gcmsc::uplink::host {
 

@@ -2,17 +2,17 @@
 # The card binary on an emulated card: Debian's arm64 kernel under qemu-system-aarch64 (-M virt,
 # Cortex-A53, TCG) with vcan0..2, gcmsc-board --can vcan0,vcan1,vcan2 (SCHED_FIFO, mlockall,
 # clock_nanosleep) against gcmsc-can-emu (host_sim's 14 device emulators in front of a
-# rigid-body plant, board/linux/emu/) as a second process. The board's tasks drive the CAN
+# rigid-body plant, test/board/emu/) as a second process. The board's tasks drive the CAN
 # drivers: SYNC, encoder/amplifier/F-T/hand-controller TPDOs, supervision, CiA 402 enable,
 # torque RPDOs, the plant moves. Two runs in one boot:
 #   move      the card's guarded move (board/linux/move_task.hpp) -> state idle, cause
 #             primitive_ended, primitive end_conditions_met, no CAN fault, every cycle's PDOs
 #             accepted, the plant's TN moved by the commanded 20/0/10 mm (within 1 mm)
 #   ampfault  the same with amplifier 2 faulting (EMCY 0x2310) mid-move -> controlled stop:
-#             state fault, cause amplifier_fault, primitive amplifier_fault (board/executive/
+#             state fault, cause amplifier_fault, primitive amplifier_fault (executive/
 #             driver_faults.hpp), amplifier_fault in the first fault bits, amplifiers off
 #   uplink    gcmsc-board --uplink at 1 ms frames (issue 7 item 1) with gcmsc-uplink-station
-#             (board/linux/station/: core's Station over UDP loopback in the guest) sending a
+#             (test/board/station/: core's Station over UDP loopback in the guest) sending a
 #             start and a queued command: both results and cycle counts equal the station's
 #             prediction on the card's perfect plant, no deadline miss, and the command task
 #             (datagram + RemoteSite tick, kernel socket calls included) within its 300 us

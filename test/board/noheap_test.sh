@@ -2,7 +2,7 @@
 # Shows that both halves of the no-heap/no-exceptions proof catch a planted violation, for both
 # targets, and that the real images pass:
 #  1. a planted `new` (the pointer escapes, so GCC cannot elide it) fails the wrapped link;
-#  2. the same object linked without the wraps is flagged by board/check_noheap.sh (nm);
+#  2. the same object linked without the wraps is flagged by mk/check_noheap.sh (nm);
 #  3. the real firmware ELF and the card's project objects pass the nm check.
 # Prints "N passed, N failed".
 set -u
@@ -43,7 +43,7 @@ arm-none-eabi-g++ $CM7_ARCH -nostartfiles --specs=nano.specs --specs=nosys.specs
   -T board/firmware/mps2_an500.ld -Wl,--defsym=end=__bss_end -o "$tmp/p_cm7_nowrap.elf" "$tmp/p_cm7.o" >"$tmp/link2.log" 2>&1 \
   || { bad "cortex-m7: unwrapped link failed"; cat "$tmp/link2.log"; }
 # shellcheck disable=SC2086
-out=$(bash board/check_noheap.sh --nm arm-none-eabi-nm "$tmp/p_cm7_nowrap.elf" \
+out=$(bash mk/check_noheap.sh --nm arm-none-eabi-nm "$tmp/p_cm7_nowrap.elf" \
       $NOHEAP_C_SYMS $NOHEAP_EXC_SYMS $NOHEAP_NEW_SYMS_CM7 2>&1); rc=$?
 if [ "$rc" = 1 ]; then  # 1 = forbidden symbols found (2 would be a usage or file error)
   ok "cortex-m7: nm check flags the planted ELF: ${out#*holds: }"
@@ -62,7 +62,7 @@ else
   bad "aarch64: link failed for another reason"; cat "$tmp/link3.log"
 fi
 # shellcheck disable=SC2086
-out=$(bash board/check_noheap.sh --nm aarch64-linux-gnu-nm "$tmp/p_a64.o" \
+out=$(bash mk/check_noheap.sh --nm aarch64-linux-gnu-nm "$tmp/p_a64.o" \
       $NOHEAP_C_SYMS $NOHEAP_EXC_SYMS $NOHEAP_NEW_SYMS_A64 2>&1); rc=$?
 if [ "$rc" = 1 ]; then
   ok "aarch64: nm check flags the planted object: ${out#*holds: }"
@@ -84,26 +84,26 @@ fi
 # The real images.
 fw=$B/cortex-m7/bin/gcmsc-fw-selftest.elf
 # shellcheck disable=SC2086
-if [ -f "$fw" ] && bash board/check_noheap.sh --nm arm-none-eabi-nm "$fw" \
+if [ -f "$fw" ] && bash mk/check_noheap.sh --nm arm-none-eabi-nm "$fw" \
    $NOHEAP_C_SYMS $NOHEAP_EXC_SYMS $NOHEAP_NEW_SYMS_CM7 >/dev/null; then
   ok "cortex-m7: the firmware ELF has none of the symbols"
 else
   bad "cortex-m7: the firmware ELF $fw is missing or holds a forbidden symbol"
 fi
-# (board/linux/emu is gcmsc-can-emu and board/linux/station the vcan test's uplink station:
+# (test/board/emu is gcmsc-can-emu and test/board/station the vcan test's uplink station:
 # test equipment with mains of their own, not card code)
-a64objs=$(find "$B/aarch64/obj/core" "$B/aarch64/obj/board" -name '*.o' -not -path '*/board/linux/emu/*' \
-  -not -path '*/board/linux/station/*' 2>/dev/null | sort)
+a64objs=$(find "$B/aarch64/obj/core" "$B/aarch64/obj/board" -name '*.o' -not -path '*/test/board/emu/*' \
+  -not -path '*/test/board/station/*' 2>/dev/null | sort)
 if [ -n "$a64objs" ]; then
   # shellcheck disable=SC2086
   aarch64-linux-gnu-ld -r -o "$tmp/a64_all.o" $a64objs
   # shellcheck disable=SC2086
-  if bash board/check_noheap.sh --nm aarch64-linux-gnu-nm "$tmp/a64_all.o" \
+  if bash mk/check_noheap.sh --nm aarch64-linux-gnu-nm "$tmp/a64_all.o" \
      $NOHEAP_C_SYMS $NOHEAP_EXC_SYMS $NOHEAP_NEW_SYMS_A64 >/dev/null; then
     ok "aarch64: core and board objects ($(echo $a64objs | wc -w)) reference none of the symbols"
   else
     bad "aarch64: core/board objects reference a forbidden symbol"
-    bash board/check_noheap.sh --nm aarch64-linux-gnu-nm "$tmp/a64_all.o" \
+    bash mk/check_noheap.sh --nm aarch64-linux-gnu-nm "$tmp/a64_all.o" \
       $NOHEAP_C_SYMS $NOHEAP_EXC_SYMS $NOHEAP_NEW_SYMS_A64
   fi
 else

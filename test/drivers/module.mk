@@ -1,27 +1,19 @@
-# test/drivers: one GoogleTest binary for the CAN layer (codecs vs DBC, master, supervisor,
-# simulated bus, emulators). The qemu real-kernel test is test/drivers/qemu/*_test.sh.
+# test/drivers: drivers_tests (the codecs against docs/can/gcmsc.dbc), the SocketCAN test under a
+# real kernel (test/drivers/qemu) and the CAN decoders' libFuzzer target.
 DRIVERS_TEST_SRCS := $(sort $(wildcard test/drivers/*_test.cpp))
 DRIVERS_TEST_BIN := $(HOST)/test/drivers_tests
-$(eval $(call host_prog,$(DRIVERS_TEST_BIN),$(DRIVERS_TEST_SRCS),$(CANSIM_LIB) $(CANDRV_LIB) $(CORE_LIB) $(HOSTPORT_LIB),$(GTEST_LIBS)))
+$(call host_obj,$(DRIVERS_TEST_SRCS)): FLAGS_test += -DGCMSC_SOURCE_DIR='"$(CURDIR)"'
+$(eval $(call host_program,$(DRIVERS_TEST_BIN),$(DRIVERS_TEST_SRCS),candrv,$(GTEST_LIBS)))
 TEST_BINS += $(DRIVERS_TEST_BIN)
-# Where the tests find docs/can/gcmsc.dbc (the source tree root).
-$(call host_obj,$(DRIVERS_TEST_SRCS)): HOST_CXXFLAGS_COMMON += -DGCMSC_SOURCE_DIR='"$(CURDIR)"' \
-  -DGCMSC_CANREPLAY_BIN='"$(abspath $(CANREPLAY_BIN))"'
-# candump_test runs gcmsc-canreplay.
-$(DRIVERS_TEST_BIN): | $(CANREPLAY_BIN)
 
 # The static SocketCAN test program for the qemu guest (test/drivers/qemu/socketcan_qemu_test.sh).
 CAN_GUEST_BIN := $(HOST)/test/gcmsc-socketcan-guest
-CAN_GUEST_OBJ := $(call host_obj,test/drivers/qemu/guest_socketcan.cpp)
-$(CAN_GUEST_BIN): $(CAN_GUEST_OBJ) $(SOCKETCAN_LIB) $(CANSIM_LIB) $(CANDRV_LIB) $(CORE_LIB) $(HOSTPORT_LIB)
-	@mkdir -p $(@D)
-	@echo "LD   $@ (static)"
-	@$(HOST_CXX) -static -o $@ $^ -pthread
+$(eval $(call host_program,$(CAN_GUEST_BIN),test/drivers/qemu/guest_socketcan.cpp,socketcan cansim,-static -pthread))
 HOST_BINS += $(CAN_GUEST_BIN)
 
-# libFuzzer target for every CAN decoder (clang++, mk/deps-can.txt); built from sources so the
+# libFuzzer target for every CAN decoder (clang++, mk/deps-can.txt), built from sources so the
 # sanitizers see the whole decoder. Brief run: test/drivers/can_fuzz_brief_test.sh (make test);
-# long run: make fuzz-can [FUZZ_TIME=600] (also part of make fuzz).
+# long run: make fuzz-can [CAN_FUZZ_TIME=600] (also part of make fuzz).
 CAN_FUZZ_CXX ?= clang++
 CAN_FUZZ := $(HOST)/fuzz/can_fuzz
 CAN_FUZZ_SRCS := test/drivers/fuzz/can_fuzz.cpp $(sort $(wildcard drivers/devices/*.cpp)) \

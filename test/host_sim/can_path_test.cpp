@@ -13,7 +13,7 @@
 #include "drivers/devices/protocol.hpp"
 #include "host_sim/can/can_rig.hpp"
 #include "host_sim/sim/runner.hpp"
-#include "tools/taskfile/taskfile.hpp"
+#include "host_sim/taskfile/taskfile.hpp"
 
 namespace gcmsc::sim {
 namespace {

@@ -11,7 +11,7 @@
 
 #include "core/gcmsc/hand_controller.hpp"
 #include "host_sim/sim/runner.hpp"
-#include "tools/taskfile/taskfile.hpp"
+#include "host_sim/taskfile/taskfile.hpp"
 #include "test/host_sim/paper_task.hpp"
 
 namespace gcmsc::sim {

@@ -17,7 +17,7 @@
 #include "core/geometry/geometry.hpp"
 #include "host_sim/envs/envs.hpp"
 #include "host_sim/sim/runner.hpp"
-#include "tools/taskfile/taskfile.hpp"
+#include "host_sim/taskfile/taskfile.hpp"
 
 namespace gcmsc::sim {
 namespace {

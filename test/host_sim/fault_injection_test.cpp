@@ -1,6 +1,6 @@
 // Faults at the executive (issue 6, item 6): every typed driver fault and a deadline overrun,
 // injected mid-task through gcmsc-sim's CAN path, end the primitive through the cyclic
-// executive (board/executive) within 3 servo cycles, each with its own result code; the arm is
+// executive (executive/) within 3 servo cycles, each with its own result code; the arm is
 // held (servo setpoint frozen, joint rates decay), log.csv and result.json are complete.
 // Cycles are counted (hook calls), never wall time.
 #include <gtest/gtest.h>
@@ -15,7 +15,7 @@
 #include "drivers/devices/protocol.hpp"
 #include "host_sim/can/can_rig.hpp"
 #include "host_sim/sim/runner.hpp"
-#include "tools/taskfile/taskfile.hpp"
+#include "host_sim/taskfile/taskfile.hpp"
 
 namespace gcmsc::sim {
 namespace {

@@ -1,6 +1,11 @@
-# test/host_sim/: tests of the MuJoCo plant, the task environments, the servo on the plant and
-# the gcmsc-sim runner. One GoogleTest binary; every test runs in seconds.
-HOSTSIM_TEST_SRCS := $(sort $(wildcard test/host_sim/*_test.cpp))
+# test/host_sim/: host_sim_tests, one GoogleTest binary for everything below test/host_sim (the
+# plant, the scenes, the simulated CAN bus, the task-file library, the runner and the uplink's
+# host ports); every test runs in seconds.
+HOSTSIM_TEST_SRCS := $(sort $(shell find test/host_sim -name '*_test.cpp'))
 HOSTSIM_TEST_BIN := $(HOST)/test/host_sim_tests
-$(eval $(call host_prog,$(HOSTSIM_TEST_BIN),$(HOSTSIM_TEST_SRCS),$(SIMRUN_LIB) $(HOST)/lib/libgcmsc_executive.a $(SIM_TASKFILE_LIB) $(SIMENVS_LIB) $(SIMPLANT_LIB) $(SIM_CAN_LIBS) $(CORE_LIB) $(HOSTPORT_LIB),$(MUJOCO_LIBS) -ltomlplusplus $(GTEST_LIBS)))
+# The tests read tasks/paper/ and run gcmsc-canreplay: give them absolute paths.
+$(call host_obj,$(HOSTSIM_TEST_SRCS)): FLAGS_test += -DGCMSC_SOURCE_DIR=\"$(CURDIR)\" \
+  -DGCMSC_CANREPLAY_BIN=\"$(abspath $(CANREPLAY_BIN))\"
+$(eval $(call host_program,$(HOSTSIM_TEST_BIN),$(HOSTSIM_TEST_SRCS),simrun uplink_host,$(GTEST_LIBS)))
+$(HOSTSIM_TEST_BIN): | $(CANREPLAY_BIN)
 TEST_BINS += $(HOSTSIM_TEST_BIN)

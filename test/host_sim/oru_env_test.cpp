@@ -8,7 +8,7 @@
 
 #include "host_sim/envs/envs.hpp"
 #include "host_sim/sim/runner.hpp"
-#include "tools/taskfile/taskfile.hpp"
+#include "host_sim/taskfile/taskfile.hpp"
 #include "test/host_sim/paper_task.hpp"
 
 namespace gcmsc::sim {

@@ -1,3 +1,3 @@
 BUSLOAD_BIN := $(HOST)/bin/gcmsc-busload
-$(eval $(call host_prog,$(BUSLOAD_BIN),tools/busload/main.cpp,$(CANSIM_LIB) $(CANDRV_LIB) $(CORE_LIB) $(HOSTPORT_LIB),))
+$(eval $(call host_program,$(BUSLOAD_BIN),tools/busload/main.cpp,cansim))
 HOST_BINS += $(BUSLOAD_BIN)

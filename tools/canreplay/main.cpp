@@ -9,7 +9,7 @@
 
 #include "drivers/devices/can_master.hpp"
 #include "host_sim/can/candump_log.hpp"
-#include "host_sim/can/devices.hpp"
+#include "drivers/emu/devices.hpp"
 
 using namespace gcmsc;
 

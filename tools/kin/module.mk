@@ -1,3 +1,3 @@
 KIN_BIN := $(HOST)/bin/gcmsc-kin
-$(eval $(call host_prog,$(KIN_BIN),tools/kin/main.cpp,$(CORE_LIB) $(HOSTPORT_LIB),))
+$(eval $(call host_program,$(KIN_BIN),tools/kin/main.cpp,core))
 HOST_BINS += $(KIN_BIN)

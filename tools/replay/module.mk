@@ -1,6 +1,5 @@
 # tools/replay: gcmsc-replay TASK.toml INPUT.csv, the primitive open-loop on recorded inputs.
-# (tools/taskfile/module.mk is included after this file, so its library is named by path.)
+$(eval $(call library,replay,tools/replay/replay.cpp,taskfile core,))
 REPLAY_BIN := $(HOST)/bin/gcmsc-replay
-REPLAY_LIB_SRCS := tools/replay/replay.cpp
-$(eval $(call host_prog,$(REPLAY_BIN),tools/replay/main.cpp $(REPLAY_LIB_SRCS),$(HOST)/lib/libgcmsc_taskfile.a $(CORE_LIB) $(HOSTPORT_LIB),-ltomlplusplus))
+$(eval $(call host_program,$(REPLAY_BIN),tools/replay/main.cpp,replay))
 HOST_BINS += $(REPLAY_BIN)

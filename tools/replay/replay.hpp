@@ -5,7 +5,7 @@
 #include <iosfwd>
 #include <string>
 
-#include "tools/taskfile/taskfile.hpp"
+#include "host_sim/taskfile/taskfile.hpp"
 
 namespace gcmsc::replay {
 

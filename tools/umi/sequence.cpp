@@ -9,7 +9,7 @@
 #include <toml++/toml.h>
 
 #include "core/uplink/messages.hpp"
-#include "tools/taskfile/toml_errors.hpp"
+#include "host_sim/taskfile/toml_errors.hpp"
 
 namespace gcmsc::umi {
 namespace fs = std::filesystem;

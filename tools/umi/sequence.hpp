@@ -1,5 +1,5 @@
 // Sequence files of the operator station (gcmsc-umi): an ordered list of primitives, each a
-// task file (tools/taskfile, the paper's units) with parameter overrides, and reusable macros
+// task file (host_sim/taskfile, the paper's units) with parameter overrides, and reusable macros
 // (e.g. grasp, remove the ORU, move, insert, ungrasp). Schema in tools/umi/README.md.
 //
 // A step's overrides are applied to the task file's own TOML (same keys, same units) before the
@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "core/gcmsc/gcmsc.hpp"
-#include "tools/taskfile/taskfile.hpp"
+#include "host_sim/taskfile/taskfile.hpp"
 
 namespace gcmsc::umi {
 

@@ -1,6 +1,6 @@
 // What `gcmsc-umi send` (session.cpp) and `gcmsc-umi monitor` (console.cpp) share, so that both
 // stations run the same code for it: one station's link to a remote site over UDP, through the
-// link emulator (tools/linkemu) in both directions when the options ask for any impairment
+// link emulator (host_sim/linkemu) in both directions when the options ask for any impairment
 // (--delay --jitter --loss --dup --reorder --seed), the link's timers derived from the emulated
 // round trip, the session log (JSON lines; `gcmsc-umi replay` prints it back) with the same
 // fields for every command and telemetry message, link-loss notes, and Ctrl-C/SIGTERM turned
@@ -18,7 +18,7 @@
 #include "core/uplink/station.hpp"
 #include "host_sim/uplink/sodium_mac.hpp"
 #include "host_sim/uplink/udp.hpp"
-#include "tools/linkemu/link_emu.hpp"
+#include "host_sim/linkemu/link_emu.hpp"
 
 namespace gcmsc::umi {
 

@@ -4,7 +4,7 @@
 // kFrames frames per scenario on a perfect plant, with a stepping fake clock (the instruction
 // counts come from the plugin, not from the clock):
 //   worst_path            the firmware self-test's all-sources scenario
-//   (board/firmware/scenario.hpp) worst_path_singular   the same from 0.03 rad off the wrist
+//   (executive/scenario.hpp) worst_path_singular   the same from 0.03 rad off the wrist
 //   singularity, position monitor 1 mm
 //                         above the motion (the host timing's worst path)
 //   card_move             gcmsc-board's CAN move (board/linux/move_task.hpp)
@@ -16,8 +16,8 @@
 #include <cstdio>
 #include <cstring>
 
-#include "board/executive/executive.hpp"
-#include "board/firmware/scenario.hpp"
+#include "executive/executive.hpp"
+#include "executive/scenario.hpp"
 #include "board/linux/move_task.hpp"
 #include "tools/wcet/start_postures.hpp"
 #include "core/arm/kinematics.hpp"

@@ -1,12 +1,12 @@
 // gcmsc-wcet-params: the paper tasks' parameter sets (tasks/paper/*.toml, loaded and validated by
-// tools/taskfile on the host) as raw GcmscParams bytes for the aarch64 instruction-count program
+// host_sim/taskfile on the host) as raw GcmscParams bytes for the aarch64 instruction-count program
 // (tools/wcet/a64_wcet_main.cpp), which has no TOML parser. Host and card are both LP64
 // little-endian with the same Eigen fixed-size alignment; the program checks the size.
 //   gcmsc-wcet-params TASKFILE... > paper_params.inc
 #include <cstdio>
 #include <cstring>
 
-#include "tools/taskfile/taskfile.hpp"
+#include "host_sim/taskfile/taskfile.hpp"
 #include "tools/wcet/scene_start.hpp"
 
 int main(int argc, char** argv) {

@@ -14,7 +14,7 @@
 // control sees a small error and keeps running), the hand controller follows the task's operator
 // script. When a primitive ends (a monitor or end condition), it is restarted from its start
 // posture (counted as "restarts"), so every frame runs the Cartesian task.
-// Worst path: the firmware's all-sources scenario (board/firmware/scenario.hpp: every motion
+// Worst path: the firmware's all-sources scenario (executive/scenario.hpp: every motion
 // source and monitor on) started with the wrist 0.03 rad from its singularity (the joint-safety
 // monitor fires at 0.01 rad) and the position monitor 1 mm above the motion: the monitors are
 // evaluated close to firing and the singularity distances computed on every cycle.
@@ -41,15 +41,15 @@
 #include <thread>
 #include <vector>
 
-#include "board/executive/executive.hpp"
-#include "board/executive/primitive_stop.hpp"
-#include "board/firmware/scenario.hpp"
+#include "executive/executive.hpp"
+#include "executive/primitive_stop.hpp"
+#include "executive/scenario.hpp"
 #include "tools/wcet/start_postures.hpp"
 #include "core/arm/kinematics.hpp"
 #include "core/arm/puma560.hpp"
 #include "core/gcmsc/hand_controller.hpp"
 #include "core/servo/joint_servo.hpp"
-#include "tools/taskfile/taskfile.hpp"
+#include "host_sim/taskfile/taskfile.hpp"
 #include "tools/wcet/scene_start.hpp"
 
 namespace {

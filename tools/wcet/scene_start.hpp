@@ -6,7 +6,7 @@
 #include <string>
 
 #include "host_sim/envs/envs.hpp"
-#include "tools/taskfile/taskfile.hpp"
+#include "host_sim/taskfile/taskfile.hpp"
 
 namespace gcmsc::wcet {
 

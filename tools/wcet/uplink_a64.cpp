@@ -1,8 +1,8 @@
 // gcmsc-uplink-a64: the remote site's work per stage and per call on aarch64, in instructions
 // (qemu-aarch64 with the TCG plugin tools/wcet/insn_plugin.c between the marker functions below;
-// test/uplink/uplink_a64_insn_test.sh). The card's code: core's RemoteSite and codec, the card's
+// test/board/uplink_a64_insn_test.sh). The card's code: core's RemoteSite and codec, the card's
 // MAC (board/linux/uplink.cpp: libsodium crypto_auth, linked statically), the firmware's
-// all-sources parameter set (board/firmware/scenario.hpp) from its start posture.
+// all-sources parameter set (executive/scenario.hpp) from its start posture.
 // INSTRUCTIONS, NOT CYCLES.
 //
 // Pairs (in this order; each measured kRuns times):
@@ -25,7 +25,7 @@
 #include <cstring>
 #include <new>
 
-#include "board/firmware/scenario.hpp"
+#include "executive/scenario.hpp"
 #include "board/linux/uplink.hpp"
 #include "core/arm/puma560.hpp"
 #include "core/gcmsc/gcmsc.hpp"

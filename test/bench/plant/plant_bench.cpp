@@ -28,7 +28,7 @@
 #include "host_sim/plant/mujoco_sim.hpp"
 #include "host_sim/sim/runner.hpp"
 #include "core/arm/puma560.hpp"
-#include "tools/taskfile/taskfile.hpp"
+#include "host_sim/taskfile/taskfile.hpp"
 
 namespace {
 

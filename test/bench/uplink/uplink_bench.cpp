@@ -38,7 +38,7 @@
 #include "core/uplink/remote_site.hpp"
 #include "core/uplink/wire.hpp"
 #include "host_sim/uplink/sodium_mac.hpp"
-#include "tools/taskfile/taskfile.hpp"
+#include "host_sim/taskfile/taskfile.hpp"
 
 namespace {
 

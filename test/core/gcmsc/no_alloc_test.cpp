@@ -8,7 +8,7 @@
 #include <new>
 #include <random>
 
-#include "board/firmware/scenario.hpp"
+#include "executive/scenario.hpp"
 #include "core/gcmsc/hand_controller.hpp"
 #include "gcmsc_test_util.hpp"
 

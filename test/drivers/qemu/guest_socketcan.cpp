@@ -16,7 +16,7 @@
 
 #include "drivers/devices/can_master.hpp"
 #include "drivers/socketcan/socketcan_bus.hpp"
-#include "host_sim/can/devices.hpp"
+#include "drivers/emu/devices.hpp"
 
 using namespace gcmsc;
 using namespace gcmsc::can;
