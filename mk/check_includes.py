@@ -73,9 +73,28 @@ def check(root, files):
     return errors
 
 
+def graph(root, files):
+    """Edges between parts, with the number of include lines behind each."""
+    edges = {}
+    for rel in files:
+        src = top_part(rel)
+        if src is None:
+            continue
+        with open(os.path.join(root, rel), encoding="utf-8", errors="replace") as f:
+            for line in f:
+                m = INCLUDE.match(line)
+                if m and m.group(1) == '"':
+                    dst = top_part(m.group(2))
+                    if dst and dst != src:
+                        edges[(src, dst)] = edges.get((src, dst), 0) + 1
+    return edges
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--root", default=".", help="tree to check (default: the current folder)")
+    ap.add_argument("--graph", action="store_true",
+                    help="print the include edges between parts (with counts) instead of checking")
     ap.add_argument("files", nargs="*", help="files relative to the root (default: all sources)")
     a = ap.parse_args()
     files = a.files
@@ -86,6 +105,10 @@ def main():
             for d, _, names in os.walk(top):
                 files += [os.path.relpath(os.path.join(d, x), a.root) for x in names if SOURCE.search(x)]
         files = sorted(set(files))
+    if a.graph:
+        for (src, dst), n in sorted(graph(a.root, files).items()):
+            print(f"{src:15} -> {dst:15} {n:4d}")
+        return 0
     errors = check(a.root, files)
     for e in errors:
         print(e)
