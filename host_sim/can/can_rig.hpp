@@ -12,7 +12,7 @@
 // first step after a frame reaches it (device latency <= kStepNs). Steps in which no device can
 // act (no frame completes on any bus, no RX queue holds a frame, no heartbeat is due) are
 // skipped: the devices would do nothing in them, so the frames and their times are the same as
-// when every step is taken (a ~40x cheaper rig; see host_sim/sim/README.md). Each device port
+// when every step is taken, at a fraction of the cost (docs/performance.md). Each device port
 // has an acceptance filter for the identifiers its emulator acts on, so a frame is queued only
 // where it is used (setDeviceFilters; same frames at the same times).
 #pragma once

@@ -7,7 +7,7 @@
 // tilted from the local surface normal that point lies off the pad centre and the 20 N make a
 // moment, which force control nulls by turning the pad back (the paper's mechanism).
 // env = the pad's angle from the local surface normal [deg] (pad z against the sphere's radius
-// through the pad centre). Parameters and why: host_sim/envs/README.md ("Dome").
+// through the pad centre). Parameters and why: host_sim/envs/dome.md.
 #include <cmath>
 #include <memory>
 #include <sstream>

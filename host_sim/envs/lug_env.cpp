@@ -1,5 +1,5 @@
 // Grapple lug with a servoed parallel gripper (paper Sec. VIII, compliant grasp and ungrasp).
-// Parameters and why they were chosen: host_sim/envs/README.md.
+// Parameters and why: host_sim/envs/lug.md.
 //
 // The gripper of the common tool gets a palm pad and two fingers (ToolSpec::payload_xml): MuJoCo
 // bodies on slide joints along SENSOR y, coupled by a joint equality (one rack: both fingers move

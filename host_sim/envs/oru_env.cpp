@@ -1,5 +1,5 @@
 // ORU (orbital replacement unit) with its pin in a passive connector (paper Sec. VIII, figs 2
-// and 3). Parameters and why they were chosen: host_sim/envs/README.md.
+// and 3). Parameters and why: host_sim/envs/oru.md.
 //
 // Geometry: the arm holds the ORU in front of it with T6 z horizontal, pointing forward (world
 // +x), T6 x down; the ORU extends beyond the gripper, its pin at the far end, kOruPinZ along T6 z

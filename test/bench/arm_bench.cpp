@@ -5,7 +5,7 @@
 // IK: gcmsc's closed form puma560::ik against KDL's joint-limited Newton-Raphson
 // (ChainIkSolverPos_NR_JL with ChainIkSolverVel_pinv, its defaults: 100 iterations, eps 1e-6)
 // from a seed 0.05 rad per joint away from the answer. The run ends with a summary line: the
-// issue's target is FK + Jacobian + IK together at least 20x faster than KDL's, in one run.
+// target is FK + Jacobian + IK together at least 20x faster than KDL's, in one run.
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 

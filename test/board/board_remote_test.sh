@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# gcmsc-board as the uplink's remote site (issue 7: the same core RemoteSite as gcmsc-sim
+# gcmsc-board as the uplink's remote site (the same core RemoteSite as gcmsc-sim
 # --remote): the cross-built card executive under qemu-user, `--uplink PORT --key1 FILE`, on its
 # perfect plant (zero wrench, the kinematic plant's home posture). gcmsc-umi sends the quick
 # sequence over UDP loopback with 5 % loss; the card's result codes and cycle counts must equal

@@ -11,7 +11,7 @@
 #   ampfault  the same with amplifier 2 faulting (EMCY 0x2310) mid-move -> controlled stop:
 #             state fault, cause amplifier_fault, primitive amplifier_fault (executive/
 #             driver_faults.hpp), amplifier_fault in the first fault bits, amplifiers off
-#   uplink    gcmsc-board --uplink at 1 ms frames (issue 7 item 1) with gcmsc-uplink-station
+#   uplink    gcmsc-board --uplink at 1 ms frames with gcmsc-uplink-station
 #             (test/board/station/: core's Station over UDP loopback in the guest) sending a
 #             start and a queued command: both results and cycle counts equal the station's
 #             prediction on the card's perfect plant, no deadline miss, and the command task

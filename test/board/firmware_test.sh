@@ -8,11 +8,11 @@
 #   "perturb"     -> 1 (one expected value moved by 1e-9: the comparison can fail)
 #   "miss"        -> 2, a deadline miss by the Cartesian task, and the primitive ended with
 #                    deadline_missed (the stop path works on target)
-#   plain run, part 3 -> "can: ok": the executive's CAN tasks (SYNC, device answers, drain +
+#   plain run, CAN  -> "can: ok": the executive's CAN tasks (SYNC, device answers, drain +
 #                    supervise + servo + RPDOs) through the firmware's loopback CAN port (mps2 has
 #                    no CAN controller), amplifiers enabled over CAN, encoders and wrench as sent
 #   "canmute"     -> 5 (amplifier 2's emulator silent: never all enabled, typed faults)
-#   plain run, part 4 -> "door: ok": door_open_auto's first 300 Cartesian cycles on inputs
+#   plain run, door -> "door: ok": door_open_auto's first 300 Cartesian cycles on inputs
 #                    recorded from host_sim (MuJoCo, 1 ms), every q_cmd within 1e-9 rad of
 #                    host_sim's, every result code equal and every servo torque within 1e-6 N m
 #                    of the host build of core's

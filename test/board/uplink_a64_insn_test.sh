@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The remote site's work per call on aarch64, in instructions (issue 7 item 1: the card's uplink
+# The remote site's work per call on aarch64, in instructions (the card's uplink
 # in a 1 ms frame). build/aarch64/bin/gcmsc-uplink-a64 (tools/wcet/uplink_a64.cpp: core's
 # RemoteSite with the card's libsodium MAC) under qemu-aarch64 with the instruction-count plugin
 # (tools/wcet/insn_plugin.c), twice. Deterministic: instructions, not cycles, never a clock.
@@ -9,7 +9,7 @@
 #  * onDatagram of a start frame is its MAC verify plus under 3,000 instructions (no decode,
 #    validate or reply in it: those cost about 52,000);
 #  * the worst tick and the worst frame (datagram + tick) are at most 150,000 instructions (the
-#    card's uplink command budget of 300 us, board/linux/main.cpp, at 0.5 instructions/ns).
+#    card's uplink command budget of 300 us at 0.5 instructions/ns).
 # Skipped (0 tests) without the program (make cross), the plugin or qemu-aarch64.
 set -u
 B=${GCMSC_BUILD:-build}

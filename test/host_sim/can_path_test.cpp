@@ -1,6 +1,6 @@
-// gcmsc-sim's CAN path (issue 5, item 3): the door task through device emulators, simulated
-// buses and drivers ends like the direct path. Typed CAN faults injected during a run (issue 5
-// item 8, issue 6 item 6) are tested in fault_injection_test.cpp.
+// gcmsc-sim's CAN path: the door task through device emulators, simulated buses and drivers
+// ends like the direct path. Typed CAN faults injected during a run are tested in
+// fault_injection_test.cpp.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -42,7 +42,7 @@ TEST(CanPath, DoorOpenAutoEndsLikeTheDirectPath) {
   // The stop comes when trDel's angle falls below endAngErr (0.1 deg); it approaches it slowly
   // (about 0.095 deg at rest, the door's weight moment through the springs), so the CAN path's
   // one-period torque delay moves the crossing: 1,420 against 1,440 cycles with the door of
-  // host_sim/envs/README.md. 50 cycles (0.5 s of 14 s) bounds that.
+  // host_sim/envs/door.md. 50 cycles (0.5 s of 14 s) bounds that.
   EXPECT_NEAR(static_cast<double>(c.cycles), static_cast<double>(d.cycles), 50.0);
   EXPECT_GE(c.can_cycles, static_cast<std::uint32_t>(std::lround(c.sim_s / 0.001)));
   // Tolerance. Quantization on the wire (drivers/devices/protocol.hpp): encoder 2 pi / 2^20
@@ -52,9 +52,8 @@ TEST(CanPath, DoorOpenAutoEndsLikeTheDirectPath) {
   // that < 0.015 mm, 0.002 deg); torque 0.01 N m (the servo's position error from 0.005 N m
   // is below the encoder LSB). Quantization alone thus justifies ~0.005 deg. The CAN path also
   // applies each torque one servo period later (CiA 402 cyclic synchronous torque), which is
-  // a dynamics change, not quantization; measured difference 0.02 deg (door 29.81 vs 29.79,
-  // with the earlier door values).
-  // 0.1 deg bounds both with margin and is 5x tighter than the issue's 0.5 deg.
+  // a dynamics change, not quantization, of a few hundredths of a degree. 0.1 deg bounds both
+  // with margin.
   EXPECT_NEAR(c.env_final, d.env_final, 0.1);
   EXPECT_NEAR(c.env_max, d.env_max, 0.1);
 }

@@ -1,4 +1,4 @@
-// Faults at the executive (issue 6, item 6): every typed driver fault and a deadline overrun,
+// Faults at the executive: every typed driver fault and a deadline overrun,
 // injected mid-task through gcmsc-sim's CAN path, end the primitive through the cyclic
 // executive (executive/) within 3 servo cycles, each with its own result code; the arm is
 // held (servo setpoint frozen, joint rates decay), log.csv and result.json are complete.

@@ -22,7 +22,7 @@ check "fractional period refused" '[ $rc = 2 ] && grep -q "cartesian-period-ms" 
 check "missing file exits 2" '[ $rc = 2 ]'
 echo "$pass passed, $fail failed"
 [ $fail = 0 ]
-# --- CAN path (issue 5, items 3 and 5): the default path, --direct, --can-log in candump format
+# --- CAN path: the default path, --direct, --can-log in candump format
 # with one SYNC (id 080) per bus and servo cycle, readable by gcmsc-canreplay. The summary
 # above counts the checks so far; the line below is the script's final one.
 replay=${bin%/gcmsc-sim}/gcmsc-canreplay

@@ -1,5 +1,5 @@
-// What host_sim's speed is made of (issue 4 item 8: "host_sim runs the door task at least 200x
-// faster than real time through the whole stack"). Two families, run by `make bench`:
+// What host_sim's speed is made of (the target: the door task at least 200x faster than real
+// time through the whole stack; docs/performance.md). Two families, run by `make bench`:
 //
 //  * WholeStack/<task>/<path>: gcmsc-sim's engine (sim::runTask) on a paper task, the CAN path
 //    and the direct path. Counter x_real_time = simulated seconds (settle included) per CPU

@@ -1,5 +1,5 @@
-// The remote site's work per stage for one start command (issue 7 item 1: does the card's uplink
-// fit a 1 ms minor frame?). The parameter set is the quick sequence's first step
+// The remote site's work per stage for one start command (does the card's uplink fit a 1 ms
+// minor frame?). The parameter set is the quick sequence's first step
 // (tasks/paper/compliant_grasp.toml, as tools/umi/examples/quick.toml sends it), the arm at the
 // kinematic plant's home posture, libsodium's crypto_auth as on the card.
 //

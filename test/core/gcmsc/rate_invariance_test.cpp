@@ -1,4 +1,4 @@
-// Issue item 8: the same parameter set gives the same motion at 10 ms and 1 ms.
+// The same parameter set gives the same motion at 10 ms and 1 ms.
 #include <gtest/gtest.h>
 
 #include <cstdio>

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# No heap, no exceptions in core, proven on the built library (issue 2 item 5, STYLE.md rule 7):
+# No heap, no exceptions in core, proven on the built library (STYLE.md rule 7):
 # every object in libgcmsc_core.a is listed with nm and the test fails if any of them defines or
 # references an allocator or exception symbol. Then the check is run on copies of the archive
 # with a planted violation (a `new` whose pointer escapes, a malloc, a throw) and must fail on

@@ -1,4 +1,4 @@
-// No heap at run time (issue 2 item 5): this binary replaces the C allocator (malloc, calloc,
+// No heap at run time: this binary replaces the C allocator (malloc, calloc,
 // realloc, free, memalign, aligned_alloc, posix_memalign) and every global operator new /
 // delete with counting versions that forward to glibc's __libc_* entry points, switches Eigen's
 // runtime malloc check off (set_is_malloc_allowed(false); tests are built with

@@ -1,7 +1,7 @@
-// gcmsc-kin's JSON (fk, jacobian, gravity) against KDL built from the same model, to 1e-9: the
-// issue's "gcmsc-kin agrees with an independent computation of the same model". The binary is
-// found next to this test: <host>/test/core_oracle_tests -> <host>/bin/gcmsc-kin (make test
-// builds it first); a missing binary is a failure, not a skip.
+// gcmsc-kin's JSON (fk, jacobian, gravity) against KDL built from the same model, to 1e-9:
+// gcmsc-kin agrees with an independent computation of the same model. The binary is found next to
+// this test: <host>/test/core_oracle_tests -> <host>/bin/gcmsc-kin (make test builds it first); a
+// missing binary is a failure, not a skip.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>

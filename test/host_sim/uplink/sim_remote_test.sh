@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# End to end on real UDP loopback against host_sim's MuJoCo plant (issue 7, item 4):
+# End to end on real UDP loopback against host_sim's MuJoCo plant:
 #  1. gcmsc-umi simulate predicts a sequence on the MuJoCo plant through gcmsc-sim's runner:
 #     the door (tools/umi/examples/door.toml: open the door 30 deg, close it) and the card
 #     (examples/card.toml: slide, seat, unseat);
@@ -28,7 +28,7 @@ w=$(mktemp -d)
 rpid=""
 cleanup() { [ -n "$rpid" ] && kill "$rpid" 2>/dev/null; rm -rf "$w"; }
 trap cleanup EXIT
-seq=tools/umi/examples/door.toml      # part 3
+seq=tools/umi/examples/door.toml
 scene=tasks/paper/door_open_auto.toml
 $umi keygen "$w/k" >/dev/null
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Dual local sites end to end (issue 7, item 3) on real UDP loopback: two operator consoles
+# Dual local sites end to end on real UDP loopback: two operator consoles
 # (gcmsc-umi monitor, one process = one station session) on one remote, `gcmsc-sim SCENE.toml
 # --remote --key1 --key2` (core's RemoteSite on the MuJoCo door plant):
 #  1. station B (2) monitors: it sees the remote's telemetry without holding authority;

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# gcmsc-umi on link loss (issue 7: "link loss in the middle of a task ends safely with its result
-# code"; docs/uplink.md "Link loss"), on real UDP loopback to `gcmsc-sim SCENE.toml --remote`
+# gcmsc-umi on link loss (a link loss in the middle of a task ends it safely with its result
+# code; docs/uplink.md "Link loss"), on real UDP loopback to `gcmsc-sim SCENE.toml --remote`
 # (the MuJoCo door) over the emulated 8 s round trip (--delay 4, jitter, 5 % loss):
 #  A. the link comes back: send's emulated link (no random loss here) has an outage
 #     (--outage 10:34, station s) in the middle of the opening; the remote (--link-timeout 4)

@@ -1,6 +1,5 @@
 #!/usr/bin/env bash
-# gcmsc-umi monitor over an emulated ground link, and its session log (issue 7 items 3, "delay"
-# and "dual local sites"), on real UDP loopback:
+# gcmsc-umi monitor over an emulated ground link, and its session log, on real UDP loopback:
 #  1. a handover between a send station and a monitor station, both through the link emulator
 #     at the paper's 8 s round trip (--delay 4, jitter, 5 % loss, both directions) to
 #     `gcmsc-sim SCENE.toml --remote --key1 --key2` (the MuJoCo door): monitor B (station 2)

@@ -1,5 +1,5 @@
-// libFuzzer target of the uplink decoder (issue 7 item 4). Built with
-// clang++ -fsanitize=fuzzer,address,undefined by test/uplink/module.mk; a brief run is part of
+// libFuzzer target of the uplink decoder. Built with
+// clang++ -fsanitize=fuzzer,address,undefined by test/core/module.mk; a brief run is part of
 // make test (test/core/uplink/fuzz_brief_test.sh), a long one is `make fuzz-uplink`.
 //
 // The first input byte picks what the rest is:
