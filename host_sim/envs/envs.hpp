@@ -62,7 +62,7 @@ struct DomeSpec {
   double pad_damping_ns_m = 20.0;
   /// The pad's mount (the common tool's grasp compliance, softer for this scene): the paper's
   /// rotational gain 0.00012 deg/N-mm is 4-6x the other tasks'; with the common 20 N/mm and
-  /// 300 N m/rad the rotation loop locked into a 50 Hz limit cycle (README "Dome").
+  /// 300 N m/rad the rotation loop locks into a 50 Hz limit cycle (host_sim/envs/dome.md).
   double grasp_k_trans_n_m = 5000.0;
   double grasp_k_rot_nm_rad = 100.0;
   double grasp_c_trans_ns_m = 50.0;

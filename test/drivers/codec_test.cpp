@@ -157,8 +157,8 @@ TEST(Codec, SyncCounterWrapsAt240AndEnableSequence) {
 }
 
 TEST(Codec, DecoderGivenAnotherMessagesEntryRejectsIt) {
-  // Found by the fuzzer: a decoder handed a table entry of another kind asserted; now it is
-  // a clear status.
+  // A decoder handed a table entry of another kind returns a clear status, not an assert (a
+  // case the fuzzer finds).
   Frame f;
   ASSERT_EQ(encodeSync(5, f), EncodeStatus::kOk);
   const p::Message& sync = *p::findMessage(p::kSyncId);
