@@ -29,7 +29,7 @@ struct DoorSpec {
   double com_radius_m = 0.30;  ///< COM distance from the hinge axis
   /// Hinge axis tilt from vertical, hinge dry friction and viscous damping (a damped hinge):
   /// chosen so that the paper's door outcomes hold together with its gains (why:
-  /// host_sim/envs/README.md, "Door"): a small load at rest (weight 0.53 N m at 30 deg, friction
+  /// host_sim/envs/door.md): a small load at rest (weight 0.53 N m at 30 deg, friction
   /// 0.05 N m), because springs and force control leave trDel's angle proportional to it; a large
   /// load while opening (2.6 N m of damping at 3 deg/s), so that without springs the door lags.
   double tilt_deg = 4.0;
@@ -62,7 +62,7 @@ struct DomeSpec {
   double pad_damping_ns_m = 20.0;
   /// The pad's mount (the common tool's grasp compliance, softer for this scene): the paper's
   /// rotational gain 0.00012 deg/N-mm is 4-6x the other tasks'; with the common 20 N/mm and
-  /// 300 N m/rad the rotation loop locked into a 50 Hz limit cycle (README "Dome").
+  /// 300 N m/rad the rotation loop locks into a 50 Hz limit cycle (host_sim/envs/dome.md).
   double grasp_k_trans_n_m = 5000.0;
   double grasp_k_rot_nm_rad = 100.0;
   double grasp_c_trans_ns_m = 50.0;
