@@ -95,6 +95,8 @@ def main():
     ap.add_argument("--root", default=".", help="tree to check (default: the current folder)")
     ap.add_argument("--graph", action="store_true",
                     help="print the include edges between parts (with counts) instead of checking")
+    ap.add_argument("--edges", action="store_true",
+                    help="print the include edges between parts, one 'a -> b' a line, no counts")
     ap.add_argument("files", nargs="*", help="files relative to the root (default: all sources)")
     a = ap.parse_args()
     files = a.files
@@ -105,9 +107,9 @@ def main():
             for d, _, names in os.walk(top):
                 files += [os.path.relpath(os.path.join(d, x), a.root) for x in names if SOURCE.search(x)]
         files = sorted(set(files))
-    if a.graph:
+    if a.graph or a.edges:
         for (src, dst), n in sorted(graph(a.root, files).items()):
-            print(f"{src:15} -> {dst:15} {n:4d}")
+            print(f"{src} -> {dst}" if a.edges else f"{src:15} -> {dst:15} {n:4d}")
         return 0
     errors = check(a.root, files)
     for e in errors:

@@ -8,6 +8,13 @@ ok() { echo "ok   $1"; pass=$((pass + 1)); }
 bad() { echo "FAIL $1"; fail=$((fail + 1)); }
 out=$(python3 "$root/mk/check_includes.py" --root "$root" 2>&1); rc=$?
 [ $rc = 0 ] && ok "tree: $(tail -1 <<<"$out")" || { bad "tree has wrong-way includes"; echo "$out"; }
+# docs/architecture.md's picture of the edges (the block after "<!-- include-edges -->") is the
+# code's: the same set of part -> part edges.
+doc=$(awk '/<!-- include-edges -->/{m=1; next} m && /^```/{if (++f == 2) exit; next} m && f == 1' \
+  "$root/docs/architecture.md" | sed -E 's/^ *//; s/ +[0-9]+ *$//; s/ +/ /g' | sort)
+code=$(python3 "$root/mk/check_includes.py" --root "$root" --edges | sort)
+if [ -n "$doc" ] && [ "$doc" = "$code" ]; then ok "docs/architecture.md shows the code's $(wc -l <<<"$code") edges"
+else bad "docs/architecture.md's include edges differ from the code's"; diff <(echo "$doc") <(echo "$code"); fi
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 (cd "$root" && git ls-files | grep -E '^(core|drivers|executive|board|host_sim|tools)/' | cpio -pdm --quiet "$tmp")
 plant() {  # name file line expected-pattern
