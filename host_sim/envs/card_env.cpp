@@ -125,9 +125,7 @@ class CardEnv : public TaskEnv {
     s.worldbody_xml = w.str();
     // Written at depth 0 with T6 there; the plant starts card and arm at initial_depth, where the
     // same relative pose holds.
-    const Transform grip = t6 * trans(0.0, 0.0, kSensorOffset);
-    s.equality_xml = "    <weld name=\"grasp\" body1=\"gripper\" body2=\"card_handle\" relpose=\"" +
-                     relPose(grip, grip) + "\" solref=\"0.004 1\"/>\n";
+    s.equality_xml = graspWeldXml(t6, "card_handle");
     return s;
   }
 
@@ -137,14 +135,7 @@ class CardEnv : public TaskEnv {
   }
 
   bool bind(MujocoSim& sim, std::string* error) override {
-    const int j = sim.jointId("card_slide");
-    if (j < 0) {
-      if (error) *error = "card scene lacks card_slide";
-      return false;
-    }
-    adr_ = sim.jointQposAdr(j);
-    dof_ = sim.jointDofAdr(j);
-    return true;
+    return bindJoint(sim, "card", "card_slide", &adr_, &dof_, error) >= 0;
   }
 
   /// Break-away level of the friction along the slot at depth d [m].

@@ -76,9 +76,7 @@ class DoorEnv : public TaskEnv {
     s.worldbody_xml = w.str();
     // The weld is written for the closed door at the closed-door T6; the plant starts both at
     // initial_open_deg, where the same relative pose holds.
-    const Transform grip = t6 * trans(0.0, 0.0, kSensorOffset);
-    s.equality_xml = "    <weld name=\"grasp\" body1=\"gripper\" body2=\"door_handle\" relpose=\"" +
-                     relPose(grip, grip) + "\" solref=\"0.004 1\"/>\n";
+    s.equality_xml = graspWeldXml(t6, "door_handle");
     return s;
   }
 
@@ -87,14 +85,8 @@ class DoorEnv : public TaskEnv {
   }
 
   bool bind(MujocoSim& sim, std::string* error) override {
-    hinge_ = sim.jointId("door_hinge");
-    if (hinge_ < 0) {
-      if (error) *error = "door scene lacks door_hinge";
-      return false;
-    }
-    adr_ = sim.jointQposAdr(hinge_);
-    dof_ = sim.jointDofAdr(hinge_);
-    return true;
+    hinge_ = bindJoint(sim, "door", "door_hinge", &adr_, &dof_, error);
+    return hinge_ >= 0;
   }
 
   void applyForces(MujocoSim& sim) override {

@@ -6,6 +6,7 @@
 
 #include "core/eigen.hpp"
 #include "host_sim/plant/arm_mjcf.hpp"
+#include "host_sim/plant/mujoco_sim.hpp"
 
 namespace gcmsc::sim {
 
@@ -32,5 +33,13 @@ inline std::string relPose(const Transform& b1, const Transform& b2) {
 }
 /// The common scene: the paper's tool (sensor at kSensorOffset on T6, compliant grasp).
 SceneSpec baseScene();
+/// The equality XML of the grasp: a weld between the gripper and handle_body, written with T6 at
+/// t6 and the handle where the gripper holds it then (the plant starts both where the same
+/// relative pose holds).
+std::string graspWeldXml(const Transform& t6, const char* handle_body);
+/// A scene's joint: its qpos and dof addresses into *qpos_adr and *dof_adr and its id as the
+/// result; -1 with *error = "<scene> scene lacks <joint>" when the model has no such joint.
+int bindJoint(MujocoSim& sim, const char* scene, const char* joint, int* qpos_adr, int* dof_adr,
+              std::string* error);
 
 }  // namespace gcmsc::sim
