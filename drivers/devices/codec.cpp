@@ -114,6 +114,13 @@ DecodeStatus validateInto(const Frame& f, const Message& m, std::uint64_t (&raw)
   return DecodeStatus::kOk;
 }
 
+// validateInto() for a decoder of one kind of message: kWrongId for any other kind.
+DecodeStatus validateKind(const Frame& f, const Message& m, protocol::Kind kind,
+                          std::uint64_t (&raw)[kMaxSignals]) {
+  if (m.kind != kind) return DecodeStatus::kWrongId;  // not this decoder's message
+  return validateInto(f, m, raw);
+}
+
 // Raw and physical value of signal i (which the message must have) from validateInto's raw[].
 std::uint64_t at(const Message& m, const std::uint64_t (&raw)[kMaxSignals], std::uint8_t i) {
   GCMSC_ASSERT(i < m.n_signals);
@@ -168,19 +175,16 @@ DecodeStatus decodeSync(const Frame& f, std::uint8_t& counter) noexcept {
 }
 
 DecodeStatus decodeHeartbeat(const Frame& f, const Message& m, std::uint8_t& state) noexcept {
-  if (m.kind != protocol::Kind::kHeartbeat)
-    return DecodeStatus::kWrongId;  // not this decoder's message
   std::uint64_t raw[kMaxSignals];
-  const DecodeStatus st = validateInto(f, m, raw);
+  const DecodeStatus st = validateKind(f, m, protocol::Kind::kHeartbeat, raw);
   if (st != DecodeStatus::kOk) return st;
   state = static_cast<std::uint8_t>(at(m, raw, 0));
   return DecodeStatus::kOk;
 }
 
 DecodeStatus decodeEmcy(const Frame& f, const Message& m, Emcy& out) noexcept {
-  if (m.kind != protocol::Kind::kEmcy) return DecodeStatus::kWrongId;  // not this decoder's message
   std::uint64_t raw[kMaxSignals];
-  const DecodeStatus st = validateInto(f, m, raw);
+  const DecodeStatus st = validateKind(f, m, protocol::Kind::kEmcy, raw);
   if (st != DecodeStatus::kOk) return st;
   out.error_code = static_cast<std::uint16_t>(at(m, raw, 0));
   out.error_register = static_cast<std::uint8_t>(at(m, raw, 1));
@@ -190,10 +194,8 @@ DecodeStatus decodeEmcy(const Frame& f, const Message& m, Emcy& out) noexcept {
 }
 
 DecodeStatus decodeEncoder(const Frame& f, const Message& m, EncoderSample& out) noexcept {
-  if (m.kind != protocol::Kind::kEncoderTpdo)
-    return DecodeStatus::kWrongId;  // not this decoder's message
   std::uint64_t raw[kMaxSignals];
-  const DecodeStatus st = validateInto(f, m, raw);
+  const DecodeStatus st = validateKind(f, m, protocol::Kind::kEncoderTpdo, raw);
   if (st != DecodeStatus::kOk) return st;
   if (at(m, raw, 2) == 0u || at(m, raw, 4) != 0u) return DecodeStatus::kInvalid;
   EncoderSample s;
@@ -207,10 +209,8 @@ DecodeStatus decodeEncoder(const Frame& f, const Message& m, EncoderSample& out)
 }
 
 DecodeStatus decodeAmpStatus(const Frame& f, const Message& m, AmplifierStatus& out) noexcept {
-  if (m.kind != protocol::Kind::kAmpTpdo)
-    return DecodeStatus::kWrongId;  // not this decoder's message
   std::uint64_t raw[kMaxSignals];
-  const DecodeStatus st = validateInto(f, m, raw);
+  const DecodeStatus st = validateKind(f, m, protocol::Kind::kAmpTpdo, raw);
   if (st != DecodeStatus::kOk) return st;
   AmplifierStatus s;
   s.statusword = static_cast<std::uint16_t>(at(m, raw, 0));
@@ -224,10 +224,8 @@ DecodeStatus decodeAmpStatus(const Frame& f, const Message& m, AmplifierStatus& 
 }
 
 DecodeStatus decodeAmpCommand(const Frame& f, const Message& m, AmplifierCommand& out) noexcept {
-  if (m.kind != protocol::Kind::kAmpRpdo)
-    return DecodeStatus::kWrongId;  // not this decoder's message
   std::uint64_t raw[kMaxSignals];
-  const DecodeStatus st = validateInto(f, m, raw);
+  const DecodeStatus st = validateKind(f, m, protocol::Kind::kAmpRpdo, raw);
   if (st != DecodeStatus::kOk) return st;
   AmplifierCommand c;
   c.controlword = static_cast<std::uint16_t>(at(m, raw, 0));
