@@ -70,12 +70,14 @@ TEST(Trajectory, RelativeMotionOfNomEndsThereAndSegmentsFollow) {
   GcmscOutputs out;
   int k = 0;
   GcmscResult r = GcmscResult::kRunning;
-  int nominal_cycles = 0;
+  int last_nominal = 0;  // the last cycle reporting the nominal segment
+  int first_ending = 0;  // the first cycle reporting the ending segment
   while (r == GcmscResult::kRunning && k < 1000) {
     r = g.step(in, out);
     in.q = out.q_cmd;
     ++k;
-    if (out.segment == GcmscSegment::kNominal || k == 50) nominal_cycles = k;
+    if (out.segment == GcmscSegment::kNominal) last_nominal = k;
+    if (out.segment == GcmscSegment::kEnding && first_ending == 0) first_ending = k;
     if (k == 50) {
       // Last nominal cycle: trDrive is the identity, NOM rotated by 30 deg about its z.
       EXPECT_LT((out.trDrive.matrix() - Eigen::Matrix4d::Identity()).cwiseAbs().maxCoeff(), 1e-12);
@@ -85,7 +87,9 @@ TEST(Trajectory, RelativeMotionOfNomEndsThereAndSegmentsFollow) {
       EXPECT_EQ(g.status().segment, GcmscSegment::kEnding);
     }
   }
-  EXPECT_EQ(nominal_cycles, 50);
+  // 0.5 s at 10 ms: cycle 50 reaches the destination and is the ending segment's first cycle.
+  EXPECT_EQ(last_nominal, 49);
+  EXPECT_EQ(first_ending, 50);
   EXPECT_EQ(r, GcmscResult::kEndTime);
   EXPECT_EQ(k, 50 + 30);  // 0.3 s of ending segment at 10 ms
   EXPECT_STREQ(toString(r), "end_time");
