@@ -2,7 +2,8 @@
 # Runs every test binary (GoogleTest) and test script given on the command line,
 # two at a time, and prints one closing line "tests: N passed, N failed".
 # A GoogleTest binary contributes its test count; a script contributes the
-# counts of its own "N passed, N failed" line, or 1 by its exit code.
+# counts of its own "N passed, N failed" line (cases, not checks), or 1 by its
+# exit code. A test that ran nothing counts as failed.
 set -u
 logdir=${TEST_LOG_DIR:-build/test-logs}
 mkdir -p "$logdir"
@@ -34,10 +35,15 @@ for t in "$@"; do
       p=$(echo "$line" | awk '{print $1}'); f=$(echo "$line" | awk '{print $3}')
     elif [ "$rc" = 0 ]; then p=1; else f=1; fi
   fi
-  # A binary that crashed or timed out after some passes is still a failure.
+  # A binary that crashed or timed out after some passes is still a failure, and so is a test
+  # that ran nothing: a script whose line reads "0 passed, 0 failed" or a binary with no cases.
   if [ "$rc" != 0 ] && [ "$f" = 0 ]; then f=1; fi
+  norun=0
+  if [ "$p" = 0 ] && [ "$f" = 0 ]; then f=1; norun=1; fi
+  if grep -qE '^\[==========\] 0 tests' "$log"; then p=0; f=1; norun=1; fi
   pass=$((pass + p)); fail=$((fail + f))
   status=ok; [ "$rc" = 0 ] || { status="FAIL (rc=$rc)"; bad+=("$t"); }
+  [ "$norun" = 1 ] && [ "$rc" = 0 ] && { status="FAIL (ran nothing)"; bad+=("$t"); }
   printf '%-40s %5s passed %3s failed %4ss  %s\n' "$name" "$p" "$f" "$secs" "$status"
 done
 for t in "${bad[@]}"; do

@@ -19,9 +19,9 @@ set -u
 . "$(dirname "$0")/../lib/uplink.sh"
 board=$O/aarch64/bin/gcmsc-board
 if [ ! -x "$board" ] || ! command -v qemu-aarch64 >/dev/null; then
-  echo "skipped: $board (make cross) or qemu-aarch64 missing"
-  echo "0 passed, 0 failed"
-  exit 0
+  echo "did not run: $board (make cross) or qemu-aarch64 missing"
+  echo "0 passed, 1 failed"
+  exit 1
 fi
 w=$(mktemp -d)
 bpid=""

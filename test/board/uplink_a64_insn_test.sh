@@ -16,9 +16,9 @@ B=${GCMSC_BUILD:-build}
 prog=$B/aarch64/bin/gcmsc-uplink-a64
 plugin=$B/host/lib/gcmsc_insn_plugin.so
 if [ ! -x "$prog" ] || [ ! -f "$plugin" ] || ! command -v qemu-aarch64 >/dev/null; then
-  echo "skipped: $prog, $plugin or qemu-aarch64 missing"
-  echo "0 passed, 0 failed"
-  exit 0
+  echo "did not run: $prog, $plugin or qemu-aarch64 missing"
+  echo "0 passed, 1 failed"
+  exit 1
 fi
 pass=0; fail=0
 ok() { echo "ok   $1"; pass=$((pass + 1)); }

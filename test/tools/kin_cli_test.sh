@@ -20,6 +20,7 @@ pose_of() {
 }
 
 # run_ik EXPECTED_RC NAME ARGS...: checks the exit code, and on failure one non-empty stderr line.
+# It counts only a failure: each case below counts one pass when all of its checks hold.
 run_ik() {
   local want=$1 name=$2
   shift 2
@@ -38,7 +39,6 @@ run_ik() {
       return 1
     fi
   fi
-  ok
   LAST_OUT=$out
   LAST_ERR=$err
   return 0
@@ -97,21 +97,20 @@ run_ik 1 "joint limit" --seed 2.8 0.6 -0.4 0.2 0.5 0.3 -- $(pose_of 2.9670597283
 P="1 0 0 0.5 0 1 0 0 0 0 1 0.3"
 # shellcheck disable=SC2086
 {
-  run_ik 2 "no --seed" 0 0 0 0 0 0 -- $P
-  run_ik 2 "missing --" --seed 0 0 0 0 0 0 $P
-  run_ik 2 "5 seed angles" --seed 0 0 0 0 0 -- $P
-  run_ik 2 "7 seed angles" --seed 0 0 0 0 0 0 0 -- $P
-  run_ik 2 "11 pose numbers" --seed 0 0 0 0 0 0 -- 1 0 0 0.5 0 1 0 0 0 0 1
-  run_ik 2 "13 pose numbers" --seed 0 0 0 0 0 0 -- $P 1
-  run_ik 2 "non-number seed" --seed 0 0 x 0 0 0 -- $P
-  run_ik 2 "NaN seed" --seed 0 0 nan 0 0 0 -- $P
-  run_ik 2 "non-number pose" --seed 0 0 0 0 0 0 -- 1 0 0 0.5 0 1 0 0 0 0 1 0.3abc
-  run_ik 2 "NaN pose" --seed 0 0 0 0 0 0 -- 1 0 0 NaN 0 1 0 0 0 0 1 0.3
-  run_ik 2 "inf pose" --seed 0 0 0 0 0 0 -- 1 0 0 0.5 0 1 0 inf 0 0 1 0.3
-  run_ik 2 "non-orthonormal" --seed 0 0 0 0 0 0 -- 1.1 0 0 0.5 0 1 0 0 0 0 1 0.3
-  run_ik 2 "nothing" 
+  run_ik 2 "no --seed" 0 0 0 0 0 0 -- $P && ok
+  run_ik 2 "missing --" --seed 0 0 0 0 0 0 $P && ok
+  run_ik 2 "5 seed angles" --seed 0 0 0 0 0 -- $P && ok
+  run_ik 2 "7 seed angles" --seed 0 0 0 0 0 0 0 -- $P && ok
+  run_ik 2 "11 pose numbers" --seed 0 0 0 0 0 0 -- 1 0 0 0.5 0 1 0 0 0 0 1 && ok
+  run_ik 2 "13 pose numbers" --seed 0 0 0 0 0 0 -- $P 1 && ok
+  run_ik 2 "non-number seed" --seed 0 0 x 0 0 0 -- $P && ok
+  run_ik 2 "NaN seed" --seed 0 0 nan 0 0 0 -- $P && ok
+  run_ik 2 "non-number pose" --seed 0 0 0 0 0 0 -- 1 0 0 0.5 0 1 0 0 0 0 1 0.3abc && ok
+  run_ik 2 "NaN pose" --seed 0 0 0 0 0 0 -- 1 0 0 NaN 0 1 0 0 0 0 1 0.3 && ok
+  run_ik 2 "inf pose" --seed 0 0 0 0 0 0 -- 1 0 0 0.5 0 1 0 inf 0 0 1 0.3 && ok
+  run_ik 2 "non-orthonormal" --seed 0 0 0 0 0 0 -- 1.1 0 0 0.5 0 1 0 0 0 0 1 0.3 && ok
+  run_ik 2 "nothing" && { echo "$LAST_ERR" | grep -q "expected --seed" && ok || bad "no-args message: $LAST_ERR"; }
 }
-echo "$LAST_ERR" | grep -q "expected --seed" && ok || bad "no-args message: $LAST_ERR"
 
 echo "$pass passed, $fail failed"
 [ "$fail" = 0 ]

@@ -66,15 +66,15 @@ mount -t proc proc /proc; mount -t sysfs sys /sys; mount -t devtmpfs dev /dev 2>
 for m in can can-raw can-dev vcan; do insmod /mods/$m.ko || echo "insmod $m failed"; done
 for i in 0 1 2; do ip link add dev vcan$i type vcan; ip link set vcan$i mtu 72; ip link set vcan$i up; done
 ip link add dev vcan9 type vcan; ip link set vcan9 mtu 16; ip link set vcan9 up
-echo "== unit"; /bin/guest tests
+echo "== unit"; /bin/guest tests; echo "stage unit rc=$?"
 echo "== exchange"
 candump -L -r 4194304 -T 3000 vcan0 vcan1 vcan2 > /tmp/exchange.log 2>/dev/null &
 dump=$!
 /bin/guest devices 200 > /tmp/devices.out 2>&1 &
 dev=$!
 sleep 1
-/bin/guest master 200
-wait $dev; wait $dump
+/bin/guest master 200; echo "stage master rc=$?"
+wait $dev; echo "stage devices rc=$?"; wait $dump
 echo "== interop"
 n=$(wc -l < /tmp/exchange.log)
 echo "candump logged $n frames"
@@ -89,6 +89,7 @@ m=$(wc -l < /tmp/replay.log)
 fd=$(grep -c '##' /tmp/replay.log)
 echo "canplayer replayed: $m frames, $fd FD"
 if [ "$n" -gt 2000 ] && [ "$m" -eq "$n" ] && [ "$fd" -gt 0 ]; then echo "interop: 1 passed, 0 failed"; else echo "interop: 0 passed, 1 failed"; fi
+echo "stage interop rc=0"
 echo "GCMSC-GUEST-DONE"
 poweroff -f
 INIT
@@ -106,8 +107,20 @@ for attempt in 1 2; do
   [ "$attempt" = 2 ] && fail "guest did not finish twice; see $log"
 done
 tr -d '\r' <"$log" | grep -vE '^\[ *[0-9]+\.[0-9]+\]' | sed -n '/== unit/,/GCMSC-GUEST-DONE/p'
+# Every stage must have reported: its own "N passed, N failed" line (unit, exchange, interop) and
+# its exit code (the devices stage has no line of its own: the master checks what it answered).
+# A stage that crashed before printing fails the test.
+out=$(tr -d '\r' <"$log")
 pass=0; failn=0
-while read -r a _ b _; do pass=$((pass + a)); failn=$((failn + b)); done < <(tr -d '\r' <"$log" | grep -oE '[0-9]+ passed, [0-9]+ failed')
-[ $((pass + failn)) -gt 0 ] || fail "no results in the guest output ($log)"
+for stage in "socketcan unit" "socketcan exchange" "interop"; do
+  line=$(grep -oE "^$stage: [0-9]+ passed, [0-9]+ failed" <<<"$out" | tail -1)
+  [ -n "$line" ] || { echo "FAIL stage '$stage' printed no result line"; failn=$((failn + 1)); continue; }
+  read -r a _ b _ <<<"${line#*: }"
+  pass=$((pass + a)); failn=$((failn + b))
+done
+for stage in unit master devices interop; do
+  grep -qE "^stage $stage rc=0$" <<<"$out" ||
+    { echo "FAIL guest stage $stage: $(grep -E "^stage $stage rc=" <<<"$out" || echo 'no exit code (crashed or hung)')"; failn=$((failn + 1)); }
+done
 echo "$pass passed, $failn failed"
 [ "$failn" = 0 ]

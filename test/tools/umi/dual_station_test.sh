@@ -73,7 +73,7 @@ check "B's start refused with no_authority (its own code), told who holds it" \
   "grep -q 'reply #200002 open/open: no_authority -- REFUSED: station 2 does not hold control authority (holder station 1)' '$w/b.out'"
 waitfor "$w/a.out" "result #100004 door/close: "
 check "A's door sequence ran: open then close, each accepted" \
-  "grep -qE 'result #100003 door/open: (end_conditions_met|end_time) ' '$w/a.out' && grep -qE 'result #100004 door/close: (end_conditions_met|end_time) ' '$w/a.out'"
+  "grep -qE 'result #100003 door/open: end_conditions_met ' '$w/a.out' && grep -qE 'result #100004 door/close: end_conditions_met ' '$w/a.out'"
 waitfor "$w/b.out" "result #100004 \(the other station's command\)"
 check "B saw A's running telemetry (trDel, force) and both results" \
   "grep -qE 'status running #100003 authority=station 1 seg=[a-z_]+ t=[0-9.]+ s \|trDel p\|=[0-9.]+ mm \|F\|=[0-9.]+ N' '$w/b.out' && [ \$(grep -c \"result #10000[34] (the other station's command)\" '$w/b.out') = 2 ]"
@@ -90,7 +90,7 @@ waitfor "$w/a.out" "authority: granted by station 2"
 check "A is told B holds authority now" "grep -q 'authority: granted by station 2, holder now station 2' '$w/a.out'"
 echo "send $w/open.toml" >&4
 waitfor "$w/b.out" "result #200004 open/open: "
-check "B's command executes (open accepted)" "grep -qE 'reply #200004 open/open: accepted' '$w/b.out' && grep -qE 'result #200004 open/open: (end_conditions_met|end_time) ' '$w/b.out'"
+check "B's command executes (open accepted)" "grep -qE 'reply #200004 open/open: accepted' '$w/b.out' && grep -qE 'result #200004 open/open: end_conditions_met ' '$w/b.out'"
 
 # 5. A's command now refused
 echo "send $w/open.toml" >&3

@@ -70,14 +70,14 @@ echo request >&4
 waitfor "$w/b.out" "authority request: authority_held"
 check "B's request while A holds authority: authority_held" "grep -q 'reply #200002 authority request: authority_held' '$w/b.out'"
 wait "$apid"; arc=$?; apid=""
-check "A (send, station 1) opened the door and exited 0" "[ $arc = 0 ] && grep -qE '\"event\":\"result\".*\"command_id\":2,\"kind\":\"executed\",\"code\":\"(end_conditions_met|end_time)\"' '$w/a.jsonl'"
+check "A (send, station 1) opened the door and exited 0" "[ $arc = 0 ] && grep -qE '\"event\":\"result\".*\"command_id\":2,\"kind\":\"executed\",\"code\":\"end_conditions_met\"' '$w/a.jsonl'"
 check "A was told B asked for authority" "grep -q '\"why\":\"requested\",\"by\":2' '$w/a.jsonl'"
 check "A's handover to B accepted" "grep -q 'reply #3 handover to station 2: authority_released' '$w/a.jsonl'"
 waitfor "$w/b.out" "authority: handed_over by station 1, holder now station 2"
 check "B holds authority after A's handover" "grep -q 'authority: handed_over by station 1, holder now station 2' '$w/b.out'"
 echo "send $w/close.toml" >&4
 waitfor "$w/b.out" "result #200003 close/close: "
-check "B's close ran on the remote (accepted result)" "grep -qE 'result #200003 close/close: (end_conditions_met|end_time) ' '$w/b.out'"
+check "B's close ran on the remote (accepted result)" "grep -qE 'result #200003 close/close: end_conditions_met ' '$w/b.out'"
 echo status >&4
 echo release >&4
 waitfor "$w/b.out" "authority release: "
