@@ -134,6 +134,23 @@ int MujocoSim::jointQposAdr(int j) const {
 int MujocoSim::jointDofAdr(int j) const {
   return impl_->m->jnt_dofadr[j];
 }
+double MujocoSim::dofArmature(int d) const {
+  return impl_->m->dof_armature[d];
+}
+double MujocoSim::dofDamping(int d) const {
+  return impl_->m->dof_damping[d];
+}
+double MujocoSim::dofFrictionLoss(int d) const {
+  return impl_->m->dof_frictionloss[d];
+}
+void MujocoSim::jointRange(int j, double out[2]) const {
+  out[0] = impl_->m->jnt_range[2 * j];
+  out[1] = impl_->m->jnt_range[2 * j + 1];
+}
+void MujocoSim::actuatorCtrlRange(int a, double out[2]) const {
+  out[0] = impl_->m->actuator_ctrlrange[2 * a];
+  out[1] = impl_->m->actuator_ctrlrange[2 * a + 1];
+}
 double* MujocoSim::qpos() {
   return impl_->d->qpos;
 }

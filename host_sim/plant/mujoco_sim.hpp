@@ -43,6 +43,13 @@ class MujocoSim {
   /// Address of a joint's first position / velocity coordinate.
   int jointQposAdr(int joint) const;
   int jointDofAdr(int joint) const;
+  /// The compiled model's drive-train terms of a dof and limits of a joint or actuator
+  /// (MuJoCo's dof_armature, dof_damping, dof_frictionloss, jnt_range, actuator_ctrlrange).
+  double dofArmature(int dof) const;
+  double dofDamping(int dof) const;
+  double dofFrictionLoss(int dof) const;
+  void jointRange(int joint, double out[2]) const;
+  void actuatorCtrlRange(int actuator, double out[2]) const;
 
   double* qpos();
   double* qvel();

@@ -2,6 +2,7 @@
 // forwardKinematics at random q, drive-train reflection, and the compiled model loads.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "core/arm/kinematics.hpp"
@@ -44,15 +45,39 @@ TEST(ArmMjcf, FramesMatchCoreForwardKinematicsAtRandomQ) {
   }
 }
 
-TEST(ArmMjcf, ActuatorRangesAreTheTorqueLimits) {
+// Every joint of the compiled model: its range is core's joint limits, and the drive train is
+// reflected to the joint side (armature G^2 Jm, damping G^2 B, friction loss |G| times the mean
+// Coulomb level); every motor's control range is the drive's torque limit.
+TEST(ArmMjcf, EveryJointCarriesCoresLimitsAndReflectedDriveTrain) {
   SceneSpec scene;
-  const std::string x = armMjcf(puma560::model(), scene);
-  // Joint 2 (the shoulder) carries the largest limit, 186.4 N m.
-  EXPECT_NE(x.find("ctrlrange=\"-186.40000000000001 186.40000000000001\""), std::string::npos);
-  // Joint 1 armature G^2 Jm = 62.6111^2 * 200e-6.
   auto sim = load(scene);
   ASSERT_NE(sim, nullptr);
-  EXPECT_EQ(sim->nu(), 6);
+  const auto arm = puma560::model();
+  ASSERT_EQ(sim->nu(), 6);
+  for (int i = 0; i < 6; ++i) {
+    const auto& dy = arm.dyn[static_cast<std::size_t>(i)];
+    const int j = sim->jointId(("j" + std::to_string(i + 1)).c_str());
+    ASSERT_GE(j, 0) << i;
+    const int d = sim->jointDofAdr(j);
+    const double g2 = dy.gear * dy.gear;
+    EXPECT_GT(g2 * dy.jm, 0.0) << i;
+    EXPECT_NEAR(sim->dofArmature(d), g2 * dy.jm, 1e-12 * g2 * dy.jm)
+        << "armature of joint " << i + 1;
+    EXPECT_NEAR(sim->dofDamping(d), g2 * dy.viscous, 1e-12 * g2 * dy.viscous + 1e-15) << i;
+    const double fl = std::abs(dy.gear) * (dy.coulomb_pos - dy.coulomb_neg) / 2.0;
+    EXPECT_NEAR(sim->dofFrictionLoss(d), fl, 1e-12 * fl + 1e-15) << i;
+    double r[2];
+    sim->jointRange(j, r);
+    EXPECT_DOUBLE_EQ(r[0], arm.dh[i].q_min) << "range of joint " << i + 1;
+    EXPECT_DOUBLE_EQ(r[1], arm.dh[i].q_max) << "range of joint " << i + 1;
+    sim->actuatorCtrlRange(i, r);
+    EXPECT_DOUBLE_EQ(r[0], -dy.torque_limit) << "motor " << i + 1;
+    EXPECT_DOUBLE_EQ(r[1], dy.torque_limit) << "motor " << i + 1;
+  }
+  // Joint 1's armature against the published numbers: G = -62.6111, Jm = 200e-6 kg m^2
+  // (core/arm/puma560.cpp's sources).
+  EXPECT_NEAR(sim->dofArmature(sim->jointDofAdr(sim->jointId("j1"))), 62.6111 * 62.6111 * 200e-6,
+              1e-9);
 }
 
 TEST(ArmMjcf, ReportsTheInertiaCorrectionsItMade) {

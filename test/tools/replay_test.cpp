@@ -207,22 +207,19 @@ TEST_F(Replay, ForceDrivenVelocityIsCappedAtMaxForceVel) {
 }
 
 TEST_F(Replay, StopsOnPosThresholdAndWritesNothingAfter) {
-  // 0.1 mm per sample against a 0.55 mm posThreshold: the primitive stops once |trDel| passes
-  // it; that row carries the result code and is the last.
+  // 0.1 mm per sample against a 0.55 mm posThreshold ("If the values grow larger than the
+  // thresholds, then the motion stops"): trDel is 0.1 mm after the first sample, 0.6 mm after the
+  // sixth, the first above 0.55 mm; that row carries the result code and is the last.
   std::string task = write("t.toml", forceTask(0.0, 0.02, 30, "posThreshold = 0.55\n"));
   std::string in = write("in.csv", header() + rows(40, -5.0));
   ProcResult r = run("'" + task + "' '" + in + "'");
   ASSERT_EQ(r.rc, 0) << r.err;
   Csv c = parse(r.out);
-  ASSERT_GE(c.rows.size(), 2u);
-  ASSERT_LT(c.rows.size(), 40u);
-  size_t last = c.rows.size() - 1;
-  EXPECT_EQ(c.str(last, "result"), "pos_threshold");
-  for (size_t k = 0; k < last; ++k) EXPECT_EQ(c.str(k, "result"), "running");
-  // It fired on the first sample whose trDel exceeds the threshold (or on the sample after,
-  // if the monitor looks at the previous trDel): never earlier.
-  EXPECT_LE(std::abs(c.num(last - 1, "dpz")), 0.55e-3 + 1e-12);
-  EXPECT_GT(std::abs(c.num(last, "dpz")) + 1e-4, 0.55e-3);
+  ASSERT_EQ(c.rows.size(), 6u);
+  for (size_t k = 0; k < 6; ++k) {
+    EXPECT_NEAR(std::abs(c.num(k, "dpz")), 1e-4 * static_cast<double>(k + 1), 1e-12) << k;
+    EXPECT_EQ(c.str(k, "result"), k < 5 ? "running" : "pos_threshold") << k;
+  }
   EXPECT_NE(r.err.find("not replayed"), std::string::npos) << r.err;
 }
 

@@ -89,8 +89,8 @@ TEST(TerminationRule, AConditionHoldsOnlyStrictlyBelowItsLimit) {
     const double mean = probe.means()[static_cast<std::size_t>(bit_index)];
     ASSERT_GT(mean, 0.0) << bit_index;
     for (const bool just_above : {false, true}) {
-      const double limit = just_above ? std::nextafter(mean, std::numeric_limits<double>::infinity())
-                                      : mean;
+      const double limit =
+          just_above ? std::nextafter(mean, std::numeric_limits<double>::infinity()) : mean;
       double* limits[8] = {&mp.endTransErr, &mp.endAngErr,    &mp.endTransVel, &mp.endAngVel,
                            &mp.endForceErr, &mp.endTorqueErr, &mp.endForceVel, &mp.endTorqueVel};
       *limits[bit_index] = limit;
@@ -98,9 +98,8 @@ TEST(TerminationRule, AConditionHoldsOnlyStrictlyBelowItsLimit) {
       m.reset(2, bit);
       m.add(a, mp);
       m.add(b, mp);
-      EXPECT_EQ(m.add(a, mp), just_above ? bit : 0) << "bit " << bit_index << " limit "
-                                                    << (just_above ? "above" : "equal to")
-                                                    << " the mean";
+      EXPECT_EQ(m.add(a, mp), just_above ? bit : 0)
+          << "bit " << bit_index << " limit " << (just_above ? "above" : "equal to") << " the mean";
     }
   }
 }
