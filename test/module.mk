@@ -8,3 +8,9 @@ include test/board/module.mk
 include test/tools/module.mk
 include test/bench/module.mk
 TEST_SCRIPTS += $(sort $(shell find test -name '*_test.sh'))
+
+# make mutation: plant each one-line bug of test/mutation/mutants.txt in a copy of the tree and
+# expect the host unit suites to fail on it (minutes; not part of make test).
+.PHONY: mutation
+mutation:
+	@python3 test/mutation/mutate.py
