@@ -86,12 +86,16 @@ def main():
         finally:
             with open(path, "w", encoding="utf-8") as f:
                 f.write(original)
-        if status:
+        if status == "build failed":
+            print(f"NOT BUILT    {what} ({rel}, mutants.txt:{n}): the mutant does not compile")
+            bad += 1
+        elif status:
             caught += 1
             print(f"caught       {what} ({rel}): {status}")
         else:
             print(f"SURVIVED     {what} ({rel}, mutants.txt:{n})")
-    print(f"mutation: {caught} of {len(mutants)} mutants caught")
+    print(f"mutation: {caught} of {len(mutants)} mutants caught"
+          + (f", {bad} did not apply or build" if bad else ""))
     if not a.keep:
         shutil.rmtree(work, ignore_errors=True)
     return 0 if caught == len(mutants) and bad == 0 else 1
