@@ -1,5 +1,5 @@
 # host_sim/sim/: the runner (library), gcmsc-sim and `make sim`.
-SIMRUN_SRCS := host_sim/sim/runner.cpp host_sim/sim/world.cpp
+SIMRUN_SRCS := $(filter-out host_sim/sim/main.cpp host_sim/sim/remote.cpp,$(sort $(wildcard host_sim/sim/*.cpp)))
 $(call host_obj,host_sim/sim/world.cpp): FLAGS_host_sim += $(TOML_CFLAGS)
 $(eval $(call library,simrun,$(SIMRUN_SRCS),executive taskfile simenvs simplant cansim candrv core,))
 SIM_BIN := $(HOST)/bin/gcmsc-sim

@@ -64,6 +64,108 @@ int fail(const std::string& msg) {
   return 2;
 }
 
+const char* pathName(const RemoteOptions& o) {
+  return o.direct ? "direct" : "CAN";
+}
+
+void printListening(const World& world, const host::RemoteTransport& link, const RemoteOptions& o) {
+  const taskfile::Scene& first = world.parts.front().scene->scene;
+  if (world.file.empty()) {
+    std::printf(
+        "gcmsc-sim --remote: listening on %s (scene '%s' from %s, MuJoCo plant, %s path, speed "
+        "%gx real time)\n",
+        link.address().c_str(), first.env.c_str(), first.file.c_str(), pathName(o), o.speed);
+  } else {
+    std::printf(
+        "gcmsc-sim --remote: listening on %s (world '%s' from %s, %zu parts, first scene '%s', "
+        "MuJoCo plant, %s path, speed %gx real time)\n%s",
+        link.address().c_str(), world.name.c_str(), world.file.c_str(), world.parts.size(),
+        first.env.c_str(), pathName(o), o.speed, world.describe().c_str());
+  }
+  std::fflush(stdout);
+}
+
+/// The remote site's loop: each Cartesian cycle of the runner, the datagrams that arrived by
+/// then (paced to speed times the wall clock), the remote's tick, and a line for what changed.
+class Serve {
+ public:
+  Serve(WorldRunner& runner, host::RemoteTransport& link, RunnerHost& host, const RemoteOptions& o)
+      : runner_(runner), link_(link), host_(host), o_(o), remote_(link.site()) {}
+
+  /// Until a stop signal or exit_after. Exit code: 0, or 3 when the plant diverged.
+  int run() {
+    while (!host::stopRequested()) {
+      if (!runner_.tick()) continue;  // not a Cartesian cycle: the plant only
+      if (runner_.faulted()) {
+        const std::string why =
+            runner_.faultText().empty() ? runner_.finish().error : runner_.faultText();
+        std::printf("gcmsc-sim --remote: the simulation diverged (%s); stopping\n", why.c_str());
+        return 3;
+      }
+      const double now = runner_.time() - sim0_;
+      if (o_.exit_after > 0 && now > o_.exit_after) break;
+      receiveUntil(now);
+      link_.flush(now);
+      remote_.tick(now, host_, link_.port());
+      printChanges(now);
+      std::fflush(stdout);
+    }
+    return 0;
+  }
+
+  void printSummary() {
+    const RemoteCounters& n = remote_.counters();
+    std::printf(
+        "gcmsc-sim --remote: stopped at %.2f s simulated (%.2f s wall), env %.3f %s; %s; %u "
+        "primitives run, %u results, %u flushed, %u link-loss stops\n",
+        runner_.time() - sim0_, wallNow() - wall0_, runner_.envValue(),
+        runner_.progress().env_unit.c_str(), link_.stationSummary().c_str(), n.started, n.results,
+        n.flushed, n.link_loss_stops);
+    std::fflush(stdout);
+  }
+
+ private:
+  // Pace: simulated time runs at `speed` times the wall clock; wait for datagrams meanwhile.
+  void receiveUntil(double now) {
+    const double target = wall0_ + now / o_.speed;
+    for (;;) {
+      const double wait = target - wallNow();
+      if (!link_.receive(now, wait > 0 ? wait : 0.0) && wait <= 0) break;
+    }
+  }
+
+  // A result, a scene change, the remote's state or command.
+  void printChanges(double now) {
+    if (remote_.counters().results != results_seen_) {
+      results_seen_ = remote_.counters().results;
+      const GcmscStatus& st = host_.ended();
+      std::printf("[%8.2f s] result #%u: %s after %.2f s (%u cycles), env %.3f %s\n", now,
+                  running_id_, toString(st.result), st.time, unsigned(st.cycle), host_.endedEnv(),
+                  host_.endedUnit().c_str());
+    }
+    host_.clearStarted();
+    if (const std::string c = host_.takeChange(); !c.empty())
+      std::printf("[%8.2f s] world %s\n", now, c.c_str());
+    if (remote_.state() != last_state_ || remote_.currentCommand() != running_id_) {
+      last_state_ = remote_.state();
+      running_id_ = remote_.currentCommand();
+      std::printf("[%8.2f s] remote %s (command %u, authority %u, queue %zu)\n", now,
+                  toString(last_state_), running_id_, unsigned(remote_.authority()),
+                  remote_.queueDepth());
+    }
+  }
+
+  WorldRunner& runner_;
+  host::RemoteTransport& link_;
+  RunnerHost& host_;
+  const RemoteOptions& o_;
+  RemoteSite& remote_;
+  const double sim0_ = runner_.time();
+  const double wall0_ = wallNow();
+  RemoteState last_state_ = RemoteState::kIdle;
+  std::uint32_t running_id_ = 0, results_seen_ = 0;
+};
+
 }  // namespace
 
 int runRemote(const World& world, const RemoteOptions& o) {
@@ -86,76 +188,13 @@ int runRemote(const World& world, const RemoteOptions& o) {
     return 4;
   }
   RunnerHost host(runner);
-  RemoteSite* remote = &link.site();
   host::installStopSignals();
-  const taskfile::Task& first = *world.parts.front().scene;
-  if (world.file.empty()) {
-    std::printf(
-        "gcmsc-sim --remote: listening on %s (scene '%s' from %s, MuJoCo plant, %s path, speed "
-        "%gx real time)\n",
-        link.address().c_str(), first.env.c_str(), first.file.c_str(), o.direct ? "direct" : "CAN",
-        o.speed);
-  } else {
-    std::printf(
-        "gcmsc-sim --remote: listening on %s (world '%s' from %s, %zu parts, first scene '%s', "
-        "MuJoCo plant, %s path, speed %gx real time)\n%s",
-        link.address().c_str(), world.name.c_str(), world.file.c_str(), world.parts.size(),
-        first.env.c_str(), o.direct ? "direct" : "CAN", o.speed, world.describe().c_str());
-  }
-  std::fflush(stdout);
+  printListening(world, link, o);
 
-  const double sim0 = runner.time();
-  const double wall0 = wallNow();
-  RemoteState last_state = RemoteState::kIdle;
-  std::uint32_t running_id = 0, results_seen = 0;
-  int rc = 0;
-  while (!host::stopRequested()) {
-    if (!runner.tick()) continue;  // not a Cartesian cycle: the plant only
-    if (runner.faulted()) {
-      const std::string why =
-          runner.faultText().empty() ? runner.finish().error : runner.faultText();
-      std::printf("gcmsc-sim --remote: the simulation diverged (%s); stopping\n", why.c_str());
-      rc = 3;
-      break;
-    }
-    const double now = runner.time() - sim0;
-    if (o.exit_after > 0 && now > o.exit_after) break;
-    // Pace: simulated time runs at `speed` times the wall clock; wait for datagrams meanwhile.
-    const double target = wall0 + now / o.speed;
-    for (;;) {
-      const double wait = target - wallNow();
-      if (!link.receive(now, wait > 0 ? wait : 0.0) && wait <= 0) break;
-    }
-    link.flush(now);
-    remote->tick(now, host, link.port());
-    if (remote->counters().results != results_seen) {
-      results_seen = remote->counters().results;
-      const GcmscStatus& st = host.ended();
-      std::printf("[%8.2f s] result #%u: %s after %.2f s (%u cycles), env %.3f %s\n", now,
-                  running_id, toString(st.result), st.time, unsigned(st.cycle), host.endedEnv(),
-                  host.endedUnit().c_str());
-    }
-    host.clearStarted();
-    if (const std::string c = host.takeChange(); !c.empty())
-      std::printf("[%8.2f s] world %s\n", now, c.c_str());
-    if (remote->state() != last_state || remote->currentCommand() != running_id) {
-      last_state = remote->state();
-      running_id = remote->currentCommand();
-      std::printf("[%8.2f s] remote %s (command %u, authority %u, queue %zu)\n", now,
-                  toString(last_state), running_id, unsigned(remote->authority()),
-                  remote->queueDepth());
-    }
-    std::fflush(stdout);
-  }
+  Serve serve(runner, link, host, o);
+  const int rc = serve.run();
   if (rc == 0 && !o.out_dir.empty()) (void)runner.finish();  // result.json of the last primitive
-  const RemoteCounters& n = remote->counters();
-  std::printf(
-      "gcmsc-sim --remote: stopped at %.2f s simulated (%.2f s wall), env %.3f %s; %s; %u "
-      "primitives run, %u results, %u flushed, %u link-loss stops\n",
-      runner.time() - sim0, wallNow() - wall0, runner.envValue(),
-      runner.progress().env_unit.c_str(), link.stationSummary().c_str(), n.started, n.results,
-      n.flushed, n.link_loss_stops);
-  std::fflush(stdout);
+  serve.printSummary();
   return rc;
 }
 

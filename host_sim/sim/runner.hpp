@@ -22,7 +22,8 @@
 
 #include "core/gcmsc/gcmsc.hpp"
 #include "host_sim/plant/arm_plant.hpp"
-#include "host_sim/taskfile/taskfile.hpp"
+#include "host_sim/sim/report.hpp"
+#include "host_sim/sim/sim_task.hpp"
 
 namespace gcmsc::hostsim {
 class CanRig;
@@ -85,9 +86,6 @@ struct RunResult {
   std::uint64_t stop_frame = 0;      ///< executive frames run when the primitive ended (0: none)
 };
 
-/// "bus_off+encoder_stale"-style names of a can::FaultSet::bits value ("" for 0).
-std::string canFaultNames(std::uint32_t bits);
-
 /// The simulated arm of gcmsc-sim, stepped one servo period (1 ms) at a time: the scene, the
 /// MuJoCo plant, the CAN rig (or the direct path), the joint servo and one gcmsc::Gcmsc. Several
 /// primitives may run one after the other on the same plant (gcmsc-sim --remote, gcmsc-umi
@@ -95,10 +93,11 @@ std::string canFaultNames(std::uint32_t bits);
 /// tick() until !running(), finish().
 class SimRunner {
  public:
-  /// scene: the task file whose env, [scene], gripper and [operator] script the plant uses
-  /// (kept by the caller for the runner's lifetime); its params only name the period of the
-  /// Cartesian cycles before the first start() (opt.cartesian_period_s overrides it).
-  SimRunner(const taskfile::Task& scene, const RunOptions& opt);
+  /// scene: the task file whose scene (env, [scene], gripper and [operator] script) the plant
+  /// uses (kept by the caller for the runner's lifetime); its parameter set only names the
+  /// period of the Cartesian cycles before the first start() (opt.cartesian_period_s overrides
+  /// it).
+  SimRunner(const SimTask& scene, const RunOptions& opt);
   ~SimRunner();
   SimRunner(const SimRunner&) = delete;
   SimRunner& operator=(const SimRunner&) = delete;
@@ -146,14 +145,11 @@ class SimRunner {
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
-  friend RunResult runTask(const taskfile::Task& task, const RunOptions& opt);
+  friend RunResult runTask(const SimTask& task, const RunOptions& opt);
 };
 
 /// Runs a loaded task. Files are written to opt.out_dir when it is set (log.csv as the loop
 /// goes, result.json at the end, also after a simulator fault).
-RunResult runTask(const taskfile::Task& task, const RunOptions& opt);
-
-/// result.json text of a run.
-std::string resultJson(const taskfile::Task& task, const RunResult& r, double period_s);
+RunResult runTask(const SimTask& task, const RunOptions& opt);
 
 }  // namespace gcmsc::sim

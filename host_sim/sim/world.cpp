@@ -20,9 +20,9 @@ const WorldPart& World::part(std::size_t k) const {
 const std::string& World::envAt(std::size_t k) const {
   if (k >= parts.size()) k = parts.size() - 1;
   for (std::size_t i = k + 1; i-- > 0;) {
-    if (parts[i].scene) return parts[i].scene->env;
+    if (parts[i].scene) return parts[i].scene->scene.env;
   }
-  return parts.front().scene->env;  // parts[0] always has a scene
+  return parts.front().scene->scene.env;  // parts[0] always has a scene
 }
 
 std::string World::describe() const {
@@ -31,7 +31,8 @@ std::string World::describe() const {
     const WorldPart& p = parts[i];
     s += "part " + std::to_string(i + 1) + " " + p.name + ": ";
     if (p.scene)
-      s += "scene " + p.scene->env + " (" + p.scene->file + (i ? ", arm carried over)" : ")");
+      s += "scene " + p.scene->scene.env + " (" + p.scene->scene.file +
+           (i ? ", arm carried over)" : ")");
     else
       s += "scene " + envAt(i) + " goes on";
     s += ", gripper " + p.gripper;
@@ -52,19 +53,11 @@ std::string WorldLoad::errorText() const {
 
 namespace {
 
-EnvOptions envOptionsOf(const taskfile::Task& t) {
-  EnvOptions eo;
-  eo.task = t.name;
-  eo.gripper = t.gripper;
-  for (const auto& kv : t.scene) eo.scene[kv.first] = kv.second.value;
-  return eo;
-}
-
 class WorldLoader : public taskfile::TomlFileErrors {
  public:
   explicit WorldLoader(std::string file) : TomlFileErrors(std::move(file)) {}
-  std::optional<taskfile::Task> task(const toml::node& at, const std::string& rel,
-                                     const fs::path& dir, const char* what) {
+  std::optional<SimTask> task(const toml::node& at, const std::string& rel, const fs::path& dir,
+                              const char* what) {
     fs::path p = rel;
     if (p.is_relative()) p = dir / p;
     const auto l = taskfile::loadFile(p.lexically_normal().string());
@@ -74,7 +67,7 @@ class WorldLoader : public taskfile::TomlFileErrors {
       error(at, std::string(what) + ": the task file is not valid:\n  " + msg);
       return std::nullopt;
     }
-    return l.task;
+    return simTaskOf(l);
   }
 
   WorldLoad run() {
@@ -116,16 +109,17 @@ class WorldLoader : public taskfile::TomlFileErrors {
         if (const auto* sc = t->get_as<std::string>("scene")) {
           p.scene = task(*sc, sc->get(), dir, (label + ": scene").c_str());
           if (!p.scene) continue;
-          p.gripper = p.scene->gripper;
+          const taskfile::Scene& scene = p.scene->scene;
+          p.gripper = scene.gripper;
           // Built once without MuJoCo: a bad [scene] key or value is reported here.
           std::string err;
-          const auto env = makeEnv(p.scene->env, envOptionsOf(*p.scene), &err);
+          const auto env = makeEnv(scene.env, envOptionsOf(p.scene->task, scene), &err);
           if (!env) {
-            error(*sc, label + ": scene '" + p.scene->env + "': " + err);
+            error(*sc, label + ": scene '" + scene.env + "': " + err);
             continue;
           }
           if (k > 0 && !env->placeableAtArm()) {
-            error(*sc, label + ": scene '" + p.scene->env +
+            error(*sc, label + ": scene '" + scene.env +
                            "' cannot follow another scene (its force laws use world-fixed "
                            "geometry, so it cannot be built around a carried-over arm); it can "
                            "only be the first part's");
@@ -154,12 +148,13 @@ class WorldLoader : public taskfile::TomlFileErrors {
           }
           const auto ot = task(*o, os->get(), dir, (label + ": operator").c_str());
           if (!ot) continue;
-          if (ot->operator_script.segments.empty() && !ot->operator_script.stop_time) {
-            error(*o, label + ": operator: " + ot->file + " has no [operator] script");
+          const taskfile::Scene& os_scene = ot->scene;
+          if (os_scene.operator_script.segments.empty() && !os_scene.operator_script.stop_time) {
+            error(*o, label + ": operator: " + os_scene.file + " has no [operator] script");
             continue;
           }
-          p.op = ot->operator_script;
-          p.operator_file = ot->file;
+          p.op = os_scene.operator_script;
+          p.operator_file = os_scene.file;
         }
         w.parts.push_back(std::move(p));
       }
@@ -176,13 +171,13 @@ WorldLoad loadWorld(const std::string& path) {
   return WorldLoader(path).run();
 }
 
-World worldOfScene(const taskfile::Task& scene) {
+World worldOfScene(const SimTask& scene) {
   World w;
-  w.name = scene.name;
+  w.name = scene.task.name;
   WorldPart p;
-  p.name = scene.name;
+  p.name = scene.task.name;
   p.scene = scene;
-  p.gripper = scene.gripper;
+  p.gripper = scene.scene.gripper;
   w.parts.push_back(std::move(p));
   return w;
 }
@@ -222,12 +217,12 @@ ValidationError WorldRunner::start(const GcmscParams& p) {
     r_->setOperator(taskfile::OperatorScript{});
     if (!r_->setup()) {
       fault_ = "part " + std::to_string(started_ + 1) + " (" + part.name + "): scene '" +
-               scene_->env + "' could not be built around the arm: " + r_->progress().result +
+               scene_->scene.env + "' could not be built around the arm: " + r_->progress().result +
                ": " + r_->progress().error;
       return ValidationError{ParamField::kNone, ParamReason::kOutOfRange, -1};
     }
     change_ = "part " + std::to_string(started_ + 1) + " " + part.name + ": new scene '" +
-              scene_->env + "' from " + scene_->file +
+              scene_->scene.env + "' from " + scene_->scene.file +
               ", built around the arm (settled, sensor biased again at the start)";
   }
   r_->setOperator(part.op);
@@ -269,7 +264,7 @@ RunResult WorldRunner::finish() {
   return r_->finish();
 }
 const std::string& WorldRunner::sceneEnv() const {
-  return scene_->env;
+  return scene_->scene.env;
 }
 
 }  // namespace gcmsc::sim

@@ -28,7 +28,7 @@ struct WorldPart {
   std::string name;  ///< label ("part N" if the file names none)
   /// A new scene from this task file's env and [scene] start state; absent: the scene of the
   /// previous part goes on (the first part must have one).
-  std::optional<taskfile::Task> scene;
+  std::optional<SimTask> scene;
   std::string gripper = "none";  ///< gripper action during this primitive
   taskfile::OperatorScript op;   ///< the scripted operator (empty: the hand controller rests)
   std::string operator_file;     ///< the task file op comes from ("" : none)
@@ -60,7 +60,7 @@ WorldLoad loadWorld(const std::string& path);
 
 /// The one-scene world of `gcmsc-sim SCENE.toml --remote`: the scene for every primitive with
 /// its [task] gripper action, and no operator script (the hand controller rests).
-World worldOfScene(const taskfile::Task& scene);
+World worldOfScene(const SimTask& scene);
 
 /// A SimRunner per scene of a World, one after the other, the arm carried over at each scene
 /// change. The interface of SimRunner that the remote and the prediction use.
@@ -107,7 +107,7 @@ class WorldRunner {
   World world_;
   RunOptions opt_;
   std::unique_ptr<SimRunner> r_;
-  const taskfile::Task* scene_ = nullptr;
+  const SimTask* scene_ = nullptr;
   std::size_t started_ = 0;
   int scenes_ = 0;
   double t_off_ = 0.0;

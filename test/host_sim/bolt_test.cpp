@@ -88,8 +88,8 @@ TEST(BoltPaperOutcomes, ScrewEndsOnTimeWhenTheThreadIsTightAt1ms) {
 
 // The other ending of the paper's bolt screw: a bolt 180 deg out turns the full 90 deg.
 TEST(BoltPaperOutcomes, ScrewOfALooseBoltStopsAt90DegOnOrientThreshold) {
-  taskfile::Task t = paperTask("bolt_screw");
-  t.scene["bolt_angle_deg"].value = 180.0;
+  SimTask t = paperTask("bolt_screw");
+  t.scene.values["bolt_angle_deg"].value = 180.0;
   const RunResult r = runPaper(t, 0.010);
   ASSERT_TRUE(r.started) << r.error;
   EXPECT_EQ(r.result, "orient_threshold");
@@ -126,20 +126,20 @@ TEST(BoltPaperOutcomes, SeatingPutsTheSocketOnTheHexAt1ms) {
 // primitive sums it (Jacobian x joint increments, 1 ms), the grip goes 27 mm straight down and
 // turns 15 deg about HC-BASE Z (= WORLD Z through the level camera).
 TEST(BoltOperatorScript, Lowers27mmAndTurns15DegAboutTheVertical) {
-  const taskfile::Task t = paperTask("bolt_seating");
+  const SimTask t = paperTask("bolt_seating");
   const ArmModel<6> hc = handControllerModel();
   const JointVec<6> h0 = handControllerHome();
   Vec6 sum = Vec6::Zero();
   const double dt = 0.001;
   for (int k = 0; k < 12000; ++k) {
-    const JointVec<6> a = h0 + t.operator_script.offsetAt(k * dt);
-    const JointVec<6> b = h0 + t.operator_script.offsetAt((k + 1) * dt);
+    const JointVec<6> a = h0 + t.scene.operator_script.offsetAt(k * dt);
+    const JointVec<6> b = h0 + t.scene.operator_script.offsetAt((k + 1) * dt);
     Transform g;
     Jacobian<6> j;
     handControllerKinematics(hc, a, g, j);
     sum += j * (b - a);
   }
-  const Mat3 rc = t.params.teleop.trCamera.linear();
+  const Mat3 rc = t.task.params.teleop.trCamera.linear();
   const Vec3 p = rc * sum.head<3>() * 1000.0;
   const Vec3 w = rc * sum.tail<3>() * 180.0 / 3.14159265358979323846;
   EXPECT_NEAR(p.x(), 0.0, 0.5);
@@ -149,8 +149,8 @@ TEST(BoltOperatorScript, Lowers27mmAndTurns15DegAboutTheVertical) {
 }
 
 TEST(BoltScene, ATurnedSocketCannotStartOnTheHex) {
-  taskfile::Task t = paperTask("bolt_unscrew");
-  t.scene["socket_turn_deg"] = taskfile::SceneValue{10.0, 1, 1};
+  SimTask t = paperTask("bolt_unscrew");
+  t.scene.values["socket_turn_deg"] = taskfile::SceneValue{10.0, 1, 1};
   const RunResult r = runTask(t, RunOptions{});
   EXPECT_FALSE(r.started);
   EXPECT_EQ(r.result, "env_unavailable");

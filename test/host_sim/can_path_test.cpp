@@ -18,14 +18,14 @@
 namespace gcmsc::sim {
 namespace {
 
-taskfile::Task doorTask() {
+SimTask doorTask() {
   const auto l = taskfile::loadFile("tasks/paper/door_open_auto.toml");
   EXPECT_TRUE(l.ok()) << l.errorText();
-  return l.ok() ? *l.task : taskfile::Task{};
+  return l.ok() ? *simTaskOf(l) : SimTask{};
 }
 
 TEST(CanPath, DoorOpenAutoEndsLikeTheDirectPath) {
-  const taskfile::Task task = doorTask();
+  const SimTask task = doorTask();
   RunOptions can_opt;
   const RunResult c = runTask(task, can_opt);
   RunOptions direct_opt;

@@ -141,7 +141,7 @@ TEST(CardOperatorScript, MovesTheGrip60mmAlongTheSlotSeenThroughTheCamera) {
   Transform g0, g1;
   Jacobian<6> j;
   handControllerKinematics(hc, h0, g0, j);
-  handControllerKinematics(hc, h0 + l.task->operator_script.offsetAt(20.0), g1, j);
+  handControllerKinematics(hc, h0 + l.scene->operator_script.offsetAt(20.0), g1, j);
   const Vec3 d_world =
       l.task->params.teleop.trCamera.linear() * (g1.translation() - g0.translation()) * 1000.0;
   EXPECT_NEAR(d_world.x(), 60.0, 0.5);
@@ -152,8 +152,8 @@ TEST(CardOperatorScript, MovesTheGrip60mmAlongTheSlotSeenThroughTheCamera) {
 TEST(CardScene, AStartDepthOutsideTheGuidesDoesNotStart) {
   auto l = taskfile::loadFile("tasks/paper/card_seat.toml");
   ASSERT_TRUE(l.ok());
-  taskfile::Task t = *l.task;
-  t.scene["card_travel_mm"].value = 120.0;
+  SimTask t = *simTaskOf(l);
+  t.scene.values["card_travel_mm"].value = 120.0;
   const RunResult r = runTask(t, RunOptions{});
   EXPECT_FALSE(r.started);
   EXPECT_EQ(r.result, "env_unavailable");

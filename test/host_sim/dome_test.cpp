@@ -26,13 +26,13 @@ constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 /// Tool-mode teleoperation input between t0 and t1 (GRIP-axis increments summed along the
 /// script, 10 ms steps): translation [mm] and rotation [deg] in GRIP axes.
-Vec6 toolModeMotion(const taskfile::Task& task, double t0, double t1) {
+Vec6 toolModeMotion(const taskfile::OperatorScript& op, double t0, double t1) {
   const ArmModel<6> hc = handControllerModel();
   const JointVec<6> h0 = handControllerHome();
   Vec6 sum = Vec6::Zero();
   for (double t = t0; t < t1 - 1e-9; t += 0.01) {
-    const JointVec<6> a = h0 + task.operator_script.offsetAt(t);
-    const JointVec<6> b = h0 + task.operator_script.offsetAt(t + 0.01);
+    const JointVec<6> a = h0 + op.offsetAt(t);
+    const JointVec<6> b = h0 + op.offsetAt(t + 0.01);
     Transform g;
     Jacobian<6> j;
     handControllerKinematics(hc, a, g, j);
@@ -46,9 +46,9 @@ Vec6 toolModeMotion(const taskfile::Task& task, double t0, double t1) {
 TEST(OperatorScripts, DomeCleaningStrokes30mmAlongXThenYThenTurns30Deg) {
   const auto l = taskfile::loadFile("tasks/paper/dome_cleaning.toml");
   ASSERT_TRUE(l.ok()) << l.errorText();
-  const Vec6 s1 = toolModeMotion(*l.task, 0.0, 6.0);
-  const Vec6 s2 = toolModeMotion(*l.task, 6.0, 11.5);
-  const Vec6 turn = toolModeMotion(*l.task, 11.5, 20.0);
+  const Vec6 s1 = toolModeMotion(l.scene->operator_script, 0.0, 6.0);
+  const Vec6 s2 = toolModeMotion(l.scene->operator_script, 6.0, 11.5);
+  const Vec6 turn = toolModeMotion(l.scene->operator_script, 11.5, 20.0);
   EXPECT_NEAR(s1(0), 30.0, 0.3);
   EXPECT_NEAR(s1(1), 0.0, 0.3);
   EXPECT_NEAR(s1(5), 0.0, 0.1);  // no turn about the (selected) normal
@@ -62,7 +62,7 @@ TEST(OperatorScripts, DomeCleaningStrokes30mmAlongXThenYThenTurns30Deg) {
 TEST(OperatorScripts, DoorTeleopIsAPure30DegGripRoll) {
   const auto l = taskfile::loadFile("tasks/paper/door_open_teleop.toml");
   ASSERT_TRUE(l.ok()) << l.errorText();
-  const Vec6 m = toolModeMotion(*l.task, 0.0, 15.0);
+  const Vec6 m = toolModeMotion(l.scene->operator_script, 0.0, 15.0);
   EXPECT_NEAR(m.head<3>().norm(), 0.0, 0.01);
   EXPECT_NEAR(m(3), 0.0, 0.01);
   EXPECT_NEAR(m(4), 0.0, 0.01);
@@ -102,7 +102,7 @@ void expectDomeOutcome(double period_s, const std::string& tag) {
   RunOptions o;
   o.cartesian_period_s = period_s;
   o.out_dir = ::testing::TempDir() + "gcmsc_dome_" + tag;
-  const RunResult r = runTask(*l.task, o);
+  const RunResult r = runTask(*simTaskOf(l), o);
   ASSERT_TRUE(r.started) << r.error;
   EXPECT_EQ(r.result, "end_time");     // the operator's window, no monitor fired
   EXPECT_NEAR(r.env_start, 5.0, 0.3);  // [scene] pad_tilt_deg
@@ -166,13 +166,13 @@ TEST(DomePaperOutcomes, Holds20NAndTurnsThePadToTheNormalAt1ms) {
 TEST(DomeScene, AnUnknownOrOutOfRangeSceneValueDoesNotStart) {
   auto l = taskfile::loadFile("tasks/paper/dome_cleaning.toml");
   ASSERT_TRUE(l.ok());
-  taskfile::Task t = *l.task;
-  t.scene["pad_tilt_deg"].value = 30.0;
+  SimTask t = *simTaskOf(l);
+  t.scene.values["pad_tilt_deg"].value = 30.0;
   RunResult r = runTask(t, RunOptions{});
   EXPECT_FALSE(r.started);
   EXPECT_NE(r.error.find("scene.pad_tilt_deg"), std::string::npos) << r.error;
-  t = *l.task;
-  t.scene["pad_tlit_deg"] = taskfile::SceneValue{5.0, 3, 1};
+  t = *simTaskOf(l);
+  t.scene.values["pad_tlit_deg"] = taskfile::SceneValue{5.0, 3, 1};
   r = runTask(t, RunOptions{});
   EXPECT_FALSE(r.started);
   EXPECT_NE(r.error.find("scene.pad_tlit_deg: unknown"), std::string::npos) << r.error;

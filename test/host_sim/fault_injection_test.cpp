@@ -24,10 +24,10 @@ namespace p = can::protocol;
 
 constexpr double kTFault = 2.0;  // plant time of the injection: 0.5 s settle + 1.5 s of the task
 
-taskfile::Task loadTask(const char* path) {
+SimTask loadTask(const char* path) {
   const auto l = taskfile::loadFile(path);
   EXPECT_TRUE(l.ok()) << l.errorText();
-  return l.ok() ? *l.task : taskfile::Task{};
+  return l.ok() ? *simTaskOf(l) : SimTask{};
 }
 
 std::string readAll(const std::string& path) {
@@ -70,7 +70,7 @@ struct Injection {
 /// for 50 more servo ticks. Returns the servo cycles from the injection cycle to the stop (1 =
 /// stopped in that cycle); held = the servo's reference did not move during the hold.
 int runWithFault(const Injection& inj, RunResult& r, std::string& dir, bool& held) {
-  const taskfile::Task task = loadTask(inj.task);
+  const SimTask task = loadTask(inj.task);
   RunOptions o;
   dir = ::testing::TempDir() + "gcmsc_fault_" + inj.name;
   std::remove((dir + "/log.csv").c_str());
@@ -86,7 +86,7 @@ int runWithFault(const Injection& inj, RunResult& r, std::string& dir, bool& hel
   };
   SimRunner sim(task, o);
   EXPECT_TRUE(sim.setup());
-  EXPECT_TRUE(sim.start(task.params).ok());
+  EXPECT_TRUE(sim.start(task.task.params).ok());
   while (sim.running()) (void)sim.tick();
   const int at_stop = calls;
   const JointVec<6> ref = sim.servoReference();
@@ -156,8 +156,8 @@ TEST(FaultInjection, HandControllerLossStopsTheTeleopDoorWithHandControllerLost)
 // An autonomous task does not read the hand controller: losing it (samples and, 50 ms later,
 // its heartbeat) is counted but must not stop the arm; the door still opens to the same end.
 TEST(FaultInjection, HandControllerLossDoesNotStopAnAutonomousTask) {
-  const taskfile::Task task = loadTask("tasks/paper/door_open_auto.toml");
-  ASSERT_FALSE(task.params.fusion.teleop);
+  const SimTask task = loadTask("tasks/paper/door_open_auto.toml");
+  ASSERT_FALSE(task.task.params.fusion.teleop);
   RunOptions o;
   bool injected = false;
   o.on_can_tick = [&](hostsim::CanRig& rig, double t) {
@@ -178,7 +178,7 @@ TEST(FaultInjection, HandControllerLossDoesNotStopAnAutonomousTask) {
 // passed since the node's last heartbeat: the stop must come within 3 cycles of that instant,
 // and not before it.
 TEST(FaultInjection, HeartbeatLossStopsWithHeartbeatLostAfterTheConsumerTime) {
-  const taskfile::Task task = loadTask("tasks/paper/door_open_auto.toml");
+  const SimTask task = loadTask("tasks/paper/door_open_auto.toml");
   struct HbSink final : hostsim::FrameSink {
     std::uint32_t id = p::heartbeatId(p::encoderNode(1));
     std::int64_t last = -1;
@@ -215,7 +215,7 @@ TEST(FaultInjection, HeartbeatLossStopsWithHeartbeatLostAfterTheConsumerTime) {
 // A task that overruns its frame (the executive's deadline) stops with deadline_missed in that
 // frame; afterwards the servo holds the frozen setpoint and the arm comes to rest.
 TEST(FaultInjection, DeadlineOverrunStopsWithDeadlineMissedAndTheArmIsHeld) {
-  const taskfile::Task task = loadTask("tasks/paper/door_open_auto.toml");
+  const SimTask task = loadTask("tasks/paper/door_open_auto.toml");
   RunOptions o;
   int calls = 0, at_injection = -1;
   o.extra_task_ns = [&](double t) -> std::uint32_t {
@@ -237,7 +237,7 @@ TEST(FaultInjection, DeadlineOverrunStopsWithDeadlineMissedAndTheArmIsHeld) {
   };
   SimRunner sim(task, o);
   ASSERT_TRUE(sim.setup());
-  ASSERT_TRUE(sim.start(task.params).ok());
+  ASSERT_TRUE(sim.start(task.task.params).ok());
   while (sim.running()) (void)sim.tick();
   ASSERT_GE(at_injection, 0);
   EXPECT_LE(calls - at_injection + 1, 3);

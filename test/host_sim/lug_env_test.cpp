@@ -22,9 +22,9 @@ struct LugRun {
 
 LugRun run(const std::string& task, double period_s, bool springs = true) {
   LugRun out;
-  taskfile::Task t = paperTask(task);
-  if (t.name.empty()) return out;
-  t.params.fusion.springs = t.params.fusion.springs && springs;
+  SimTask t = paperTask(task);
+  if (t.task.name.empty()) return out;
+  t.task.params.fusion.springs = t.task.params.fusion.springs && springs;
   RunOptions o;
   o.cartesian_period_s = period_s;
   o.on_tick = [&out](ArmPlant& p, double t) {

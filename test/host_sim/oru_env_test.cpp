@@ -68,15 +68,15 @@ TEST(OruPaperOutcomes, InsertionSeatsAtMinus15NAndEndsOnTimeAt1ms) {
 TEST(OruScene, BiasHoldsAfterTheSettleNoLateralReadingAtRest) {
   auto l = taskfile::loadFile("tasks/paper/oru_removal.toml");
   ASSERT_TRUE(l.ok()) << l.errorText();
-  taskfile::Task t = *l.task;
-  t.scene["oru_travel_mm"] = taskfile::SceneValue{60.0, 0, 0};
-  t.params.fusion.force = false;
-  t.params.fusion.trajectory = true;
-  t.params.trajectory.destIsRelative = true;
-  t.params.trajectory.trTnDest = Transform(Eigen::Translation3d(0.0, 0.0, -0.10));
-  t.params.trajectory.timeVelVal = 4.0;
-  t.params.trajectory.accTime = 0.5;
-  t.params.monitor.endTime = 2.0;
+  SimTask t = *simTaskOf(l);
+  t.scene.values["oru_travel_mm"] = taskfile::SceneValue{60.0, 0, 0};
+  t.task.params.fusion.force = false;
+  t.task.params.fusion.trajectory = true;
+  t.task.params.trajectory.destIsRelative = true;
+  t.task.params.trajectory.trTnDest = Transform(Eigen::Translation3d(0.0, 0.0, -0.10));
+  t.task.params.trajectory.timeVelVal = 4.0;
+  t.task.params.trajectory.accTime = 0.5;
+  t.task.params.monitor.endTime = 2.0;
   RunOptions o;
   o.direct = true;
   Vec3 sum = Vec3::Zero();

@@ -13,14 +13,14 @@
 namespace gcmsc::sim {
 
 /// The task file's task; an empty Task (and a test failure) if it does not load.
-inline taskfile::Task paperTask(const std::string& name) {
+inline SimTask paperTask(const std::string& name) {
   const auto l = taskfile::loadFile("tasks/paper/" + name + ".toml");
   EXPECT_TRUE(l.ok()) << l.errorText();
-  return l.ok() ? *l.task : taskfile::Task{};
+  return l.ok() ? *simTaskOf(l) : SimTask{};
 }
 
 /// runTask at period_s (0: the file's), writing log.csv and result.json to out if not empty.
-inline RunResult runPaper(const taskfile::Task& t, double period_s, const std::string& out = "") {
+inline RunResult runPaper(const SimTask& t, double period_s, const std::string& out = "") {
   RunOptions o;
   o.cartesian_period_s = period_s;
   o.out_dir = out;
@@ -31,7 +31,7 @@ inline RunResult runPaper(const std::string& name, double period_s, const std::s
   const auto l = taskfile::loadFile("tasks/paper/" + name + ".toml");
   EXPECT_TRUE(l.ok()) << l.errorText();
   if (!l.ok()) return RunResult{};
-  return runPaper(*l.task, period_s, out);
+  return runPaper(*simTaskOf(l), period_s, out);
 }
 
 }  // namespace gcmsc::sim

@@ -83,7 +83,7 @@ TEST(Runner, ADivergingSimulationStopsWithItsOwnCodeAndKeepsTheLog) {
   o.on_tick = [](ArmPlant& p, double t) {
     if (t > 1.0) p.sim().qvel()[0] = std::nan("");
   };
-  const RunResult r = runTask(*l.task, o);
+  const RunResult r = runTask(*simTaskOf(l), o);
   EXPECT_EQ(r.result, "sim_diverged");
   EXPECT_FALSE(r.error.empty());
   std::ifstream log(o.out_dir + "/log.csv");
@@ -99,8 +99,8 @@ TEST(Runner, ADivergingSimulationStopsWithItsOwnCodeAndKeepsTheLog) {
 TEST(Runner, AnUnmodelledEnvironmentDoesNotStart) {
   const auto l = taskfile::loadFile("tasks/paper/oru_removal.toml");
   ASSERT_TRUE(l.ok());
-  taskfile::Task t = *l.task;
-  t.env = "free";  // a valid task-file environment that is not a scene
+  SimTask t = *simTaskOf(l);
+  t.scene.env = "free";  // a valid task-file environment that is not a scene
   const RunResult r = runTask(t, RunOptions{});
   EXPECT_FALSE(r.started);
   EXPECT_EQ(r.result, "env_unavailable");
@@ -109,8 +109,8 @@ TEST(Runner, AnUnmodelledEnvironmentDoesNotStart) {
 TEST(Runner, AnUnknownSceneKeyIsNamedWithItsPlaceAndNothingStarts) {
   auto l = taskfile::loadFile("tasks/paper/door_close.toml");
   ASSERT_TRUE(l.ok());
-  taskfile::Task t = *l.task;
-  t.scene["door_opne_deg"] = taskfile::SceneValue{30.0, 44, 1};
+  SimTask t = *simTaskOf(l);
+  t.scene.values["door_opne_deg"] = taskfile::SceneValue{30.0, 44, 1};
   const RunResult r = runTask(t, RunOptions{});
   EXPECT_FALSE(r.started);
   EXPECT_EQ(r.result, "env_unavailable");
@@ -122,8 +122,8 @@ TEST(Runner, AnUnknownSceneKeyIsNamedWithItsPlaceAndNothingStarts) {
 TEST(Runner, ASceneValueOutOfRangeDoesNotStart) {
   auto l = taskfile::loadFile("tasks/paper/door_close.toml");
   ASSERT_TRUE(l.ok());
-  taskfile::Task t = *l.task;
-  t.scene["door_open_deg"].value = 75.0;
+  SimTask t = *simTaskOf(l);
+  t.scene.values["door_open_deg"].value = 75.0;
   const RunResult r = runTask(t, RunOptions{});
   EXPECT_FALSE(r.started);
   EXPECT_NE(r.error.find("scene.door_open_deg"), std::string::npos) << r.error;

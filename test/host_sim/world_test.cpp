@@ -76,11 +76,11 @@ TEST(WorldRunner, SceneChangeCarriesTheArmIntoTheOruSceneAndTheRemovalPullsItOut
   o.direct = true;
   WorldRunner r(*w.world, o);
   ASSERT_TRUE(r.setup()) << r.progress().error;
-  EXPECT_EQ(runToEnd(r, paperTask("compliant_grasp").params), GcmscResult::kEndConditionsMet);
+  EXPECT_EQ(runToEnd(r, paperTask("compliant_grasp").task.params), GcmscResult::kEndConditionsMet);
   EXPECT_NEAR(r.envValue(), 0.0, 0.5);  // the lug centred
   EXPECT_EQ(r.sceneEnv(), "grapple_lug");
   const double t_grasp = r.time();
-  EXPECT_EQ(runToEnd(r, paperTask("oru_removal").params), GcmscResult::kPosThreshold);
+  EXPECT_EQ(runToEnd(r, paperTask("oru_removal").task.params), GcmscResult::kPosThreshold);
   EXPECT_EQ(r.sceneEnv(), "oru");
   EXPECT_EQ(r.scenes(), 2);
   EXPECT_NE(r.lastChange().find("new scene 'oru'"), std::string::npos) << r.lastChange();
@@ -97,7 +97,7 @@ TEST(WorldRunner, AnInvalidSetChangesNothing) {
   o.direct = true;
   WorldRunner r(*w.world, o);
   ASSERT_TRUE(r.setup());
-  GcmscParams p = paperTask("compliant_grasp").params;
+  GcmscParams p = paperTask("compliant_grasp").task.params;
   p.force.forceGains(0) = -1.0;
   EXPECT_FALSE(r.start(p).ok());
   EXPECT_EQ(r.started(), 0u);
@@ -111,7 +111,7 @@ TEST(WorldRunner, ThePartsOperatorScriptDrivesTheHandController) {
   ASSERT_TRUE(w.ok()) << w.errorText();
   RunOptions o;
   o.direct = true;
-  const GcmscParams p = paperTask("card_insertion").params;
+  const GcmscParams p = paperTask("card_insertion").task.params;
   WorldRunner scripted(*w.world, o);
   ASSERT_TRUE(scripted.setup());
   EXPECT_EQ(runToEnd(scripted, p), GcmscResult::kEndTime);

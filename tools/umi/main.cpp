@@ -100,7 +100,7 @@ void printSequence(const umi::Sequence& seq) {
   int i = 0;
   for (const auto& s : seq.steps) {
     std::printf("  %2d %-32s %s  env=%s  accept=%s\n", ++i, s.label.c_str(), s.task_path.c_str(),
-                s.task.env.c_str(), umi::acceptNames(s.accept_mask).c_str());
+                s.scene.env.c_str(), umi::acceptNames(s.accept_mask).c_str());
     for (const auto& o : s.overrides) std::printf("       override %s\n", o.c_str());
   }
 }

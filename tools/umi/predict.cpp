@@ -68,16 +68,112 @@ std::optional<sim::World> loadWorldFor(const Sequence& seq, const std::string& f
     return std::nullopt;
   }
   for (std::size_t i = 0; i < seq.steps.size(); ++i) {
-    if (seq.steps[i].task.env != w.world->envAt(i)) {
+    if (seq.steps[i].scene.env != w.world->envAt(i)) {
       std::fprintf(stderr,
                    "gcmsc-umi: step %zu (%s) is a task of env '%s', but the world (%s) has scene "
                    "'%s' live for primitive %zu: the sequence does not fit this remote's world\n",
-                   i + 1, seq.steps[i].label.c_str(), seq.steps[i].task.env.c_str(), file.c_str(),
+                   i + 1, seq.steps[i].label.c_str(), seq.steps[i].scene.env.c_str(), file.c_str(),
                    w.world->envAt(i).c_str(), i + 1);
       return std::nullopt;
     }
   }
   return std::move(w.world);
+}
+
+/// The remote's world for seq: the world file's (each step runs in its part's scene), or the
+/// one-scene world of the scene file or of the first step's task file (as gcmsc-sim SCENE.toml
+/// --remote: the hand controller rests). Errors on stderr.
+std::optional<sim::World> worldFor(const Sequence& seq, const PredictOptions& opt) {
+  if (!opt.world_file.empty()) return loadWorldFor(seq, opt.world_file);
+  std::optional<sim::SimTask> scene;
+  if (!opt.scene_file.empty()) {
+    const auto r = taskfile::loadFile(opt.scene_file);
+    if (!r.ok()) {
+      std::fprintf(stderr, "%sgcmsc-umi simulate: --scene: invalid task file\n",
+                   r.errorText().c_str());
+      return std::nullopt;
+    }
+    scene = sim::simTaskOf(r);
+  } else {
+    scene = sim::SimTask{seq.steps.front().task, seq.steps.front().scene};
+  }
+  // A remote site started with SCENE.toml has one scene: every step must be a task of it.
+  for (std::size_t i = 0; i < seq.steps.size(); ++i) {
+    if (seq.steps[i].scene.env != scene->scene.env) {
+      std::fprintf(stderr,
+                   "gcmsc-umi simulate: step %zu (%s) is a task of env '%s', the scene is '%s' "
+                   "(%s): one remote site has one scene unless it runs a world description "
+                   "(--world, host_sim/envs/README.md \"Worlds\")\n",
+                   i + 1, seq.steps[i].label.c_str(), seq.steps[i].scene.env.c_str(),
+                   scene->scene.env.c_str(), scene->scene.file.c_str());
+      return std::nullopt;
+    }
+  }
+  // The commands carry no script; worldOfScene has none.
+  return sim::worldOfScene(*scene);
+}
+
+/// What the prediction runs on (printed before the scene is built).
+void printPlant(const sim::World& world, const PredictOptions& opt) {
+  const taskfile::Scene& first = world.parts.front().scene->scene;
+  if (opt.world_file.empty()) {
+    std::printf("predict: scene '%s' from %s, MuJoCo plant, %s path\n", first.env.c_str(),
+                first.file.c_str(), opt.direct ? "direct" : "CAN");
+  } else {
+    std::printf("predict: world '%s' from %s, %zu parts, MuJoCo plant, %s path\n%s",
+                world.name.c_str(), world.file.c_str(), world.parts.size(),
+                opt.direct ? "direct" : "CAN", world.describe().c_str());
+  }
+}
+
+/// How a step ended for the sequence.
+enum class StepEnd { kNext, kStop, kFail };
+
+/// Runs step i (0-based) on the runner, its Cartesian cycles to f (times since t0); prints its
+/// prediction. kStop: the remote would flush the rest; kFail: the plant diverged or a scene
+/// could not be built.
+StepEnd predictStep(sim::WorldRunner& runner, const Step& s, std::size_t i, double t0,
+                    std::ofstream& f) {
+  const ValidationError e = runner.start(s.task.params);
+  if (!runner.lastChange().empty()) std::printf("predict: world %s\n", runner.lastChange().c_str());
+  if (runner.faulted()) {
+    std::printf("predict %zu %s: %s\n", i + 1, s.label.c_str(), runner.faultText().c_str());
+    return StepEnd::kFail;
+  }
+  if (!e.ok()) {
+    std::printf("predict %zu %s: start refused (%s: %s); the rest would be flushed\n", i + 1,
+                s.label.c_str(), toString(e.field), toString(e.reason));
+    return StepEnd::kStop;
+  }
+  while (runner.running()) {
+    if (!runner.tick() || !runner.running()) continue;
+    const GcmscStatus& st = runner.status();
+    char line[256];
+    std::snprintf(line, sizeof line, "%.4f,%zu,%u,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n",
+                  runner.time() - t0, i + 1, unsigned(st.cycle), st.contact_force(0),
+                  st.contact_force(1), st.contact_force(2), st.trDel.translation().x() * 1e3,
+                  st.trDel.translation().y() * 1e3, st.trDel.translation().z() * 1e3,
+                  runner.progress().env_final);
+    f << line;
+  }
+  if (runner.faulted()) {
+    std::printf(
+        "predict %zu %s: the simulation diverged (%s)\n", i + 1, s.label.c_str(),
+        runner.faultText().empty() ? runner.finish().error.c_str() : runner.faultText().c_str());
+    return StepEnd::kFail;
+  }
+  const GcmscStatus& st = runner.status();
+  std::printf("predict %zu %s: %s after %.2f s (%u cycles), env %.3f %s\n", i + 1, s.label.c_str(),
+              toString(st.result), st.time, unsigned(st.cycle), runner.progress().env_final,
+              runner.progress().env_unit.c_str());
+  if (!(s.accept_mask & uplink::resultBit(st.result))) {
+    std::printf(
+        "predict: step %zu's result is not accepted: the remote would flush the rest and "
+        "hold\n",
+        i + 1);
+    return StepEnd::kStop;
+  }
+  return StepEnd::kNext;
 }
 
 }  // namespace
@@ -95,41 +191,8 @@ int simulateMujoco(const Sequence& seq, const PredictOptions& opt) {
     std::fprintf(stderr, "gcmsc-umi simulate: the sequence has no steps\n");
     return 2;
   }
-  std::optional<sim::World> world;
-  if (!opt.world_file.empty()) {
-    // The remote's own world (gcmsc-sim --remote --world): each step runs in its part's scene.
-    auto w = loadWorldFor(seq, opt.world_file);
-    if (!w) return 2;
-    world = std::move(*w);
-  } else {
-    std::optional<taskfile::Task> scene;
-    if (!opt.scene_file.empty()) {
-      const auto r = taskfile::loadFile(opt.scene_file);
-      if (!r.ok()) {
-        std::fprintf(stderr, "%sgcmsc-umi simulate: --scene: invalid task file\n",
-                     r.errorText().c_str());
-        return 2;
-      }
-      scene = *r.task;
-    } else {
-      scene = seq.steps.front().task;
-    }
-    // A remote site started with SCENE.toml has one scene: every step must be a task of it.
-    for (std::size_t i = 0; i < seq.steps.size(); ++i) {
-      if (seq.steps[i].task.env != scene->env) {
-        std::fprintf(stderr,
-                     "gcmsc-umi simulate: step %zu (%s) is a task of env '%s', the scene is '%s' "
-                     "(%s): one remote site has one scene unless it runs a world description "
-                     "(--world, host_sim/envs/README.md \"Worlds\")\n",
-                     i + 1, seq.steps[i].label.c_str(), seq.steps[i].task.env.c_str(),
-                     scene->env.c_str(), scene->file.c_str());
-        return 2;
-      }
-    }
-    // As gcmsc-sim SCENE.toml --remote: the hand controller rests (the commands carry no
-    // script; worldOfScene has none).
-    world = sim::worldOfScene(*scene);
-  }
+  const std::optional<sim::World> world = worldFor(seq, opt);
+  if (!world) return 2;
   const std::string out = opt.out_dir.empty() ? seq.name + "-predict" : opt.out_dir;
   if (!makeDirs(out)) {
     std::fprintf(stderr, "gcmsc-umi simulate: cannot create %s\n", out.c_str());
@@ -147,15 +210,7 @@ int simulateMujoco(const Sequence& seq, const PredictOptions& opt) {
   ro.direct = opt.direct;
   ro.max_sim_time_s = 1e12;  // the primitives' own time limits end them
   sim::WorldRunner runner(*world, ro);
-  const taskfile::Task& first = *world->parts.front().scene;
-  if (opt.world_file.empty()) {
-    std::printf("predict: scene '%s' from %s, MuJoCo plant, %s path\n", first.env.c_str(),
-                first.file.c_str(), opt.direct ? "direct" : "CAN");
-  } else {
-    std::printf("predict: world '%s' from %s, %zu parts, MuJoCo plant, %s path\n%s",
-                world->name.c_str(), world->file.c_str(), world->parts.size(),
-                opt.direct ? "direct" : "CAN", world->describe().c_str());
-  }
+  printPlant(*world, opt);
   if (!runner.setup()) {
     std::printf("predict: the scene cannot be built: %s (%s)\n", runner.progress().result.c_str(),
                 runner.progress().error.c_str());
@@ -165,48 +220,10 @@ int simulateMujoco(const Sequence& seq, const PredictOptions& opt) {
   std::vector<double> boundaries;
   int exit_code = 0;
   for (std::size_t i = 0; i < seq.steps.size(); ++i) {
-    const Step& s = seq.steps[i];
-    const double ts = runner.time() - t0;
-    if (i > 0) boundaries.push_back(ts);
-    const ValidationError e = runner.start(s.task.params);
-    if (!runner.lastChange().empty())
-      std::printf("predict: world %s\n", runner.lastChange().c_str());
-    if (runner.faulted()) {
-      std::printf("predict %zu %s: %s\n", i + 1, s.label.c_str(), runner.faultText().c_str());
-      return 4;
-    }
-    if (!e.ok()) {
-      std::printf("predict %zu %s: start refused (%s: %s); the rest would be flushed\n", i + 1,
-                  s.label.c_str(), toString(e.field), toString(e.reason));
-      exit_code = 1;
-      break;
-    }
-    while (runner.running()) {
-      if (!runner.tick() || !runner.running()) continue;
-      const GcmscStatus& st = runner.status();
-      char line[256];
-      std::snprintf(line, sizeof line, "%.4f,%zu,%u,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n",
-                    runner.time() - t0, i + 1, unsigned(st.cycle), st.contact_force(0),
-                    st.contact_force(1), st.contact_force(2), st.trDel.translation().x() * 1e3,
-                    st.trDel.translation().y() * 1e3, st.trDel.translation().z() * 1e3,
-                    runner.progress().env_final);
-      f << line;
-    }
-    if (runner.faulted()) {
-      std::printf(
-          "predict %zu %s: the simulation diverged (%s)\n", i + 1, s.label.c_str(),
-          runner.faultText().empty() ? runner.finish().error.c_str() : runner.faultText().c_str());
-      return 4;
-    }
-    const GcmscStatus& st = runner.status();
-    std::printf("predict %zu %s: %s after %.2f s (%u cycles), env %.3f %s\n", i + 1,
-                s.label.c_str(), toString(st.result), st.time, unsigned(st.cycle),
-                runner.progress().env_final, runner.progress().env_unit.c_str());
-    if (!(s.accept_mask & uplink::resultBit(st.result))) {
-      std::printf(
-          "predict: step %zu's result is not accepted: the remote would flush the rest and "
-          "hold\n",
-          i + 1);
+    if (i > 0) boundaries.push_back(runner.time() - t0);
+    const StepEnd end = predictStep(runner, seq.steps[i], i, t0, f);
+    if (end == StepEnd::kFail) return 4;
+    if (end == StepEnd::kStop) {
       exit_code = 1;
       break;
     }

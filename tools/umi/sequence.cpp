@@ -180,6 +180,7 @@ class Loader : public taskfile::TomlFileErrors {
       return;
     }
     s.task = *loaded.task;
+    s.scene = *loaded.scene;
     seq.steps.push_back(std::move(s));
   }
 

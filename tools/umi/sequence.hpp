@@ -22,6 +22,7 @@ struct Step {
   std::vector<std::string> overrides;  ///< "dotted.key = value" as written, for display and logs
   std::uint32_t accept_mask = 0;       ///< results that let the sequence continue
   taskfile::Task task;                 ///< loaded with the overrides applied, validated
+  taskfile::Scene scene;               ///< the task file's scene (its simulation's surroundings)
 };
 
 struct Sequence {

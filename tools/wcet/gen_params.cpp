@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const auto r = gcmsc::taskfile::loadFile(argv[i]);
     gcmsc::JointVec<6> q = gcmsc::JointVec<6>::Zero();
-    if (!gcmsc::wcet::sceneStart(*r.task, q)) q.setZero();
+    if (!gcmsc::wcet::sceneStart(*r.task, *r.scene, q)) q.setZero();
     std::printf("  {%.17g, %.17g, %.17g, %.17g, %.17g, %.17g},\n", q(0), q(1), q(2), q(3), q(4),
                 q(5));
   }

@@ -385,8 +385,8 @@ int main(int argc, char** argv) {
       s.name = lr.task->name;
       s.params = lr.task->params;
       // Where host_sim's scene starts the arm; the scenario's posture for a task without one.
-      if (!wcet::sceneStart(*lr.task, s.q0)) s.q0 = scenario::startQ();
-      s.op = lr.task->operator_script;
+      if (!wcet::sceneStart(*lr.task, *lr.scene, s.q0)) s.q0 = scenario::startQ();
+      s.op = lr.scene->operator_script;
       scs.push_back(s);
     }
   }

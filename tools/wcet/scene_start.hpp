@@ -10,13 +10,13 @@
 
 namespace gcmsc::wcet {
 
-inline bool sceneStart(const taskfile::Task& task, JointVec<6>& q) {
+inline bool sceneStart(const taskfile::Task& task, const taskfile::Scene& scene, JointVec<6>& q) {
   sim::EnvOptions o;
   o.task = task.name;
-  o.gripper = task.gripper;
-  for (const auto& kv : task.scene) o.scene[kv.first] = kv.second.value;
+  o.gripper = scene.gripper;
+  for (const auto& kv : scene.values) o.scene[kv.first] = kv.second.value;
   std::string err;
-  const auto env = sim::makeEnv(task.env, o, &err);
+  const auto env = sim::makeEnv(scene.env, o, &err);
   if (!env) return false;
   q = env->startJoints();
   return true;

@@ -104,7 +104,7 @@ void WholeStack(benchmark::State& state, const char* task, bool direct) {
   for (auto _ : state) {
     gcmsc::sim::RunOptions opt;
     opt.direct = direct;
-    const gcmsc::sim::RunResult r = gcmsc::sim::runTask(*loaded.task, opt);
+    const gcmsc::sim::RunResult r = gcmsc::sim::runTask(*gcmsc::sim::simTaskOf(loaded), opt);
     if (!r.started) {
       state.SkipWithError(r.error.c_str());
       return;

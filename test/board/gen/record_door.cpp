@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
     qcmd.push_back(out.q_cmd);
     res.push_back(static_cast<int>(r));
   };
-  const sim::RunResult rr = sim::runTask(*lr.task, opt);
+  const sim::RunResult rr = sim::runTask(*sim::simTaskOf(lr), opt);
   if (static_cast<int>(ins.size()) < n) {
     std::fprintf(stderr, "gcmsc-fw-door-record: only %zu cycles recorded (%s %s)\n", ins.size(),
                  rr.result.c_str(), rr.error.c_str());

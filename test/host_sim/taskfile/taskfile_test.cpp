@@ -160,7 +160,7 @@ TEST(TaskFile, FullFileLoads) {
   LoadResult r = loadString(kFull, "t.toml");
   ASSERT_TRUE(r.ok()) << r.errorText();
   EXPECT_EQ(r.task->name, "full");
-  EXPECT_EQ(r.task->env, "free");
+  EXPECT_EQ(r.scene->env, "free");
   EXPECT_EQ(r.task->notes, "every key");
   EXPECT_TRUE(r.task->params.fusion.dither);
   EXPECT_EQ(r.task->params.dither.ditherWave, gcmsc::DitherWave::kSine);
@@ -179,10 +179,10 @@ TEST(TaskFileScene, NumbersAreKeptWithTheirPlace) {
   LoadResult r =
       loadString(kFull + "\n[scene]\ndoor_open_deg = 30.0\ncard_travel_mm = -2\n", "t.toml");
   ASSERT_TRUE(r.ok()) << r.errorText();
-  ASSERT_EQ(r.task->scene.size(), 2u);
-  EXPECT_DOUBLE_EQ(r.task->scene.at("door_open_deg").value, 30.0);
-  EXPECT_DOUBLE_EQ(r.task->scene.at("card_travel_mm").value, -2.0);
-  EXPECT_GT(r.task->scene.at("card_travel_mm").line, r.task->scene.at("door_open_deg").line);
+  ASSERT_EQ(r.scene->values.size(), 2u);
+  EXPECT_DOUBLE_EQ(r.scene->values.at("door_open_deg").value, 30.0);
+  EXPECT_DOUBLE_EQ(r.scene->values.at("card_travel_mm").value, -2.0);
+  EXPECT_GT(r.scene->values.at("card_travel_mm").line, r.scene->values.at("door_open_deg").line);
 }
 
 TEST(TaskFileScene, ANonNumberIsAnErrorAtItsKey) {
@@ -299,9 +299,9 @@ TEST(TaskFileUnits, Second) {
   EXPECT_DOUBLE_EQ(p.monitor.endTime, 20.0);
   EXPECT_DOUBLE_EQ(p.dither.ditherPeriod(0), 0.5);
   ASSERT_TRUE(r.ok());
-  EXPECT_DOUBLE_EQ(r.task->operator_script.segments[0].t0, 1.0);
-  EXPECT_DOUBLE_EQ(r.task->operator_script.segments[0].t1, 3.0);
-  EXPECT_DOUBLE_EQ(*r.task->operator_script.stop_time, 25.0);
+  EXPECT_DOUBLE_EQ(r.scene->operator_script.segments[0].t0, 1.0);
+  EXPECT_DOUBLE_EQ(r.scene->operator_script.segments[0].t1, 3.0);
+  EXPECT_DOUBLE_EQ(*r.scene->operator_script.stop_time, 25.0);
 }
 
 TEST(TaskFileUnits, NewtonPerSecond) {
@@ -613,7 +613,7 @@ TEST(TaskFileValidate, EveryFieldHasAKey) {
 TEST(TaskFileOperator, OffsetsAreLinearAndAdd) {
   LoadResult r = loadString(kFull, "t.toml");
   ASSERT_TRUE(r.ok()) << r.errorText();
-  const auto& o = r.task->operator_script;
+  const auto& o = r.scene->operator_script;
   ASSERT_EQ(o.segments.size(), 2u);
   EXPECT_EQ(o.segments[0].joint, 5);  // file joint 6 -> index 5
   EXPECT_DOUBLE_EQ(o.segments[0].delta, 30 * kDeg);

@@ -1,0 +1,125 @@
+#include "host_sim/sim/report.hpp"
+
+#include <cmath>
+
+#include "core/geometry/geometry.hpp"
+#include "drivers/devices/fault_names.hpp"
+#include "host_sim/sim/runner.hpp"
+
+namespace gcmsc::sim {
+
+namespace {
+
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+
+void writePose(std::FILE* f, const Transform& t) {
+  const Vec3 p = t.translation() * 1000.0;
+  const Vec3 r = rotationVector(t.linear()) * kRadToDeg;
+  std::fprintf(f, ",%.4f,%.4f,%.4f,%.5f,%.5f,%.5f", p.x(), p.y(), p.z(), r.x(), r.y(), r.z());
+}
+
+}  // namespace
+
+std::string canFaultNames(std::uint32_t bits) {
+  std::string out;
+  for (const auto& n : can::kFaultNames) {
+    if ((bits & n.bit) == 0) continue;
+    if (!out.empty()) out += '+';
+    out += n.name;
+  }
+  return out;
+}
+
+std::string resultJson(const std::string& task_name, const std::string& env, const RunResult& r,
+                       double period_s) {
+  char b[4096];
+  const GcmscStatus& s = r.status;
+  std::snprintf(
+      b, sizeof b,
+      "{\n  \"task\": \"%s\",\n  \"env\": \"%s\",\n  \"result\": \"%s\",\n"
+      "  \"started\": %s,\n  \"error\": \"%s\",\n  \"path\": \"%s\",\n"
+      "  \"can_fault\": \"%s\",\n  \"can_fault_bits\": %u,\n  \"can_frames\": %lu,\n"
+      "  \"can_cycles\": %u,\n  \"exec_state\": \"%s\",\n  \"stop_cause\": \"%s\",\n"
+      "  \"stop_frame\": %llu,\n  \"cartesian_period_ms\": %.0f,\n"
+      "  \"t_end_s\": %.3f,\n  \"env_unit\": \"%s\",\n  \"env_start\": %.4f,\n"
+      "  \"env_final\": %.4f,\n  \"env_max\": %.4f,\n  \"env_min\": %.4f,\n"
+      "  \"max_force_vel_mm_s\": %.4f,\n  \"max_abs_force_z_n\": %.4f,\n"
+      "  \"final_force_z_n\": %.4f,\n  \"monitors\": {\n    \"trdel_p_mm\": %.4f,\n"
+      "    \"trdel_angle_deg\": %.4f,\n    \"contact_force_n\": %.4f,\n"
+      "    \"contact_torque_nmm\": %.4f,\n    \"nearest_monitor\": \"%s\",\n"
+      "    \"nearest_ratio\": %.4f,\n    \"conditions_met\": %u,\n    \"window_full\": %s\n  },\n"
+      "  \"cycles\": %u,\n  \"sim_s\": %.3f,\n  \"wall_s\": %.3f,\n  \"speed_x_real_time\": "
+      "%.1f\n}\n",
+      task_name.c_str(), env.c_str(), r.result.c_str(), r.started ? "true" : "false",
+      r.error.c_str(), r.path.c_str(), r.can_fault.c_str(), static_cast<unsigned>(r.can_fault_bits),
+      r.can_frames, static_cast<unsigned>(r.can_cycles), r.exec_state.c_str(), r.stop_cause.c_str(),
+      static_cast<unsigned long long>(r.stop_frame), period_s * 1000.0, r.t_end_s,
+      r.env_unit.c_str(), r.env_start, r.env_final, r.env_max, r.env_min, r.max_force_vel_mm_s,
+      r.max_abs_force_z_n, r.final_force_z_n, r.trdel_p_mm, r.trdel_angle_deg,
+      s.contact_force.head<3>().norm(), s.contact_force.tail<3>().norm() * 1000.0,
+      toString(s.nearest_monitor), s.nearest_ratio, static_cast<unsigned>(s.conditions_met),
+      s.window_full ? "true" : "false", r.cycles, r.sim_s, r.wall_s,
+      r.wall_s > 0 ? r.sim_s / r.wall_s : 0.0);
+  return b;
+}
+
+void writeResult(const std::string& dir, const std::string& json) {
+  if (dir.empty()) return;
+  std::FILE* f = std::fopen((dir + "/result.json").c_str(), "w");
+  if (f) {
+    std::fputs(json.c_str(), f);
+    std::fclose(f);
+  }
+}
+
+void CsvLog::open(const std::string& dir) {
+  close();
+  f_ = std::fopen((dir + "/log.csv").c_str(), "w");
+}
+
+void CsvLog::close() {
+  if (f_) std::fclose(f_);
+  f_ = nullptr;
+}
+
+void CsvLog::beginPrimitive(const Transform& tr_nom, const Transform& tr_force) {
+  tr_nom_ = tr_nom;
+  tr_force_ = tr_force;
+  first_ = true;
+  if (f_ && !header_) {
+    header_ = true;
+    std::fprintf(f_,
+                 "t,segment,cmd_x,cmd_y,cmd_z,cmd_rx,cmd_ry,cmd_rz,meas_x,meas_y,meas_z,meas_rx,"
+                 "meas_ry,meas_rz,trdel_x,trdel_y,trdel_z,trdel_rx,trdel_ry,trdel_rz,fx,fy,fz,mx,"
+                 "my,mz,q1,q2,q3,q4,q5,q6,env,force_dx,force_dy,force_dz,nom_rot,force_rot\n");
+  }
+}
+
+void CsvLog::row(const CycleRow& r) {
+  const GcmscOutputs& out = *r.out;
+  const Transform force_meas = r.tn_meas * tr_nom_ * tr_force_;
+  const Transform nom_cmd = out.trTn * tr_nom_;
+  if (first_) {
+    first_ = false;
+    force0_ = force_meas;
+    nom0_ = nom_cmd;
+  }
+  if (!f_) return;
+  std::fprintf(f_, "%.4f,%s", r.t, toString(out.segment));
+  writePose(f_, out.trTn);
+  writePose(f_, r.tn_meas);
+  writePose(f_, out.trDel);
+  const Vec6& w = out.contact_force;
+  std::fprintf(f_, ",%.4f,%.4f,%.4f,%.3f,%.3f,%.3f", w(0), w(1), w(2), w(3) * 1000.0, w(4) * 1000.0,
+               w(5) * 1000.0);
+  for (int i = 0; i < 6; ++i) std::fprintf(f_, ",%.5f", r.q(i) * kRadToDeg);
+  const Vec3 dp =
+      force0_.linear().transpose() * (force_meas.translation() - force0_.translation()) * 1000.0;
+  const Mat3 rn = nom0_.linear().transpose() * nom_cmd.linear();
+  const Mat3 rf = nom0_.linear().transpose() * (r.tn_meas * tr_nom_).linear();
+  std::fprintf(f_, ",%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", r.env, dp.x(), dp.y(), dp.z(),
+               std::atan2(rn(1, 0), rn(0, 0)) * kRadToDeg,
+               std::atan2(rf(1, 0), rf(0, 0)) * kRadToDeg);
+}
+
+}  // namespace gcmsc::sim

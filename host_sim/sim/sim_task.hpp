@@ -1,0 +1,31 @@
+// A task file as host_sim runs it: the primitive's parameter set and the scene around it.
+#pragma once
+
+#include <optional>
+
+#include "host_sim/envs/envs.hpp"
+#include "host_sim/taskfile/taskfile.hpp"
+
+namespace gcmsc::sim {
+
+struct SimTask {
+  taskfile::Task task;    ///< name, parameter set
+  taskfile::Scene scene;  ///< env, [scene], gripper, [operator]
+};
+
+/// Both parts of a loaded file (nullopt when it did not load).
+inline std::optional<SimTask> simTaskOf(const taskfile::LoadResult& l) {
+  if (!l.ok()) return std::nullopt;
+  return SimTask{*l.task, *l.scene};
+}
+
+/// The options makeEnv builds the scene from.
+inline EnvOptions envOptionsOf(const taskfile::Task& task, const taskfile::Scene& scene) {
+  EnvOptions eo;
+  eo.task = task.name;
+  eo.gripper = scene.gripper;
+  for (const auto& kv : scene.values) eo.scene[kv.first] = kv.second.value;
+  return eo;
+}
+
+}  // namespace gcmsc::sim
