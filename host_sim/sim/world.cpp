@@ -95,73 +95,95 @@ class WorldLoader : public taskfile::TomlFileErrors {
     if (!parts || parts->empty()) error("no [[part]] entries: a world has at least one scene");
     if (parts) {
       for (auto&& n : *parts) {
-        const auto* t = n.as_table();
-        if (!t) {
-          error(n, "[[part]] must be a table");
-          continue;
-        }
-        const std::size_t k = w.parts.size();
-        if (!checkKeys(*t, {"name", "scene", "gripper", "operator", "notes"}, "part")) continue;
         WorldPart p;
-        const auto* nm = t->get_as<std::string>("name");
-        p.name = nm ? nm->get() : "part " + std::to_string(k + 1);
-        const std::string label = "part " + std::to_string(k + 1) + " (" + p.name + ")";
-        if (const auto* sc = t->get_as<std::string>("scene")) {
-          p.scene = task(*sc, sc->get(), dir, (label + ": scene").c_str());
-          if (!p.scene) continue;
-          const taskfile::Scene& scene = p.scene->scene;
-          p.gripper = scene.gripper;
-          // Built once without MuJoCo: a bad [scene] key or value is reported here.
-          std::string err;
-          const auto env = makeEnv(scene.env, envOptionsOf(p.scene->task, scene), &err);
-          if (!env) {
-            error(*sc, label + ": scene '" + scene.env + "': " + err);
-            continue;
-          }
-          if (k > 0 && !env->placeableAtArm()) {
-            error(*sc, label + ": scene '" + scene.env +
-                           "' cannot follow another scene (its force laws use world-fixed "
-                           "geometry, so it cannot be built around a carried-over arm); it can "
-                           "only be the first part's");
-            continue;
-          }
-        } else if (t->get("scene")) {
-          error(*t->get("scene"), label + ": scene: a task file name (\"file.toml\")");
-          continue;
-        } else if (k == 0) {
-          error(n, label + ": the first part needs `scene = \"TASK.toml\"` (where the arm starts)");
-          continue;
-        }
-        if (const auto* g = t->get("gripper")) {
-          const auto* gs = g->as_string();
-          if (!gs || (gs->get() != "none" && gs->get() != "close" && gs->get() != "open")) {
-            error(*g, label + ": gripper: one of \"none\", \"close\", \"open\"");
-            continue;
-          }
-          p.gripper = gs->get();
-        }
-        if (const auto* o = t->get("operator")) {
-          const auto* os = o->as_string();
-          if (!os) {
-            error(*o, label + ": operator: a task file name (\"file.toml\")");
-            continue;
-          }
-          const auto ot = task(*o, os->get(), dir, (label + ": operator").c_str());
-          if (!ot) continue;
-          const taskfile::Scene& os_scene = ot->scene;
-          if (os_scene.operator_script.segments.empty() && !os_scene.operator_script.stop_time) {
-            error(*o, label + ": operator: " + os_scene.file + " has no [operator] script");
-            continue;
-          }
-          p.op = os_scene.operator_script;
-          p.operator_file = os_scene.file;
-        }
-        w.parts.push_back(std::move(p));
+        if (readPart(n, w.parts.size(), dir, p)) w.parts.push_back(std::move(p));
       }
     }
     res.errors = errors;
     if (errors.empty()) res.world = std::move(w);
     return res;
+  }
+
+ private:
+  /// One [[part]] n, the k-th (0-based), into p; false (error reported) if it is not valid.
+  bool readPart(const toml::node& n, std::size_t k, const fs::path& dir, WorldPart& p) {
+    const auto* t = n.as_table();
+    if (!t) {
+      error(n, "[[part]] must be a table");
+      return false;
+    }
+    if (!checkKeys(*t, {"name", "scene", "gripper", "operator", "notes"}, "part")) return false;
+    const auto* nm = t->get_as<std::string>("name");
+    p.name = nm ? nm->get() : "part " + std::to_string(k + 1);
+    const std::string label = "part " + std::to_string(k + 1) + " (" + p.name + ")";
+    return readScene(n, *t, k, label, dir, p) && readGripper(*t, label, p) &&
+           readOperator(*t, label, dir, p);
+  }
+
+  // The part's scene (required for the first part), built once without MuJoCo so that a bad
+  // [scene] key or value is reported here.
+  bool readScene(const toml::node& n, const toml::table& t, std::size_t k, const std::string& label,
+                 const fs::path& dir, WorldPart& p) {
+    if (const auto* sc = t.get_as<std::string>("scene")) {
+      p.scene = task(*sc, sc->get(), dir, (label + ": scene").c_str());
+      if (!p.scene) return false;
+      const taskfile::Scene& scene = p.scene->scene;
+      p.gripper = scene.gripper;
+      std::string err;
+      const auto env = makeEnv(scene.env, envOptionsOf(p.scene->task, scene), &err);
+      if (!env) {
+        error(*sc, label + ": scene '" + scene.env + "': " + err);
+        return false;
+      }
+      if (k > 0 && !env->placeableAtArm()) {
+        error(*sc, label + ": scene '" + scene.env +
+                       "' cannot follow another scene (its force laws use world-fixed "
+                       "geometry, so it cannot be built around a carried-over arm); it can "
+                       "only be the first part's");
+        return false;
+      }
+    } else if (t.get("scene")) {
+      error(*t.get("scene"), label + ": scene: a task file name (\"file.toml\")");
+      return false;
+    } else if (k == 0) {
+      error(n, label + ": the first part needs `scene = \"TASK.toml\"` (where the arm starts)");
+      return false;
+    }
+    return true;
+  }
+
+  bool readGripper(const toml::table& t, const std::string& label, WorldPart& p) {
+    if (const auto* g = t.get("gripper")) {
+      const auto* gs = g->as_string();
+      if (!gs || (gs->get() != "none" && gs->get() != "close" && gs->get() != "open")) {
+        error(*g, label + ": gripper: one of \"none\", \"close\", \"open\"");
+        return false;
+      }
+      p.gripper = gs->get();
+    }
+    return true;
+  }
+
+  // The operator script of another task file.
+  bool readOperator(const toml::table& t, const std::string& label, const fs::path& dir,
+                    WorldPart& p) {
+    if (const auto* o = t.get("operator")) {
+      const auto* os = o->as_string();
+      if (!os) {
+        error(*o, label + ": operator: a task file name (\"file.toml\")");
+        return false;
+      }
+      const auto ot = task(*o, os->get(), dir, (label + ": operator").c_str());
+      if (!ot) return false;
+      const taskfile::Scene& os_scene = ot->scene;
+      if (os_scene.operator_script.segments.empty() && !os_scene.operator_script.stop_time) {
+        error(*o, label + ": operator: " + os_scene.file + " has no [operator] script");
+        return false;
+      }
+      p.op = os_scene.operator_script;
+      p.operator_file = os_scene.file;
+    }
+    return true;
   }
 };
 
