@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The nm half of the no-heap/no-exceptions proof (STYLE.md rule 7): fails when an object or ELF
 # defines or references any of the given symbols (allocators, operator new/delete, the exception
-# allocator and thrower). The link-time half is -Wl,--wrap=... in mk/cross.mk.
+# allocator and thrower). The link-time half is -Wl,--wrap=... in mk/cross-rules.mk.
 #   check_noheap.sh [--nm NM] FILE SYMBOL...
 set -euo pipefail
 nm_tool=nm

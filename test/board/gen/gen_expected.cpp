@@ -1,5 +1,5 @@
 // Host program: writes the expected outputs of the firmware self-test's kinematics cases as a
-// C++ include (the firmware compares its own results with these). Run by mk/cross.mk.
+// C++ include (the firmware compares its own results with these). Run by test/board/module.mk.
 #include <cstdio>
 
 #include "executive/scenario.hpp"
