@@ -55,7 +55,7 @@ struct RunOptions {
   /// An arm carried over from another scene (a world's scene change, world.hpp): the arm starts
   /// at these joints [rad] instead of the scene's start posture, and the scene's world bodies
   /// are placed relative to the arm's T6 there exactly as they are to T6 at the scene's own
-  /// start posture (a simulation convenience: host_sim/envs/README.md, "Worlds"). Refused
+  /// start posture (a simulation convenience: host_sim/envs/worlds.md). Refused
   /// (env_unavailable) for a scene that is not TaskEnv::placeableAtArm().
   std::optional<JointVec<6>> start_q;
 };

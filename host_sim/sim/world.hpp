@@ -3,7 +3,7 @@
 // sets (docs/uplink.md: a real board has no scenes and no scripts), so what surrounds the
 // simulated arm is the remote's own configuration: `gcmsc-sim --remote --world FILE`; the local
 // site's prediction (`gcmsc-umi simulate --world FILE`) runs the same description. Schema and
-// model choices: host_sim/envs/README.md, "Worlds".
+// model choices: host_sim/envs/worlds.md.
 //
 // Part k of the world belongs to the k-th primitive the remote starts (1, 2, ...: every start
 // that Gcmsc::start accepts); primitives beyond the last part run as the last part (its scene

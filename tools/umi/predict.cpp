@@ -103,7 +103,7 @@ std::optional<sim::World> worldFor(const Sequence& seq, const PredictOptions& op
       std::fprintf(stderr,
                    "gcmsc-umi simulate: step %zu (%s) is a task of env '%s', the scene is '%s' "
                    "(%s): one remote site has one scene unless it runs a world description "
-                   "(--world, host_sim/envs/README.md \"Worlds\")\n",
+                   "(--world, host_sim/envs/worlds.md)\n",
                    i + 1, seq.steps[i].label.c_str(), seq.steps[i].scene.env.c_str(),
                    scene->scene.env.c_str(), scene->scene.file.c_str());
       return std::nullopt;
