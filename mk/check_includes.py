@@ -27,9 +27,9 @@ GUARDED = [
     (r"^linux/can", ["drivers/socketcan", "test"]),
     (r"^mujoco/", ["host_sim/plant", "test"]),
     (r"^toml\+\+/", ["host_sim", "tools", "test"]),
-    (r"^sodium", ["drivers/uplink", "host_sim/uplink", "board/linux", "test"]),
+    (r"^sodium", ["drivers/uplink", "test"]),
     (r"^(sys/|unistd\.h|netinet/|arpa/|poll\.h|fcntl\.h|sched\.h|time\.h|pthread\.h|net/)",
-     ["drivers/socketcan", "drivers/uplink", "board/linux", "host_sim", "tools", "test"]),
+     ["drivers/socketcan", "drivers/uplink", "board/linux", "tools", "test"]),
 ]
 SOURCE = re.compile(r"\.(c|cc|cpp|h|hpp|inc)$")
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')

@@ -19,7 +19,7 @@
 //    scenario (executive/scenario.hpp), for qemu-user (no AF_CAN there).
 //
 //  - --uplink PORT --key1 FILE [--key2 FILE] (without --can): the remote site of the uplink
-//    (board/linux/uplink.hpp, docs/uplink.md): core's RemoteSite, the same code as in
+//    (board/linux/primitive_host.hpp, docs/uplink.md): core's RemoteSite, the same code as in
 //    gcmsc-sim --remote, serves the stations' authenticated commands in the command task; the
 //    primitives they start run on the perfect plant with a zero, valid wrench and a still hand
 //    controller from the kinematic plant's home posture (host_sim/uplink/kinematic_plant.hpp),
@@ -49,11 +49,13 @@
 #include "executive/scenario.hpp"
 #include "board/linux/can_arm.hpp"
 #include "board/linux/move_task.hpp"
-#include "board/linux/uplink.hpp"
+#include "board/linux/primitive_host.hpp"
 #include "board/linux/port/emergency.hpp"
 #include "core/arm/kinematics.hpp"
 #include "core/arm/puma560.hpp"
 #include "core/servo/joint_servo.hpp"
+#include "drivers/uplink/sodium_mac.hpp"
+#include "drivers/uplink/udp_port.hpp"
 
 namespace gcmsc::board {
 namespace {
@@ -147,8 +149,9 @@ struct App {
 };
 
 App g_app;  // the card's one application instance (static, no heap)
-BoardMac g_mac1, g_mac2;
-BoardUdpPort g_uplink_port;
+uplink::SodiumMac g_mac1, g_mac2;
+uplink::UdpSocket g_uplink_socket;
+uplink::UdpRemotePort g_uplink_port{g_uplink_socket};
 BoardPrimitiveHost g_uplink_host{g_app.prim, g_app.q};
 // The remote site's static storage (about 200 kB): constructed once for the warm-up, destroyed,
 // then constructed again for service (placement new: no heap).
@@ -333,9 +336,7 @@ void uplinkCommands(App* a) {
   static std::uint8_t buf[uplink::kMaxFrame + 64];
   for (int i = 0; i < kUplinkDatagramsPerFrame; ++i) {
     sockaddr_in from{};
-    socklen_t len = sizeof from;
-    const ssize_t n =
-        recvfrom(g_uplink_port.fd(), buf, sizeof buf, 0, reinterpret_cast<sockaddr*>(&from), &len);
+    const long n = g_uplink_socket.receive(buf, sizeof buf, from, 0.0);
     if (n < 0) break;
     gcmsc_uplink_b_rx();
     std::uint8_t src = 0;
@@ -735,22 +736,24 @@ int main(int argc, char** argv) {
   if (a.opt.uplink_port != 0) {
     // The remote site (about 200 kB, static). Packet numbers start above anything sent before
     // under the same keys: the wall clock in microseconds (docs/uplink.md, "Known limit").
-    const char* why = "";
-    if (!sodiumReady()) {
+    if (!gcmsc::uplink::sodiumInit()) {
       std::fprintf(stderr, "gcmsc-board: libsodium cannot be initialised\n");
       return 1;
     }
-    if (!g_mac1.loadKeyFile(a.opt.key1, &why)) {
-      std::fprintf(stderr, "gcmsc-board: --key1 %s: %s\n", a.opt.key1, why);
+    if (const gcmsc::uplink::KeyResult k = g_mac1.loadKeyFile(a.opt.key1); !k.ok()) {
+      std::fprintf(stderr, "gcmsc-board: --key1 %s: %s\n", a.opt.key1,
+                   gcmsc::uplink::toString(k.status));
       return 1;
     }
     if (a.opt.key2 == nullptr) {
-      g_mac2.randomKey();  // station 2 cannot talk
-    } else if (!g_mac2.loadKeyFile(a.opt.key2, &why)) {
-      std::fprintf(stderr, "gcmsc-board: --key2 %s: %s\n", a.opt.key2, why);
+      g_mac2.setKey(gcmsc::uplink::randomKey());  // station 2 cannot talk
+    } else if (const gcmsc::uplink::KeyResult k = g_mac2.loadKeyFile(a.opt.key2); !k.ok()) {
+      std::fprintf(stderr, "gcmsc-board: --key2 %s: %s\n", a.opt.key2,
+                   gcmsc::uplink::toString(k.status));
       return 1;
     }
-    if (!g_uplink_port.open(a.opt.uplink_port)) {
+    if (g_uplink_socket.open(gcmsc::uplink::loopbackAddress(
+            static_cast<std::uint16_t>(a.opt.uplink_port))) != gcmsc::uplink::UdpStatus::kOk) {
       std::fprintf(stderr, "gcmsc-board: uplink port %d: %s\n", a.opt.uplink_port,
                    std::strerror(errno));
       return 1;

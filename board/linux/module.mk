@@ -5,16 +5,17 @@
 # program (core calls its assert hook).
 SRCS_linuxport := $(sort $(wildcard board/linux/port/*.cpp))
 DEPS_linuxport :=
-$(foreach l,core candrv socketcan devemu executive linuxport,$(eval $(call a64_library,$(l))))
+$(foreach l,core candrv socketcan uplinkport devemu executive linuxport,$(eval $(call a64_library,$(l))))
 
-# The uplink's MAC on the card: libsodium, Debian libsodium-dev:arm64.
+# The uplink's MAC on the card (drivers/uplink): libsodium, Debian libsodium-dev:arm64, linked
+# statically by every aarch64 program that links uplinkport.
 A64_SODIUM_LIB := /usr/lib/aarch64-linux-gnu/libsodium.a
 
 # The no-heap proof for the card: glibc's own start-up uses malloc, so the C allocator check is
 # made on a relocatable link of every project object in the binary; operator new/delete and the
 # exception allocator are wrapped and checked on the final static ELF as well.
 A64_BOARD_SRCS := $(sort $(wildcard board/linux/*.cpp))
-A64_BOARD_DEPS := executive socketcan
+A64_BOARD_DEPS := executive socketcan uplinkport
 A64_BOARD_BIN := $(A64)/bin/gcmsc-board
 $(A64)/noheap/board-objs.o: $(call a64_obj,$(A64_BOARD_SRCS)) $(call a64_archives,$(A64_BOARD_DEPS))
 	@mkdir -p $(@D)

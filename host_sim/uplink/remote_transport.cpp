@@ -5,6 +5,10 @@
 #include <csignal>
 #include <cstdio>
 
+#include "drivers/uplink/sodium_mac.hpp"
+#include "drivers/uplink/udp_port.hpp"
+#include "host_sim/uplink/port_text.hpp"
+
 namespace gcmsc::uplink::host {
 namespace {
 
@@ -57,10 +61,10 @@ bool RemoteTransport::open(const RemoteTransportConfig& c, std::string& err) {
   if (!k1) return false;
   // Without a second station key, station 2 gets a random key nobody knows (it cannot talk).
   const std::optional<Key> k2 =
-      c.key2.empty() ? std::optional<Key>(generateKey()) : loadKeyFile(c.key2, err);
+      c.key2.empty() ? std::optional<Key>(randomKey()) : loadKeyFile(c.key2, err);
   if (!k2) return false;
   const auto addr = parseAddress(c.listen, err);
-  if (!addr || !impl_->sock.open(*addr, err)) return false;
+  if (!addr || !openSocket(impl_->sock, *addr, err)) return false;
   impl_->addr = *addr;
   impl_->m1.emplace(*k1);
   impl_->m2.emplace(*k2);
@@ -91,7 +95,7 @@ DatagramPort& RemoteTransport::port() {
 
 bool RemoteTransport::receive(double now, double timeout_wall) {
   sockaddr_in from{};
-  const long n = impl_->sock.recvFrom(impl_->buf, sizeof impl_->buf, from, timeout_wall);
+  const long n = impl_->sock.receive(impl_->buf, sizeof impl_->buf, from, timeout_wall);
   if (n < 0) return false;
   std::uint8_t src = 0;
   impl_->port->now = now;

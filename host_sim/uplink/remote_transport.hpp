@@ -5,8 +5,6 @@
 // site().tick(now, host, port()) once per Cartesian cycle.
 #pragma once
 
-#include <netinet/in.h>
-
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -14,8 +12,6 @@
 #include <vector>
 
 #include "core/uplink/remote_site.hpp"
-#include "host_sim/uplink/sodium_mac.hpp"
-#include "host_sim/uplink/udp.hpp"
 #include "host_sim/linkemu/link_emu.hpp"
 
 namespace gcmsc::uplink::host {

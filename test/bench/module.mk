@@ -12,5 +12,5 @@ BENCH_BINS += $(BENCH_PLANT)
 # gcmsc_uplink_bench: the remote site's work per stage for one start command (MAC, decode,
 # validate, Gcmsc::start, replies, RemoteSite per call).
 BENCH_UPLINK := $(HOST)/bench/gcmsc_uplink_bench
-$(eval $(call host_program,$(BENCH_UPLINK),test/bench/uplink/uplink_bench.cpp,taskfile uplink_host,$(BENCH_LIBS)))
+$(eval $(call host_program,$(BENCH_UPLINK),test/bench/uplink/uplink_bench.cpp,taskfile uplinkport,$(BENCH_LIBS)))
 BENCH_BINS += $(BENCH_UPLINK)

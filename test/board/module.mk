@@ -24,5 +24,5 @@ $(eval $(call a64_program,$(A64_EMU_BIN),$(sort $(wildcard test/board/emu/*.cpp)
 # A minimal uplink station beside the card for board_vcan_test.sh's uplink run (gcmsc-umi
 # cannot run in the emulated card).
 A64_STATION_BIN := $(A64)/bin/gcmsc-uplink-station
-$(eval $(call a64_program,$(A64_STATION_BIN),test/board/station/uplink_station.cpp board/linux/uplink.cpp,executive,$(A64_SODIUM_LIB)))
+$(eval $(call a64_program,$(A64_STATION_BIN),test/board/station/uplink_station.cpp,executive uplinkport,$(A64_SODIUM_LIB)))
 test: $(A64_EMU_BIN) $(A64_STATION_BIN) $(A64_TESTS)

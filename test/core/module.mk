@@ -2,8 +2,9 @@
 # subfolder, so that one suite's compile error does not hide the others' results. A suite links
 # core and TEST_DEPS_<sub> (more libraries).
 CORE_TEST_SUBDIRS := $(sort $(patsubst test/core/%/,%,$(dir $(wildcard test/core/*/*_test.cpp))))
-# uplink: the wire, link and remote-site tests run over the host's MAC and link emulator.
-TEST_DEPS_uplink := uplink_host linkemu
+# uplink: the wire, link and remote-site tests run over the uplink's MAC port and the link
+# emulator.
+TEST_DEPS_uplink := uplinkport linkemu
 define core_test_suite
 $(eval $(call host_program,$(HOST)/test/core_$(1)_tests,$(wildcard test/core/$(1)/*.cpp),core $(TEST_DEPS_$(1)),$(KDL_LIBS) $(GTEST_LIBS)))
 TEST_BINS += $(HOST)/test/core_$(1)_tests
@@ -26,7 +27,7 @@ $(foreach s,$(A64_CORE_SUITES),$(eval $(call a64_test,$(A64)/test/core_$(s)_test
 FUZZ_CXX ?= clang++
 UPLINK_FUZZ := $(HOST)/fuzz/uplink_fuzz
 UPLINK_FUZZ_SRCS := test/core/uplink/fuzz/uplink_fuzz.cpp $(sort $(wildcard core/uplink/*.cpp)) \
-  core/gcmsc/validate.cpp core/geometry/geometry.cpp host_sim/uplink/sodium_mac.cpp \
+  core/gcmsc/validate.cpp core/geometry/geometry.cpp drivers/uplink/sodium_mac.cpp \
   host_sim/port/assert_host.cpp
 $(UPLINK_FUZZ): $(UPLINK_FUZZ_SRCS) $(wildcard core/uplink/*.hpp) core/gcmsc/params.hpp
 	@mkdir -p $(@D)

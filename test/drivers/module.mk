@@ -1,9 +1,11 @@
-# test/drivers: drivers_tests (the codecs against docs/can/gcmsc.dbc), the SocketCAN test under a
-# real kernel (test/drivers/qemu) and the CAN decoders' libFuzzer target.
-DRIVERS_TEST_SRCS := $(sort $(wildcard test/drivers/*_test.cpp))
+# test/drivers: drivers_tests (the codecs against docs/can/gcmsc.dbc; the uplink's UDP and MAC
+# port on 127.0.0.1, test/drivers/uplink), the SocketCAN test under a real kernel
+# (test/drivers/qemu) and the CAN decoders' libFuzzer target.
+DRIVERS_TEST_SRCS := $(sort $(wildcard test/drivers/*_test.cpp test/drivers/uplink/*_test.cpp))
 DRIVERS_TEST_BIN := $(HOST)/test/drivers_tests
 $(call host_obj,$(DRIVERS_TEST_SRCS)): FLAGS_test += -DGCMSC_SOURCE_DIR='"$(CURDIR)"'
-$(eval $(call host_program,$(DRIVERS_TEST_BIN),$(DRIVERS_TEST_SRCS),candrv,$(GTEST_LIBS)))
+# linkemu: the loopback test sends the station's uplink through the link emulator.
+$(eval $(call host_program,$(DRIVERS_TEST_BIN),$(DRIVERS_TEST_SRCS),candrv uplinkport linkemu,$(GTEST_LIBS)))
 TEST_BINS += $(DRIVERS_TEST_BIN)
 
 # The static SocketCAN test program for the qemu guest (test/drivers/qemu/socketcan_qemu_test.sh).

@@ -40,7 +40,7 @@
 #include <string>
 #include <vector>
 
-#include "host_sim/uplink/sodium_mac.hpp"
+#include "host_sim/uplink/port_text.hpp"
 #include "tools/umi/predict.hpp"
 #include "tools/umi/session.hpp"
 #include "tools/umi/sequence.hpp"
@@ -121,13 +121,13 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "gcmsc-umi: %s exists; not overwritten\n", argv[2]);
       return 2;
     }
-    if (!uplink::host::sodiumInit()) return 2;
+    if (!uplink::sodiumInit()) return 2;
     std::ofstream f(argv[2]);
     if (!f) {
       std::fprintf(stderr, "gcmsc-umi: cannot write %s\n", argv[2]);
       return 2;
     }
-    f << uplink::host::toHex(uplink::host::generateKey()) << "\n";
+    f << uplink::host::toHex(uplink::randomKey()) << "\n";
     chmod(argv[2], 0600);
     std::printf("wrote %s (share it with the remote site over a trusted channel)\n", argv[2]);
     return 0;

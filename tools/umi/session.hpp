@@ -14,8 +14,6 @@
 
 #include "core/uplink/messages.hpp"
 #include "core/uplink/station.hpp"
-#include "host_sim/uplink/sodium_mac.hpp"
-#include "host_sim/uplink/udp.hpp"
 #include "host_sim/linkemu/link_emu.hpp"
 #include "tools/umi/sequence.hpp"
 

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "host_sim/uplink/port_text.hpp"
 #include "tools/umi/session.hpp"
 
 namespace gcmsc::umi {
@@ -131,7 +132,7 @@ void StationLink::EmuPort::send(std::uint8_t dst, const std::uint8_t* d, std::si
 bool StationLink::open(const SendOptions& opt) {
   opt_ = &opt;
   std::string err;
-  if (!host::sodiumInit()) {
+  if (!sodiumInit()) {
     std::fprintf(stderr, "gcmsc-umi: libsodium cannot be initialised\n");
     return false;
   }
@@ -150,8 +151,8 @@ bool StationLink::open(const SendOptions& opt) {
     std::fprintf(stderr, "gcmsc-umi: link emulation: %s\n", e.c_str());
     return false;
   }
-  sock_ = std::make_unique<host::UdpSocket>();
-  if (!sock_->open(*bind, err)) {
+  sock_ = std::make_unique<UdpSocket>();
+  if (!host::openSocket(*sock_, *bind, err)) {
     std::fprintf(stderr, "gcmsc-umi: %s\n", err.c_str());
     return false;
   }
@@ -159,7 +160,7 @@ bool StationLink::open(const SendOptions& opt) {
     std::fprintf(stderr, "gcmsc-umi: cannot write session log %s\n", opt.log_file.c_str());
     return false;
   }
-  mac_ = std::make_unique<host::SodiumMac>(*key);
+  mac_ = std::make_unique<SodiumMac>(*key);
   // Retransmit above the emulated round trip; declare the link lost well above it.
   LinkConfig lc;
   const auto& e = opt.emu;
@@ -181,7 +182,7 @@ bool StationLink::open(const SendOptions& opt) {
   // waits for a link that is not coming back.
   reconnect_wait_ = opt.reconnect_wait >= 0 ? opt.reconnect_wait : link_timeout_ + lc.rto + rtt;
   st_ = std::make_unique<Station>(opt.station, *mac_, lc, first_packet);
-  direct_ = std::make_unique<host::UdpStationPort>(*sock_, *remote);
+  direct_ = std::make_unique<UdpStationPort>(*sock_, *remote);
   emulate_ = linkemu::impairs(e);
   linkemu::LinkEmuConfig upc = e, downc = e;
   downc.seed = e.seed + 7919;  // each direction its own random stream
@@ -208,7 +209,7 @@ void StationLink::exchange(double t, double wait_s, const std::function<void(con
   }
   std::uint8_t buf[kMaxFrame + 64];
   sockaddr_in from{};
-  const long n = sock_->recvFrom(buf, sizeof buf, from, wait_s);
+  const long n = sock_->receive(buf, sizeof buf, from, wait_s);
   auto handle = [&](const std::uint8_t* d, std::size_t len) {
     Message m;
     bool got = false;

@@ -16,8 +16,8 @@
 
 #include "core/uplink/messages.hpp"
 #include "core/uplink/station.hpp"
-#include "host_sim/uplink/sodium_mac.hpp"
-#include "host_sim/uplink/udp.hpp"
+#include "drivers/uplink/sodium_mac.hpp"
+#include "drivers/uplink/udp_port.hpp"
 #include "host_sim/linkemu/link_emu.hpp"
 
 namespace gcmsc::umi {
@@ -107,9 +107,9 @@ class StationLink {
 
  private:
   const SendOptions* opt_ = nullptr;
-  std::unique_ptr<uplink::host::SodiumMac> mac_;
-  std::unique_ptr<uplink::host::UdpSocket> sock_;
-  std::unique_ptr<uplink::host::UdpStationPort> direct_;
+  std::unique_ptr<uplink::SodiumMac> mac_;
+  std::unique_ptr<uplink::UdpSocket> sock_;
+  std::unique_ptr<uplink::UdpStationPort> direct_;
   std::unique_ptr<uplink::Station> st_;
   std::unique_ptr<linkemu::LinkEmu> up_, down_;
   struct EmuPort final : uplink::DatagramPort {

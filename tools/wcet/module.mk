@@ -27,7 +27,7 @@ $(eval $(call a64_program,$(WCET_A64_BIN),$(WCET_A64_SRCS),executive))
 # The uplink's remote site per stage and per call in aarch64 instructions
 # (test/board/uplink_a64_insn_test.sh): core's RemoteSite with the card's MAC.
 UPLINK_A64_BIN := $(A64)/bin/gcmsc-uplink-a64
-$(eval $(call a64_program,$(UPLINK_A64_BIN),tools/wcet/uplink_a64.cpp board/linux/uplink.cpp,executive,$(A64_SODIUM_LIB)))
+$(eval $(call a64_program,$(UPLINK_A64_BIN),tools/wcet/uplink_a64.cpp,executive uplinkport,$(A64_SODIUM_LIB)))
 
 .PHONY: wcet
 wcet: $(FW_ELF) $(WCET_HOST_BIN) $(WCET_A64_BIN) $(WCET_PLUGIN)

@@ -1,7 +1,7 @@
 // gcmsc-uplink-a64: the remote site's work per stage and per call on aarch64, in instructions
 // (qemu-aarch64 with the TCG plugin tools/wcet/insn_plugin.c between the marker functions below;
 // test/board/uplink_a64_insn_test.sh). The card's code: core's RemoteSite and codec, the card's
-// MAC (board/linux/uplink.cpp: libsodium crypto_auth, linked statically), the firmware's
+// MAC (drivers/uplink: libsodium crypto_auth, linked statically), the firmware's
 // all-sources parameter set (executive/scenario.hpp) from its start posture.
 // INSTRUCTIONS, NOT CYCLES.
 //
@@ -26,12 +26,12 @@
 #include <new>
 
 #include "executive/scenario.hpp"
-#include "board/linux/uplink.hpp"
 #include "core/arm/puma560.hpp"
 #include "core/gcmsc/gcmsc.hpp"
 #include "core/uplink/messages.hpp"
 #include "core/uplink/remote_site.hpp"
 #include "core/uplink/wire.hpp"
+#include "drivers/uplink/sodium_mac.hpp"
 
 // Markers: distinct bodies (no identical-code folding), never inlined.
 volatile int g_ua_mark;
@@ -69,7 +69,7 @@ struct CountPort final : DatagramPort {
   void send(std::uint8_t, const std::uint8_t*, std::size_t) override { ++frames; }
 };
 
-board::BoardMac g_mac1, g_mac2;
+SodiumMac g_mac1, g_mac2;
 std::uint8_t g_payload[kPrimitiveCommandSize];
 std::uint8_t g_frame[kMaxFrame];
 alignas(RemoteSite) unsigned char g_rs_storage[sizeof(RemoteSite)];
@@ -174,9 +174,9 @@ bool remoteSequence(Gcmsc& prim) {
 }  // namespace
 
 int main() {
-  if (!board::sodiumReady()) return 2;
+  if (!sodiumInit()) return 2;
   // Random keys: HMAC-SHA512 runs the same instructions whatever the key and the data.
-  for (board::BoardMac* m : {&g_mac1, &g_mac2}) m->randomKey();
+  for (SodiumMac* m : {&g_mac1, &g_mac2}) m->setKey(randomKey());
   g_cmd.command_id = 1;
   g_cmd.accept_mask = resultBit(GcmscResult::kEndConditionsMet);
   g_cmd.params = scenario::params();

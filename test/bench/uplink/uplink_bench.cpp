@@ -37,7 +37,7 @@
 #include "core/uplink/messages.hpp"
 #include "core/uplink/remote_site.hpp"
 #include "core/uplink/wire.hpp"
-#include "host_sim/uplink/sodium_mac.hpp"
+#include "drivers/uplink/sodium_mac.hpp"
 #include "host_sim/taskfile/taskfile.hpp"
 
 namespace {
@@ -45,8 +45,8 @@ namespace {
 using namespace gcmsc;
 using namespace gcmsc::uplink;
 
-host::Key key(std::uint8_t salt) {
-  host::Key k{};
+Key key(std::uint8_t salt) {
+  Key k{};
   for (std::size_t i = 0; i < k.size(); ++i) k[i] = static_cast<std::uint8_t>(i * 3 + salt);
   return k;
 }
@@ -75,11 +75,11 @@ PrimitiveCommand quickGrasp() {
 }
 
 struct Fixture {
-  host::SodiumMac mac1{key(1)}, mac2{key(2)};
+  SodiumMac mac1{key(1)}, mac2{key(2)};
   PrimitiveCommand cmd = quickGrasp();
   std::vector<std::uint8_t> payload = std::vector<std::uint8_t>(kPrimitiveCommandSize);
   Fixture() {
-    if (!host::sodiumInit()) std::exit(2);
+    if (!sodiumInit()) std::exit(2);
     const std::size_t n = encode(cmd, payload.data(), payload.size());
     if (n != kPrimitiveCommandSize) std::exit(3);
   }

@@ -1,8 +1,8 @@
 // gcmsc-uplink-station: a minimal local site for the card, cross-built beside it (test equipment,
-// not card code): core's Station over UDP to gcmsc-board --uplink on 127.0.0.1, the card's MAC
-// (board/linux/uplink.cpp). For test/board/board_vcan_test.sh, where both run inside the
-// emulated card (qemu-system-aarch64 -icount: virtual time, so the card keeps 1 ms frames
-// whatever the host's load; gcmsc-umi is a host program and cannot run there).
+// not card code): core's Station over UDP to gcmsc-board --uplink on 127.0.0.1, with the card's
+// uplink port (drivers/uplink: socket and MAC). For test/board/board_vcan_test.sh, where both run
+// inside the emulated card (qemu-system-aarch64 -icount: virtual time, so the card keeps 1 ms
+// frames whatever the host's load; gcmsc-umi is a host program and cannot run there).
 //
 //   gcmsc-uplink-station KEYFILE PORT [BOARD_UDP_PORT]
 //
@@ -13,24 +13,20 @@
 // zero valid wrench, still hand controller) from the kinematic plant's home posture, one after
 // the other (board/linux/main.cpp uplinkCartesian). Sends "quit" to BOARD_UDP_PORT at the end.
 // Exit 0 when every result equals its prediction, 1 otherwise, 2 on errors.
-#include <arpa/inet.h>
-#include <netinet/in.h>
-#include <poll.h>
-#include <sys/socket.h>
 #include <time.h>
-#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 
 #include "executive/scenario.hpp"
-#include "board/linux/uplink.hpp"
 #include "core/arm/puma560.hpp"
 #include "core/gcmsc/gcmsc.hpp"
 #include "core/geometry/geometry.hpp"
 #include "core/uplink/messages.hpp"
 #include "core/uplink/station.hpp"
+#include "drivers/uplink/sodium_mac.hpp"
+#include "drivers/uplink/udp_port.hpp"
 
 namespace {
 
@@ -42,14 +38,6 @@ double nowS() {
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
-
-struct UdpPort final : DatagramPort {
-  int fd = -1;
-  sockaddr_in remote{};
-  void send(std::uint8_t, const std::uint8_t* d, std::size_t n) override {
-    (void)sendto(fd, d, n, 0, reinterpret_cast<const sockaddr*>(&remote), sizeof remote);
-  }
-};
 
 JointVec<6> homeQ() {  // host_sim/uplink/kinematic_plant.hpp KinematicPlant::homeQ
   JointVec<6> q;
@@ -105,24 +93,22 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: gcmsc-uplink-station KEYFILE PORT [BOARD_UDP_PORT]\n");
     return 2;
   }
-  static board::BoardMac mac;
-  const char* why = "";
-  if (!board::sodiumReady() || !mac.loadKeyFile(argv[1], &why)) {
-    std::fprintf(stderr, "gcmsc-uplink-station: %s: %s\n", argv[1], why);
+  static SodiumMac mac;
+  if (!sodiumInit()) {
+    std::fprintf(stderr, "gcmsc-uplink-station: libsodium cannot be initialised\n");
     return 2;
   }
-  UdpPort port;
-  port.fd = socket(AF_INET, SOCK_DGRAM, 0);
-  port.remote.sin_family = AF_INET;
-  port.remote.sin_port = htons(static_cast<std::uint16_t>(std::atoi(argv[2])));
-  port.remote.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  sockaddr_in self{};
-  self.sin_family = AF_INET;
-  self.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (port.fd < 0 || bind(port.fd, reinterpret_cast<sockaddr*>(&self), sizeof self) != 0) {
+  if (const KeyResult k = mac.loadKeyFile(argv[1]); !k.ok()) {
+    std::fprintf(stderr, "gcmsc-uplink-station: %s: %s\n", argv[1], toString(k.status));
+    return 2;
+  }
+  static UdpSocket sock;
+  const sockaddr_in remote = loopbackAddress(static_cast<std::uint16_t>(std::atoi(argv[2])));
+  if (sock.open(loopbackAddress(0)) != UdpStatus::kOk) {
     std::perror("gcmsc-uplink-station: socket");
     return 2;
   }
+  UdpStationPort port(sock, remote);
   Outcome predicted[kCommands], got[kCommands];
   predict(predicted);
   timespec rt{};
@@ -137,13 +123,11 @@ int main(int argc, char** argv) {
   int results = 0;
   static std::uint8_t buf[kMaxFrame + 64];
   static Message m;
+  sockaddr_in from{};
   while (results < kCommands && t < 60.0) {
-    pollfd p{port.fd, POLLIN, 0};
-    (void)::poll(&p, 1, 10);
+    long n = sock.receive(buf, sizeof buf, from, 0.01);
     t = nowS() - t0;
-    for (;;) {
-      const ssize_t n = recv(port.fd, buf, sizeof buf, MSG_DONTWAIT);
-      if (n < 0) break;
+    for (; n >= 0; n = sock.receive(buf, sizeof buf, from, 0.0)) {
       bool status = false;
       (void)st.onDatagram(buf, static_cast<std::size_t>(n), t, m, status);
       while (st.popDelivered(m)) {
@@ -167,9 +151,9 @@ int main(int argc, char** argv) {
     st.poll(t, port);
   }
   if (argc > 3) {
-    sockaddr_in b = port.remote;
-    b.sin_port = htons(static_cast<std::uint16_t>(std::atoi(argv[3])));
-    (void)sendto(port.fd, "quit", 4, 0, reinterpret_cast<const sockaddr*>(&b), sizeof b);
+    const std::uint8_t quit[] = {'q', 'u', 'i', 't'};
+    (void)sock.sendTo(loopbackAddress(static_cast<std::uint16_t>(std::atoi(argv[3]))), quit,
+                      sizeof quit);
   }
   bool same = results == kCommands;
   for (int k = 0; k < kCommands; ++k) {

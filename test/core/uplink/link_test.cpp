@@ -30,7 +30,7 @@ struct Outcome {
 
 /// Station-like endpoint A sends `count` reliable messages to B as fast as the window allows.
 Outcome exchange(const linkemu::LinkEmuConfig& emu, int count, double limit, double dt = 0.01) {
-  host::SodiumMac mac(fixedKey(3));
+  SodiumMac mac(fixedKey(3));
   LinkConfig cfg;
   cfg.rto = 9.0;
   double now = 0;
@@ -135,7 +135,7 @@ TEST(LinkTest, HeavyLossStillExactlyOnce) {
 }
 
 TEST(LinkTest, WindowBoundsOutstandingMessages) {
-  host::SodiumMac mac(fixedKey(3));
+  SodiumMac mac(fixedKey(3));
   struct Sink final : DatagramPort {
     int n = 0;
     void send(std::uint8_t, const std::uint8_t*, std::size_t) override { ++n; }
@@ -152,7 +152,7 @@ TEST(LinkTest, WindowBoundsOutstandingMessages) {
 }
 
 TEST(LinkTest, LinkLossAfterTimeoutAndHeartbeatsKeepItAlive) {
-  host::SodiumMac mac(fixedKey(3));
+  SodiumMac mac(fixedKey(3));
   LinkConfig cfg;
   cfg.heartbeat_period = 1.0;
   cfg.link_timeout = 5.0;

@@ -22,7 +22,7 @@ using testing::taggedCommand;
 
 class CountingMac final : public MacPort {
  public:
-  explicit CountingMac(const host::Key& k) : mac_(k) {}
+  explicit CountingMac(const Key& k) : mac_(k) {}
   void compute(const std::uint8_t* d, std::size_t n, std::uint8_t m[kMacSize]) const override {
     ++computes;
     mac_.compute(d, n, m);
@@ -34,7 +34,7 @@ class CountingMac final : public MacPort {
   mutable std::size_t computes = 0, verifies = 0;
 
  private:
-  host::SodiumMac mac_;
+  SodiumMac mac_;
 };
 
 class CountingHost final : public PrimitiveHost {
@@ -70,7 +70,7 @@ struct Log {
 class RemoteBoundTest : public ::testing::Test {
  protected:
   CountingMac rk1{fixedKey(1)}, rk2{fixedKey(2)};      // the remote's ends
-  host::SodiumMac sk1{fixedKey(1)}, sk2{fixedKey(2)};  // the stations' ends
+  SodiumMac sk1{fixedKey(1)}, sk2{fixedKey(2)};  // the stations' ends
   std::unique_ptr<RemoteSite> remote = std::make_unique<RemoteSite>(rk1, rk2, RemoteConfig{});
   std::unique_ptr<Station> st[2] = {std::make_unique<Station>(kStation1, sk1, LinkConfig{}),
                                     std::make_unique<Station>(kStation2, sk2, LinkConfig{})};

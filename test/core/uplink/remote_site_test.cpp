@@ -371,7 +371,7 @@ struct Capture final : DatagramPort {
 
 class HostileTest : public ::testing::Test {
  protected:
-  host::SodiumMac k1{testing::fixedKey(1)}, k2{testing::fixedKey(2)}, wrong{testing::fixedKey(3)};
+  SodiumMac k1{testing::fixedKey(1)}, k2{testing::fixedKey(2)}, wrong{testing::fixedKey(3)};
   std::unique_ptr<RemoteSite> remote = std::make_unique<RemoteSite>(k1, k2, RemoteConfig{});
   std::unique_ptr<Station> st = std::make_unique<Station>(kStation1, k1, LinkConfig{});
   testing::FakeHost host;

@@ -11,13 +11,13 @@
 #include "core/uplink/messages.hpp"
 #include "core/uplink/remote_site.hpp"
 #include "core/uplink/station.hpp"
-#include "host_sim/uplink/sodium_mac.hpp"
+#include "drivers/uplink/sodium_mac.hpp"
 #include "host_sim/linkemu/link_emu.hpp"
 
 namespace gcmsc::uplink::testing {
 
-inline host::Key fixedKey(std::uint8_t salt) {
-  host::Key k{};
+inline Key fixedKey(std::uint8_t salt) {
+  Key k{};
   for (std::size_t i = 0; i < k.size(); ++i) k[i] = static_cast<std::uint8_t>(i * 7 + salt);
   return k;
 }
@@ -166,7 +166,7 @@ class SimNet {
   /// and sets step_prim (called once per step with dt).
   PrimitiveHost* prim = &host;
   std::function<void(double)> step_prim;
-  host::SodiumMac mac1_, mac2_;
+  SodiumMac mac1_, mac2_;
   std::unique_ptr<RemoteSite> remote;
   std::unique_ptr<Station> st1, st2;
   std::unique_ptr<linkemu::LinkEmu> up[2], down[2];

@@ -35,8 +35,8 @@ Header statusHeader(std::uint64_t packet) {
 
 class WireTest : public ::testing::Test {
  protected:
-  host::SodiumMac mac{fixedKey(1)};
-  host::SodiumMac other{fixedKey(9)};
+  SodiumMac mac{fixedKey(1)};
+  SodiumMac other{fixedKey(9)};
   std::uint8_t payload[kSimpleCommandSize] = {7, 0, 0, 0, 0};
   ReplayWindow rw;
   Message m;

@@ -21,15 +21,15 @@
 #include "core/uplink/messages.hpp"
 #include "core/uplink/remote_site.hpp"
 #include "core/uplink/station.hpp"
-#include "host_sim/uplink/sodium_mac.hpp"
+#include "drivers/uplink/sodium_mac.hpp"
 
 using namespace gcmsc;
 using namespace gcmsc::uplink;
 
 namespace {
 
-host::Key key(std::uint8_t salt) {
-  host::Key k{};
+Key key(std::uint8_t salt) {
+  Key k{};
   for (std::size_t i = 0; i < k.size(); ++i) k[i] = static_cast<std::uint8_t>(i * 13 + salt);
   return k;
 }
@@ -82,9 +82,9 @@ void tryDecode(const Message& m) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const bool init = host::sodiumInit();
+  static const bool init = sodiumInit();
   if (!init || size < 1) return 0;
-  static host::SodiumMac k1(key(1)), k2(key(2));
+  static SodiumMac k1(key(1)), k2(key(2));
   const std::uint8_t mode = data[0] % 4;
   const auto parts = chunks(data + 1, size - 1);
   Null port;
