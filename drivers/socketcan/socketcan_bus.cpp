@@ -8,6 +8,7 @@
 #include <linux/netlink.h>
 #include <linux/rtnetlink.h>
 #include <net/if.h>
+#include <poll.h>
 #include <sys/ioctl.h>
 #include <sys/socket.h>
 #include <sys/time.h>
@@ -253,6 +254,16 @@ RecvStatus SocketCanBus::receive(Frame& frame) noexcept {
     return RecvStatus::kFrame;
   }
   return RecvStatus::kNoFrame;
+}
+
+bool SocketCanBus::waitReadable(const SocketCanBus* const* buses, int n, int timeout_ms) noexcept {
+  if (buses == nullptr || n < 1 || n > kSocketCanMaxWait) return false;
+  pollfd fds[kSocketCanMaxWait] = {};
+  for (int i = 0; i < n; ++i) {
+    fds[i].fd = buses[i] != nullptr ? buses[i]->fd_ : -1;  // poll(2) skips a negative fd
+    fds[i].events = POLLIN;
+  }
+  return ::poll(fds, static_cast<nfds_t>(n), timeout_ms) > 0;
 }
 
 RestartStatus SocketCanBus::restart() noexcept {

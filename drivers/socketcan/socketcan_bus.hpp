@@ -36,6 +36,7 @@ struct SocketCanConfig {
 };
 
 inline constexpr int kSocketCanMaxFilters = 64;
+inline constexpr int kSocketCanMaxWait = 16;  ///< buses one waitReadable() call watches
 
 class SocketCanBus final : public Bus {
  public:
@@ -56,6 +57,12 @@ class SocketCanBus final : public Bus {
   /// `ip link set canX type can restart`). vcan has no controller: kFailed there.
   [[nodiscard]] RestartStatus restart() noexcept override;
   [[nodiscard]] bool fdEnabled() const noexcept override { return fd_enabled_; }
+  /// Blocks up to timeout_ms [ms] until one of buses[0, n) has a frame (or an error frame) to
+  /// receive: poll(2) on their sockets, for a program that sleeps between bus events (a device
+  /// emulator) instead of a fixed cycle. True if one has; false on timeout, on a signal, or for
+  /// n outside 1..kSocketCanMaxWait. Closed buses are ignored.
+  [[nodiscard]] static bool waitReadable(const SocketCanBus* const* buses, int n,
+                                         int timeout_ms) noexcept;
   /// Last error-frame class bits (CAN_ERR_* of linux/can/error.h) for diagnostics.
   [[nodiscard]] std::uint32_t lastErrorClass() const noexcept { return last_err_class_; }
 

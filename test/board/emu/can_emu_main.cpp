@@ -1,4 +1,4 @@
-// gcmsc-can-emu: the fourteen CAN device emulators of host_sim/can (encoders, CiA 402 amplifiers,
+// gcmsc-can-emu: the fourteen CAN device emulators of drivers/emu (encoders, CiA 402 amplifiers,
 // wrist F/T sensor, hand controller) on three SocketCAN interfaces, in front of a rigid-body
 // plant of the PUMA 560 with the card's payload (board/linux/move_task.hpp). Cross-built for
 // aarch64 beside gcmsc-board (make cross) and run next to it in the emulated card's kernel
@@ -21,16 +21,9 @@
 // (0x2310, continuous over-current) at the N-th SYNC the devices answered, to show that the
 // board stops the arm on a driver fault through the real kernel's CAN stack. --prio P: SCHED_FIFO
 // P (below the board's, so the emulator answers as soon as the board's task sleeps).
-#include <linux/can.h>
-#include <linux/can/raw.h>
-#include <net/if.h>
-#include <poll.h>
 #include <sched.h>
 #include <signal.h>
-#include <sys/ioctl.h>
-#include <sys/socket.h>
 #include <time.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -120,12 +113,19 @@ bool splitIf(const char* s, char (&out)[p::kBusCount][16]) {
 }
 
 can::SocketCanBus g_ports[14];
+// A bus per interface that receives only SYNC: waiting on these wakes the emulator the moment a
+// SYNC arrives (the devices' own ports are drained by every step). At most kMaxWakeDrain SYNCs
+// are dropped per wake-up; more wake the next wait at once.
+can::SocketCanBus g_wake[p::kBusCount];
+constexpr int kMaxWakeDrain = 64;
 
-bool openPort(can::SocketCanBus& port, const char* ifname, const std::uint32_t* ids, int n) {
+bool openPort(can::SocketCanBus& port, const char* ifname, const std::uint32_t* ids, int n,
+              bool fd = true) {
   can::SocketCanConfig c;
   c.ifname = ifname;
   c.filter_ids = ids;
   c.n_filters = n;
+  c.fd = fd;
   const can::OpenStatus s = port.open(c);
   if (s != can::OpenStatus::kOk) {
     std::fprintf(stderr, "gcmsc-can-emu: open %s failed (status %u)\n", ifname,
@@ -133,27 +133,6 @@ bool openPort(can::SocketCanBus& port, const char* ifname, const std::uint32_t* 
     return false;
   }
   return true;
-}
-
-// A raw socket per bus that receives only SYNC: poll() on these wakes the emulator the moment
-// a SYNC arrives (the drivers' SocketCanBus ports are non-blocking and hide their socket).
-int openWake(const char* ifname) {
-  const int s = socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK, CAN_RAW);
-  if (s < 0) return -1;
-  ifreq ifr{};
-  const std::size_t n = std::strlen(ifname);
-  if (n == 0 || n >= IFNAMSIZ) return -1;
-  std::memcpy(ifr.ifr_name, ifname, n + 1);
-  if (ioctl(s, SIOCGIFINDEX, &ifr) < 0) return -1;
-  can_filter f{};
-  f.can_id = p::kSyncId;
-  f.can_mask = CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG;
-  if (setsockopt(s, SOL_CAN_RAW, CAN_RAW_FILTER, &f, sizeof f) < 0) return -1;
-  sockaddr_can a{};
-  a.can_family = AF_CAN;
-  a.can_ifindex = ifr.ifr_ifindex;
-  if (bind(s, reinterpret_cast<sockaddr*>(&a), sizeof a) < 0) return -1;
-  return s;
 }
 
 }  // namespace
@@ -202,14 +181,11 @@ int main(int argc, char** argv) {
   static hostsim::DeviceEmulators dev(enc, amp, g_ports[12], g_ports[13],
                                       board::cardForceCalibration());
   static Plant plant;
-  pollfd wake[p::kBusCount];
+  const std::uint32_t sync_ids[] = {p::kSyncId};
+  const can::SocketCanBus* wake[p::kBusCount];
   for (int b = 0; b < p::kBusCount; ++b) {
-    wake[b].fd = openWake(ifs[b]);
-    wake[b].events = POLLIN;
-    if (wake[b].fd < 0) {
-      std::fprintf(stderr, "gcmsc-can-emu: SYNC socket on %s failed\n", ifs[b]);
-      return 1;
-    }
+    if (!openPort(g_wake[b], ifs[b], sync_ids, 1, false)) return 1;
+    wake[b] = &g_wake[b];
   }
   const JointVec<6> hc_home = handControllerHome();
   const Transform tn0 = forwardKinematics(plant.arm, plant.q);
@@ -263,10 +239,10 @@ int main(int argc, char** argv) {
       }
     }
     if (!advanced) {  // wait for the next SYNC on any bus (2 ms: re-check the stop flag)
-      if (poll(wake, p::kBusCount, 2) > 0) {
-        can_frame f{};
-        for (pollfd& pw : wake) {
-          while (read(pw.fd, &f, sizeof f) > 0) {
+      if (can::SocketCanBus::waitReadable(wake, p::kBusCount, 2)) {
+        can::Frame f;
+        for (can::SocketCanBus& b : g_wake) {
+          for (int k = 0; k < kMaxWakeDrain && b.receive(f) == can::RecvStatus::kFrame; ++k) {
           }
         }
       }

@@ -121,6 +121,37 @@ void testFilters() {
   CHECK(rx.receive(f) == RecvStatus::kNoFrame);
 }
 
+// waitReadable() sleeps until a bus has a frame: a SYNC-only bus wakes for a SYNC on any
+// interface it watches, not for other identifiers, and times out when nothing comes.
+void testWaitReadable() {
+  SocketCanBus tx, wake0, wake1, closed;
+  SocketCanConfig c;
+  c.ifname = "vcan1";
+  CHECK(tx.open(c) == OpenStatus::kOk);
+  const std::uint32_t sync[] = {p::kSyncId};
+  c.filter_ids = sync;
+  c.n_filters = 1;
+  c.fd = false;
+  c.ifname = "vcan0";
+  CHECK(wake0.open(c) == OpenStatus::kOk);
+  c.ifname = "vcan1";
+  CHECK(wake1.open(c) == OpenStatus::kOk);
+  const SocketCanBus* const buses[] = {&wake0, &wake1, &closed};
+  const std::int64_t t0 = nowNs();
+  CHECK(!SocketCanBus::waitReadable(buses, 3, 50));  // nothing: times out
+  CHECK(nowNs() - t0 >= 40000000);
+  CHECK(tx.send(mk(0x181, 8, false)) == SendStatus::kOk);  // not a SYNC: filtered out
+  CHECK(!SocketCanBus::waitReadable(buses, 3, 50));
+  CHECK(tx.send(mk(p::kSyncId, 0, false)) == SendStatus::kOk);
+  CHECK(SocketCanBus::waitReadable(buses, 3, 1000));
+  Frame f;
+  CHECK(wake1.receive(f) == RecvStatus::kFrame && f.id == p::kSyncId);
+  CHECK(wake0.receive(f) == RecvStatus::kNoFrame);
+  CHECK(!SocketCanBus::waitReadable(buses, 3, 0));  // drained
+  CHECK(!SocketCanBus::waitReadable(buses, 0, 0));
+  CHECK(!SocketCanBus::waitReadable(buses, kSocketCanMaxWait + 1, 0));
+}
+
 void testOverflowCounting() {
   SocketCanBus tx, rx;
   SocketCanConfig c;
@@ -352,6 +383,7 @@ int main(int argc, char** argv) {
     testOpenErrors();
     testClassicalAndFdFramesAndTimestamps();
     testFilters();
+    testWaitReadable();
     testOverflowCounting();
     testErrorFrames();
     std::printf("socketcan unit: %d passed, %d failed\n", g_pass, g_fail);
