@@ -16,7 +16,7 @@
 # primitives step once per Cartesian cycle, so cycle counts compare, only slower (~20 s).
 # Needs build/aarch64/bin/gcmsc-board (make cross) and qemu-aarch64; reports 0 tests otherwise.
 set -u
-. "$(dirname "$0")/lib.sh"
+. "$(dirname "$0")/../lib/uplink.sh"
 board=$O/aarch64/bin/gcmsc-board
 if [ ! -x "$board" ] || ! command -v qemu-aarch64 >/dev/null; then
   echo "skipped: $board (make cross) or qemu-aarch64 missing"

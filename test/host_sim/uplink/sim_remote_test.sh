@@ -23,7 +23,7 @@
 # The door and card scenes each hold a whole sequence of paper tasks; the ORU change-out spans
 # two scenes (grapple_lug, oru): the remote runs it from a world file. About 45 s of wall time.
 set -u
-. "$(dirname "$0")/lib.sh"
+. "$(dirname "$0")/../../lib/uplink.sh"
 w=$(mktemp -d)
 rpid=""
 cleanup() { [ -n "$rpid" ] && kill "$rpid" 2>/dev/null; rm -rf "$w"; }

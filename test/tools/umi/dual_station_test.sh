@@ -12,7 +12,7 @@
 #  6. A's release while B holds authority is refused (not_holder); B hands it over to A.
 # Both ends run K = $SPEED times faster than the wall clock. About 10 s of wall time.
 set -u
-. "$(dirname "$0")/lib.sh"
+. "$(dirname "$0")/../../lib/uplink.sh"
 w=$(mktemp -d)
 rpid=""; apid=""; bpid=""
 cleanup() {

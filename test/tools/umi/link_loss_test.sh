@@ -26,7 +26,7 @@
 # remotes run K = $SPEED times faster than the wall clock; about 25 s of wall time.
 set -u
 WAITFOR_S=30
-. "$(dirname "$0")/lib.sh"
+. "$(dirname "$0")/../../lib/uplink.sh"
 w=$(mktemp -d)
 pids=""
 cleanup() {

@@ -18,7 +18,7 @@
 # wall time.
 set -u
 WAITFOR_S=30
-. "$(dirname "$0")/lib.sh"
+. "$(dirname "$0")/../../lib/uplink.sh"
 kin=$O/host/bin/gcmsc-uplink-remote
 w=$(mktemp -d)
 rpid=""; apid=""; bpid=""; cpid=""; dpid=""; kpid=""

@@ -4,7 +4,7 @@
 # gcmsc-uplink-remote through emulated delay and loss whose results must equal the prediction,
 # and the session log's replay. Wall time: a few seconds.
 set -u
-. "$(dirname "$0")/lib.sh"
+. "$(dirname "$0")/../../lib/uplink.sh"
 remote=$uplink_remote
 w=$(mktemp -d)
 rpid=""
