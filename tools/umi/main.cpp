@@ -40,10 +40,13 @@
 #include <string>
 #include <vector>
 
+#include "drivers/uplink/sodium_mac.hpp"
 #include "host_sim/uplink/port_text.hpp"
 #include "tools/umi/predict.hpp"
+#include "tools/umi/predict_kinematic.hpp"
 #include "tools/umi/session.hpp"
 #include "tools/umi/sequence.hpp"
+#include "tools/umi/session_log.hpp"
 
 namespace {
 
@@ -105,6 +108,194 @@ void printSequence(const umi::Sequence& seq) {
   }
 }
 
+// gcmsc-umi keygen KEYFILE
+int keygen(int argc, char** argv) {
+  if (argc != 3) return usage("keygen needs exactly one KEYFILE");
+  struct stat sb;
+  if (stat(argv[2], &sb) == 0) {
+    std::fprintf(stderr, "gcmsc-umi: %s exists; not overwritten\n", argv[2]);
+    return 2;
+  }
+  if (!uplink::sodiumInit()) return 2;
+  std::ofstream f(argv[2]);
+  if (!f) {
+    std::fprintf(stderr, "gcmsc-umi: cannot write %s\n", argv[2]);
+    return 2;
+  }
+  f << uplink::host::toHex(uplink::randomKey()) << "\n";
+  chmod(argv[2], 0600);
+  std::printf("wrote %s (share it with the remote site over a trusted channel)\n", argv[2]);
+  return 0;
+}
+
+// gcmsc-umi monitor [station options]
+int monitor(int argc, char** argv) {
+  umi::SendOptions opt;
+  opt.station = uplink::kStation2;
+  opt.timeout = 1e9;  // an operator's console: until quit
+  // ... through link losses too, unless --reconnect-wait S (runConsole, session.hpp).
+  opt.reconnect_wait = std::numeric_limits<double>::infinity();
+  for (int i = 2; i < argc; ++i) {
+    const int r = umi::parseStationOption(argc, argv, i, opt);
+    if (r < 0) return 2;
+    if (r == 0) return usage((std::string("unexpected argument ") + argv[i]).c_str());
+  }
+  if (opt.key_file.empty()) return usage("monitor needs --key KEYFILE");
+  return umi::runConsole(opt);
+}
+
+// gcmsc-umi replay LOG [--verify]
+int replay(const std::string& file, int argc, char** argv) {
+  bool verify = false;
+  for (int i = 3; i < argc; ++i) {
+    if (std::string(argv[i]) == "--verify")
+      verify = true;
+    else
+      return usage((std::string("unexpected argument ") + argv[i]).c_str());
+  }
+  return umi::replayLog(file, verify);
+}
+
+// gcmsc-umi check SEQ.toml [--world W.toml]
+int check(const std::string& file, int argc, char** argv) {
+  std::string world;
+  if (argc == 5 && std::string(argv[3]) == "--world")
+    world = argv[4];
+  else if (argc != 3)
+    return usage("check takes the sequence file and optionally --world WORLD.toml");
+  umi::Sequence seq;
+  if (const int rc = load(file, seq)) return rc;
+  printSequence(seq);
+  std::printf("ok: every step's parameter set is valid\n");
+  if (!world.empty()) return umi::checkWorld(seq, world);
+  return 0;
+}
+
+// gcmsc-umi simulate SEQ.toml [--plant mujoco|kinematic] [prediction options]
+int simulate(const std::string& file, int argc, char** argv) {
+  std::string plant = "mujoco";
+  umi::PredictOptions po;
+  for (int i = 3; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--plant" && i + 1 < argc)
+      plant = argv[++i];
+    else if (a == "--scene" && i + 1 < argc)
+      po.scene_file = argv[++i];
+    else if (a == "--world" && i + 1 < argc)
+      po.world_file = argv[++i];
+    else if (a == "--out" && i + 1 < argc)
+      po.out_dir = argv[++i];
+    else if (a == "--direct")
+      po.direct = true;
+    else if (a == "--no-plot")
+      po.plot = false;
+    else
+      return usage((std::string("unexpected argument ") + a).c_str());
+  }
+  if (plant != "mujoco" && plant != "kinematic") return usage("--plant is mujoco or kinematic");
+  if (plant == "kinematic" &&
+      (!po.scene_file.empty() || !po.world_file.empty() || !po.out_dir.empty() || po.direct))
+    return usage("--scene, --world, --out and --direct are for --plant mujoco");
+  if (!po.scene_file.empty() && !po.world_file.empty())
+    return usage("--scene or --world, not both");
+  umi::Sequence seq;
+  if (const int rc = load(file, seq)) return rc;
+  printSequence(seq);
+  if (plant == "mujoco") return umi::simulateMujoco(seq, po);
+  return umi::simulateKinematic(seq);
+}
+
+struct SendArgs {
+  umi::SendOptions opt;
+  bool predict = false;     ///< send --predict
+  bool resend_all = false;  ///< resend --all
+  umi::PredictOptions po;
+};
+
+// The arguments of send and resend after the file; 0 if they are all good, else the exit code.
+int parseSendArgs(const std::string& cmd, int argc, char** argv, SendArgs& s) {
+  for (int i = 3; i < argc; ++i) {
+    const int r = umi::parseStationOption(argc, argv, i, s.opt);
+    if (r < 0) return 2;
+    if (r > 0) continue;
+    const std::string a = argv[i];
+    auto val = [&](const char* what) -> const char* {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "gcmsc-umi: %s needs a value\n", what);
+        return nullptr;
+      }
+      return argv[++i];
+    };
+    double x = 0;
+    const char* v = nullptr;
+    if (a == "--handover") {
+      if (!(v = val("--handover"))) return 2;
+      if (!number(v, x) || (x != 1 && x != 2)) return usage("--handover is 1 or 2");
+      s.opt.handover = static_cast<std::uint8_t>(x);
+    } else if (a == "--all" && cmd == "resend") {
+      s.resend_all = true;
+    } else if (a == "--predict" && cmd == "send") {
+      s.predict = true;
+    } else if (a == "--scene" && cmd == "send") {
+      if (!(v = val("--scene"))) return 2;
+      s.po.scene_file = v;
+    } else if (a == "--world" && cmd == "send") {
+      if (!(v = val("--world"))) return 2;
+      s.po.world_file = v;
+    } else if (a == "--direct" && cmd == "send") {
+      s.po.direct = true;
+    } else if (a == "--out" && cmd == "send") {
+      if (!(v = val("--out"))) return 2;
+      s.po.out_dir = v;
+    } else {
+      return usage((std::string("unexpected argument ") + a).c_str());
+    }
+  }
+  if (s.opt.key_file.empty()) return usage("send needs --key KEYFILE");
+  if (s.opt.handover == s.opt.station) return usage("--handover names the other station");
+  return 0;
+}
+
+// The commands of a saved session, as they were logged, to a remote again. By default only the
+// starts and queues the remote accepted (--all: every logged one).
+int resend(const std::string& file, const SendArgs& s) {
+  std::string err;
+  std::vector<std::string> skipped;
+  umi::Sequence seq;
+  const bool loaded = umi::loadLoggedSequence(file, s.resend_all, seq, skipped, err);
+  for (const auto& k : skipped) std::printf("resend: not re-sent: %s\n", k.c_str());
+  if (!loaded) {
+    std::fprintf(stderr, "gcmsc-umi: %s; nothing sent\n", err.c_str());
+    return 2;
+  }
+  printSequence(seq);
+  return umi::sendSequence(seq, s.opt);
+}
+
+// gcmsc-umi send SEQ.toml: with --predict, only a sequence whose every step is predicted to end
+// with an accepted result is sent.
+int sendFile(const std::string& file, const SendArgs& s) {
+  umi::Sequence seq;
+  if (const int rc = load(file, seq)) return rc;
+  const umi::PredictOptions& po = s.po;
+  if (!s.predict &&
+      (!po.scene_file.empty() || !po.world_file.empty() || po.direct || !po.out_dir.empty()))
+    return usage("--scene, --world, --direct and --out go with --predict");
+  if (!po.scene_file.empty() && !po.world_file.empty())
+    return usage("--scene or --world, not both");
+  if (s.predict) {
+    printSequence(seq);
+    if (const int rc = umi::simulateMujoco(seq, po)) {
+      std::fprintf(stderr,
+                   "gcmsc-umi send --predict: the prediction did not end with every step "
+                   "accepted (exit %d); nothing sent\n",
+                   rc);
+      return rc;
+    }
+  }
+  return umi::sendSequence(seq, s.opt);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -114,170 +305,17 @@ int main(int argc, char** argv) {
     usage();
     return 0;
   }
-  if (cmd == "keygen") {
-    if (argc != 3) return usage("keygen needs exactly one KEYFILE");
-    struct stat sb;
-    if (stat(argv[2], &sb) == 0) {
-      std::fprintf(stderr, "gcmsc-umi: %s exists; not overwritten\n", argv[2]);
-      return 2;
-    }
-    if (!uplink::sodiumInit()) return 2;
-    std::ofstream f(argv[2]);
-    if (!f) {
-      std::fprintf(stderr, "gcmsc-umi: cannot write %s\n", argv[2]);
-      return 2;
-    }
-    f << uplink::host::toHex(uplink::randomKey()) << "\n";
-    chmod(argv[2], 0600);
-    std::printf("wrote %s (share it with the remote site over a trusted channel)\n", argv[2]);
-    return 0;
-  }
-  if (cmd == "monitor") {
-    umi::SendOptions opt;
-    opt.station = uplink::kStation2;
-    opt.timeout = 1e9;  // an operator's console: until quit
-    // ... through link losses too, unless --reconnect-wait S (runConsole, session.hpp).
-    opt.reconnect_wait = std::numeric_limits<double>::infinity();
-    for (int i = 2; i < argc; ++i) {
-      const int r = umi::parseStationOption(argc, argv, i, opt);
-      if (r < 0) return 2;
-      if (r == 0) return usage((std::string("unexpected argument ") + argv[i]).c_str());
-    }
-    if (opt.key_file.empty()) return usage("monitor needs --key KEYFILE");
-    return umi::runConsole(opt);
-  }
+  if (cmd == "keygen") return keygen(argc, argv);
+  if (cmd == "monitor") return monitor(argc, argv);
   if (argc < 3) return usage("missing file argument");
   const std::string file = argv[2];
-  if (cmd == "replay") {
-    bool verify = false;
-    for (int i = 3; i < argc; ++i) {
-      if (std::string(argv[i]) == "--verify")
-        verify = true;
-      else
-        return usage((std::string("unexpected argument ") + argv[i]).c_str());
-    }
-    return umi::replayLog(file, verify);
-  }
-  umi::Sequence seq;
-  if (cmd == "check") {
-    std::string world;
-    if (argc == 5 && std::string(argv[3]) == "--world")
-      world = argv[4];
-    else if (argc != 3)
-      return usage("check takes the sequence file and optionally --world WORLD.toml");
-    if (const int rc = load(file, seq)) return rc;
-    printSequence(seq);
-    std::printf("ok: every step's parameter set is valid\n");
-    if (!world.empty()) return umi::checkWorld(seq, world);
-    return 0;
-  }
-  if (cmd == "simulate") {
-    std::string plant = "mujoco";
-    umi::PredictOptions po;
-    for (int i = 3; i < argc; ++i) {
-      const std::string a = argv[i];
-      if (a == "--plant" && i + 1 < argc)
-        plant = argv[++i];
-      else if (a == "--scene" && i + 1 < argc)
-        po.scene_file = argv[++i];
-      else if (a == "--world" && i + 1 < argc)
-        po.world_file = argv[++i];
-      else if (a == "--out" && i + 1 < argc)
-        po.out_dir = argv[++i];
-      else if (a == "--direct")
-        po.direct = true;
-      else if (a == "--no-plot")
-        po.plot = false;
-      else
-        return usage((std::string("unexpected argument ") + a).c_str());
-    }
-    if (plant != "mujoco" && plant != "kinematic") return usage("--plant is mujoco or kinematic");
-    if (plant == "kinematic" &&
-        (!po.scene_file.empty() || !po.world_file.empty() || !po.out_dir.empty() || po.direct))
-      return usage("--scene, --world, --out and --direct are for --plant mujoco");
-    if (!po.scene_file.empty() && !po.world_file.empty())
-      return usage("--scene or --world, not both");
-    if (const int rc = load(file, seq)) return rc;
-    printSequence(seq);
-    if (plant == "mujoco") return umi::simulateMujoco(seq, po);
-    return umi::simulateKinematic(seq);
-  }
+  if (cmd == "replay") return replay(file, argc, argv);
+  if (cmd == "check") return check(file, argc, argv);
+  if (cmd == "simulate") return simulate(file, argc, argv);
   if (cmd == "send" || cmd == "resend") {
-    umi::SendOptions opt;
-    bool predict = false, resend_all = false;
-    umi::PredictOptions po;
-    for (int i = 3; i < argc; ++i) {
-      const int r = umi::parseStationOption(argc, argv, i, opt);
-      if (r < 0) return 2;
-      if (r > 0) continue;
-      const std::string a = argv[i];
-      auto val = [&](const char* what) -> const char* {
-        if (i + 1 >= argc) {
-          std::fprintf(stderr, "gcmsc-umi: %s needs a value\n", what);
-          return nullptr;
-        }
-        return argv[++i];
-      };
-      double x = 0;
-      const char* v = nullptr;
-      if (a == "--handover") {
-        if (!(v = val("--handover"))) return 2;
-        if (!number(v, x) || (x != 1 && x != 2)) return usage("--handover is 1 or 2");
-        opt.handover = static_cast<std::uint8_t>(x);
-      } else if (a == "--all" && cmd == "resend") {
-        resend_all = true;
-      } else if (a == "--predict" && cmd == "send") {
-        predict = true;
-      } else if (a == "--scene" && cmd == "send") {
-        if (!(v = val("--scene"))) return 2;
-        po.scene_file = v;
-      } else if (a == "--world" && cmd == "send") {
-        if (!(v = val("--world"))) return 2;
-        po.world_file = v;
-      } else if (a == "--direct" && cmd == "send") {
-        po.direct = true;
-      } else if (a == "--out" && cmd == "send") {
-        if (!(v = val("--out"))) return 2;
-        po.out_dir = v;
-      } else {
-        return usage((std::string("unexpected argument ") + a).c_str());
-      }
-    }
-    if (opt.key_file.empty()) return usage("send needs --key KEYFILE");
-    if (opt.handover == opt.station) return usage("--handover names the other station");
-    if (cmd == "resend") {
-      // The commands of a saved session, as they were logged, to a remote again.
-      // By default only the starts and queues the remote accepted (--all: every logged one).
-      std::string err;
-      std::vector<std::string> skipped;
-      const bool loaded = umi::loadLoggedSequence(file, resend_all, seq, skipped, err);
-      for (const auto& k : skipped) std::printf("resend: not re-sent: %s\n", k.c_str());
-      if (!loaded) {
-        std::fprintf(stderr, "gcmsc-umi: %s; nothing sent\n", err.c_str());
-        return 2;
-      }
-      printSequence(seq);
-      return umi::sendSequence(seq, opt);
-    }
-    if (const int rc = load(file, seq)) return rc;
-    if (!predict &&
-        (!po.scene_file.empty() || !po.world_file.empty() || po.direct || !po.out_dir.empty()))
-      return usage("--scene, --world, --direct and --out go with --predict");
-    if (!po.scene_file.empty() && !po.world_file.empty())
-      return usage("--scene or --world, not both");
-    if (predict) {
-      // Simulate before send: only a sequence whose every step is predicted to end with an
-      // accepted result is sent.
-      printSequence(seq);
-      if (const int rc = umi::simulateMujoco(seq, po)) {
-        std::fprintf(stderr,
-                     "gcmsc-umi send --predict: the prediction did not end with every step "
-                     "accepted (exit %d); nothing sent\n",
-                     rc);
-        return rc;
-      }
-    }
-    return umi::sendSequence(seq, opt);
+    SendArgs s;
+    if (const int rc = parseSendArgs(cmd, argc, argv, s)) return rc;
+    return cmd == "resend" ? resend(file, s) : sendFile(file, s);
   }
   return usage((std::string("unknown command ") + cmd).c_str());
 }

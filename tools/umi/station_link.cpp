@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "host_sim/uplink/port_text.hpp"
-#include "tools/umi/session.hpp"
+#include "tools/umi/station_options.hpp"
 
 namespace gcmsc::umi {
 namespace {
@@ -27,95 +27,6 @@ double wallNow() {
 }
 
 }  // namespace
-
-std::string jsonEscape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      o += '\\';
-      o += c;
-    } else if (c == '\n') {
-      o += "\\n";
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char b[8];
-      std::snprintf(b, sizeof b, "\\u%04x", c);
-      o += b;
-    } else {
-      o += c;
-    }
-  }
-  return o;
-}
-
-std::string num(double v) {
-  if (!std::isfinite(v)) return "null";  // the log is JSON: no nan/inf literals
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
-
-bool SessionLog::open(const std::string& path) {
-  if (path.empty()) return true;
-  f_.open(path);
-  return static_cast<bool>(f_);
-}
-
-void SessionLog::record(double t, const char* event, const std::string& fields,
-                        const std::string& text) {
-  if (!f_) return;
-  f_ << "{\"t\":" << num(t) << ",\"event\":\"" << event << "\"";
-  if (!fields.empty()) f_ << "," << fields;
-  f_ << ",\"text\":\"" << jsonEscape(text) << "\"}\n";
-  f_.flush();
-}
-
-std::string statusJson(const StatusBlock& s) {
-  std::ostringstream o;
-  o << "\"segment\":\"" << toString(s.segment) << "\",\"result\":\"" << toString(s.result)
-    << "\",\"cycle\":" << s.cycle << ",\"time\":" << num(s.time)
-    << ",\"segment_time\":" << num(s.segment_time) << ",\"nearest_monitor\":\""
-    << toString(s.nearest_monitor) << "\",\"nearest_ratio\":" << num(s.nearest_ratio)
-    << ",\"trdel_p_mm\":[" << num(s.trDel.translation().x() * 1e3) << ","
-    << num(s.trDel.translation().y() * 1e3) << "," << num(s.trDel.translation().z() * 1e3)
-    << "],\"contact_force\":[";
-  for (int i = 0; i < 6; ++i) o << (i ? "," : "") << num(s.contact_force(i));
-  o << "],\"q\":[";
-  for (int i = 0; i < 6; ++i) o << (i ? "," : "") << num(s.q(i));
-  o << "]";
-  return o.str();
-}
-
-std::string statusReportJson(const StatusReport& r) {
-  std::ostringstream e;
-  e << "\"state\":\"" << toString(r.state) << "\",\"command_id\":" << r.command_id
-    << ",\"authority\":" << int(r.authority) << ",\"queue\":" << int(r.queue_depth)
-    << ",\"links_alive\":" << int(r.links_alive) << "," << statusJson(r.status);
-  return e.str();
-}
-
-std::string replyJson(const CommandReply& r) {
-  std::ostringstream e;
-  e << "\"command_id\":" << r.command_id << ",\"command\":\"" << toString(r.command)
-    << "\",\"code\":\"" << toString(r.code) << "\"";
-  if (r.code == ReplyCode::kInvalidParameters)
-    e << ",\"field\":\"" << toString(r.error.field) << "\",\"reason\":\""
-      << toString(r.error.reason) << "\"";
-  return e.str();
-}
-
-std::string resultJson(const ResultReport& r) {
-  std::ostringstream e;
-  e << "\"command_id\":" << r.command_id << ",\"kind\":\"" << toString(r.kind) << "\",\"code\":\""
-    << toString(r.result) << "\"," << statusJson(r.status);
-  return e.str();
-}
-
-std::string authorityJson(const AuthorityNotice& a) {
-  std::ostringstream e;
-  e << "\"holder\":" << int(a.holder) << ",\"why\":\"" << toString(a.event)
-    << "\",\"by\":" << int(a.by);
-  return e.str();
-}
 
 StationLink::StationLink() {
   port_.self = this;

@@ -19,31 +19,30 @@
 #include "drivers/uplink/sodium_mac.hpp"
 #include "drivers/uplink/udp_port.hpp"
 #include "host_sim/linkemu/link_emu.hpp"
+#include "tools/umi/session_log.hpp"
 
 namespace gcmsc::umi {
 
 struct SendOptions;
 
-std::string jsonEscape(const std::string& s);
-std::string num(double v);  ///< "%.6g"; "null" if not finite (JSON has no nan/inf)
-
-/// The session log: one JSON record a line, {"t":..,"event":..,<fields>,"text":..}, flushed
-/// after each record (a killed process leaves every record written before it).
-class SessionLog {
- public:
-  bool open(const std::string& path);  ///< empty path: no log (true)
-  void record(double t, const char* event, const std::string& fields, const std::string& text);
-
- private:
-  std::ofstream f_;
-};
-
-/// The JSON fields a logged message carries (without braces), the same in both stations' logs.
-std::string statusJson(const uplink::StatusBlock& s);
-std::string statusReportJson(const uplink::StatusReport& r);
-std::string replyJson(const uplink::CommandReply& r);
-std::string resultJson(const uplink::ResultReport& r);
-std::string authorityJson(const uplink::AuthorityNotice& a);
+/// Hands m, decoded, to h.onStatus(t, StatusReport), h.onReply(t, CommandReply),
+/// h.onResult(t, ResultReport) or h.onAuthority(t, AuthorityNotice): the remote's messages that
+/// both stations follow. A message of none of these kinds is dropped.
+template <class Handler>
+void dispatchMessage(double t, const uplink::Message& m, Handler& h) {
+  uplink::StatusReport sr;
+  uplink::CommandReply cr;
+  uplink::ResultReport rr;
+  uplink::AuthorityNotice an;
+  if (m.header.type == uplink::MsgType::kStatus && uplink::decode(m, sr))
+    h.onStatus(t, sr);
+  else if (uplink::decode(m, cr))
+    h.onReply(t, cr);
+  else if (uplink::decode(m, rr))
+    h.onResult(t, rr);
+  else if (uplink::decode(m, an))
+    h.onAuthority(t, an);
+}
 
 /// One station's session transport: socket, station endpoint, link emulation, log.
 class StationLink {
