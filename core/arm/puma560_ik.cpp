@@ -135,20 +135,6 @@ double wrapToPi(double a) {
   return r;
 }
 
-const char* toString(IkStatus s) {
-  switch (s) {
-    case IkStatus::kOk:
-      return "ok";
-    case IkStatus::kOutOfReach:
-      return "out of reach";
-    case IkStatus::kJointLimit:
-      return "joint limit";
-    case IkStatus::kInvalidPose:
-      return "invalid pose";
-  }
-  return "unknown";
-}
-
 ArmConfig configOf(const JointVec<6>& q) {
   return configOfGeometry(kNominal, q);
 }

@@ -28,12 +28,21 @@
 #include <cstdint>
 
 #include "core/arm/arm_model.hpp"
+#include "core/enum_names.hpp"
 
 namespace gcmsc::puma560 {
 
-enum class IkStatus : std::uint8_t { kOk = 0, kOutOfReach, kJointLimit, kInvalidPose };
+#define GCMSC_IK_STATUSES(X)     \
+  X(kOk, "ok")                   \
+  X(kOutOfReach, "out of reach") \
+  X(kJointLimit, "joint limit")  \
+  X(kInvalidPose, "invalid pose")
+enum class IkStatus : std::uint8_t { GCMSC_IK_STATUSES(GCMSC_ENUMERATOR) };
+GCMSC_ENUM_NAMES(IkStatus, GCMSC_IK_STATUSES)
 /// Stable lower-case name of a status ("ok", "out of reach", "joint limit", "invalid pose").
-const char* toString(IkStatus s);
+constexpr const char* toString(IkStatus s) {
+  return enumName(s);
+}
 
 /// Arm configuration bits (geometric definitions; they reproduce the labels of Corke's book,
 /// "Robotics, Vision and Control" Sec. 7.3, where ikine6s(fkine(qn), 'ru') returns

@@ -1,4 +1,4 @@
-// Gcmsc: start(), step() and the result/segment names. The control law of one Cartesian cycle,
+// Gcmsc: start() and step(). The control law of one Cartesian cycle,
 // in order (paper Sec. III-V):
 //   sensor checks -> FK and Jacobian at the measured joints -> contact wrench -> trDrive
 //   (nominal segment) -> trDel updated by force control (eq. 5), dither (eq. 6), teleoperation,
@@ -345,86 +345,6 @@ void Gcmsc::abort(GcmscResult cause) {
   if (cause == GcmscResult::kRunning || cause == GcmscResult::kIdle) cause = GcmscResult::kAborted;
   status_.result = cause;
   status_.segment = GcmscSegment::kStopped;
-}
-
-const char* toString(GcmscResult r) {
-  switch (r) {
-    case GcmscResult::kIdle:
-      return "idle";
-    case GcmscResult::kRunning:
-      return "running";
-    case GcmscResult::kPosThreshold:
-      return "pos_threshold";
-    case GcmscResult::kOrientThreshold:
-      return "orient_threshold";
-    case GcmscResult::kForceThreshold:
-      return "force_threshold";
-    case GcmscResult::kTorqueThreshold:
-      return "torque_threshold";
-    case GcmscResult::kJointSafetyLimit:
-      return "joint_safety_limit";
-    case GcmscResult::kEndConditionsMet:
-      return "end_conditions_met";
-    case GcmscResult::kEndTime:
-      return "end_time";
-    case GcmscResult::kOperatorStop:
-      return "operator_stop";
-    case GcmscResult::kInvalidParameters:
-      return "invalid_parameters";
-    case GcmscResult::kIkFailure:
-      return "ik_failure";
-    case GcmscResult::kSensorFault:
-      return "sensor_fault";
-    case GcmscResult::kDeadlineMissed:
-      return "deadline_missed";
-    case GcmscResult::kLinkLoss:
-      return "link_loss";
-    case GcmscResult::kAborted:
-      return "aborted";
-    case GcmscResult::kSensorStale:
-      return "sensor_stale";
-    case GcmscResult::kAmplifierFault:
-      return "amplifier_fault";
-    case GcmscResult::kHeartbeatLost:
-      return "heartbeat_lost";
-    case GcmscResult::kBusOff:
-      return "bus_off";
-    case GcmscResult::kHandControllerLost:
-      return "hand_controller_lost";
-  }
-  return "unknown";
-}
-
-const char* toString(GcmscSegment s) {
-  switch (s) {
-    case GcmscSegment::kIdle:
-      return "idle";
-    case GcmscSegment::kNominal:
-      return "nominal";
-    case GcmscSegment::kEnding:
-      return "ending";
-    case GcmscSegment::kStopped:
-      return "stopped";
-  }
-  return "unknown";
-}
-
-const char* toString(GcmscMonitor m) {
-  switch (m) {
-    case GcmscMonitor::kNone:
-      return "none";
-    case GcmscMonitor::kPosThreshold:
-      return "pos_threshold";
-    case GcmscMonitor::kOrientThreshold:
-      return "orient_threshold";
-    case GcmscMonitor::kForceThreshold:
-      return "force_threshold";
-    case GcmscMonitor::kTorqueThreshold:
-      return "torque_threshold";
-    case GcmscMonitor::kJointSafetyLimit:
-      return "joint_safety_limit";
-  }
-  return "unknown";
 }
 
 }  // namespace gcmsc

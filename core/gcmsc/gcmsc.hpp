@@ -2,10 +2,7 @@
 // set, stepped once per Cartesian cycle, ending with exactly one result code.
 //
 // Interface stability: the executive, host_sim, gcmsc-replay and the uplink code against this
-// header. Changes are additive only and are listed here.
-//   v1 (2026-12-14) first version.
-//   v2 (2026-12-15) result codes for the executive's driver-fault stops, appended after
-//                   kAborted (kSensorStale .. kHandControllerLost); kLastGcmscResult.
+// header. Changes are additive only (new result codes are appended, result.hpp).
 //
 // Use:
 //   static gcmsc::Gcmsc prim{gcmsc::puma560::model()};
@@ -21,53 +18,9 @@
 #include "core/config.hpp"
 #include "core/eigen.hpp"
 #include "core/gcmsc/params.hpp"
+#include "core/gcmsc/result.hpp"
 
 namespace gcmsc {
-
-/// Why the primitive stopped (paper VI: one unique code per cause). kRunning while active,
-/// kIdle before the first start(). Names from toString() are stable (logs, JSON, CSV).
-enum class GcmscResult : std::uint8_t {
-  kIdle,               ///< never started ("idle")
-  kRunning,            ///< active ("running")
-  kPosThreshold,       ///< |trDel p| > posThreshold
-  kOrientThreshold,    ///< equivalent angle of trDel > orientThreshold
-  kForceThreshold,     ///< |contact force| in FORCE > forceThreshold
-  kTorqueThreshold,    ///< |contact torque| in FORCE > torqueThreshold
-  kJointSafetyLimit,   ///< a joint within jSafetyLimit of a joint limit or singularity
-  kEndConditionsMet,   ///< all selected termination conditions satisfied in the ending segment
-  kEndTime,            ///< ending segment ran endTime without meeting them
-  kOperatorStop,       ///< operator stop (input flag or stop())
-  kInvalidParameters,  ///< start() rejected the set (nothing moved)
-  kIkFailure,          ///< commanded trTn unreachable or beyond a joint limit
-  kSensorFault,        ///< a needed sensor sample invalid, too old, non-finite, or flagged
-  kDeadlineMissed,     ///< set by the executive through abort()
-  kLinkLoss,           ///< set by the executive/uplink through abort()
-  kAborted,            ///< any other external abort
-  // Set by the executive through abort() when a typed driver fault stops the arm
-  // (executive/driver_faults.hpp maps can::FaultSet to these).
-  kSensorStale,         ///< an encoder, amplifier or F/T sample missed its servo cycle
-  kAmplifierFault,      ///< an amplifier reported a fault (statusword fault bit or EMCY)
-  kHeartbeatLost,       ///< a node's heartbeat missed its consumer time, or it left operational
-  kBusOff,              ///< a CAN controller went bus-off
-  kHandControllerLost,  ///< hand-controller samples missing (this cycle, or for 5 cycles)
-};
-/// The highest GcmscResult value (for range checks of decoded codes and loops over them).
-inline constexpr GcmscResult kLastGcmscResult = GcmscResult::kHandControllerLost;
-const char* toString(GcmscResult r);  ///< "pos_threshold", "end_conditions_met", ...
-
-enum class GcmscSegment : std::uint8_t { kIdle, kNominal, kEnding, kStopped };
-const char* toString(GcmscSegment s);
-
-/// Threshold monitors, for "the monitor nearest to firing".
-enum class GcmscMonitor : std::uint8_t {
-  kNone,
-  kPosThreshold,
-  kOrientThreshold,
-  kForceThreshold,
-  kTorqueThreshold,
-  kJointSafetyLimit,
-};
-const char* toString(GcmscMonitor m);
 
 /// One Cartesian cycle's inputs.
 struct GcmscInputs {

@@ -3,8 +3,7 @@
 // monitor. Member names are the paper's parameter names, verbatim.
 //
 // Interface stability: other layers (task files, host_sim, the board executive) code against
-// this header. Changes are additive only and are listed here.
-//   v1 (2026-12-14) first version.
+// this header. Changes are additive only.
 //
 // UNITS AND THE GAIN CONVENTION
 //  * Every value is SI: m, rad, N, N m, s (the task-file layer converts the paper's mm, deg,
@@ -34,6 +33,7 @@
 
 #include "core/config.hpp"
 #include "core/eigen.hpp"
+#include "core/enum_names.hpp"
 
 namespace gcmsc {
 
@@ -41,14 +41,21 @@ namespace gcmsc {
 using SelVect = std::array<bool, 6>;
 using Vec4 = Eigen::Vector4d;
 
+// The three enumerated parameters, with their names in task files.
 /// timeVelSel: finish the nominal motion in a given time or at a given velocity (IV.A).
-enum class TimeVelSel : std::uint8_t { kTime, kVelocity };
+#define GCMSC_TIME_VEL_SELS(X) X(kTime, "time") X(kVelocity, "velocity")
+enum class TimeVelSel : std::uint8_t { GCMSC_TIME_VEL_SELS(GCMSC_ENUMERATOR) };
+GCMSC_ENUM_NAMES(TimeVelSel, GCMSC_TIME_VEL_SELS)
 /// ditherWave: the paper's triangle and the sine and square it announces (IV.C).
-enum class DitherWave : std::uint8_t { kTriangle, kSine, kSquare };
+#define GCMSC_DITHER_WAVES(X) X(kTriangle, "triangle") X(kSine, "sine") X(kSquare, "square")
+enum class DitherWave : std::uint8_t { GCMSC_DITHER_WAVES(GCMSC_ENUMERATOR) };
+GCMSC_ENUM_NAMES(DitherWave, GCMSC_DITHER_WAVES)
 /// teleMode (IV.D): tool = motion w.r.t. the hand-controller grip, applied in TELEOP axes;
 /// world = motion w.r.t. the hand-controller base, taken as WORLD axes; camera = the same
 /// but taken in the operator's viewing axes trCamera.
-enum class TeleMode : std::uint8_t { kTool, kWorld, kCamera };
+#define GCMSC_TELE_MODES(X) X(kTool, "tool") X(kWorld, "world") X(kCamera, "camera")
+enum class TeleMode : std::uint8_t { GCMSC_TELE_MODES(GCMSC_ENUMERATOR) };
+GCMSC_ENUM_NAMES(TeleMode, GCMSC_TELE_MODES)
 
 /// Termination-condition bits of MonitorParams::select, in the order the paper lists them (V).
 namespace select_bit {
@@ -196,93 +203,104 @@ struct GcmscParams {
   MonitorParams monitor;
 };
 
-/// The parameter (or start() argument) a ValidationError names.
-enum class ParamField : std::uint8_t {
-  kNone,
-  // system
-  kTrBase,
-  kCartesianPeriod,
-  kTrTool,
-  kTrSensor,
-  kMaxSensorAge,
-  // trajectory
-  kTrNom,
-  kTrTnDest,
-  kTimeVelSel,
-  kTimeVelVal,
-  kTimeVelAngVal,
-  kAccTime,
-  // force
-  kMassPropMass,
-  kMassPropCom,
-  kTrSense,
-  kTrForce,
-  kDeadZone,
-  kSelVectFc,
-  kForceSetpoints,
-  kForceGains,
-  kMaxForceVel,
-  // dither
-  kTrDither,
-  kDitherMag,
-  kDitherPeriod,
-  kDitherWave,
-  // teleoperation
-  kTeleMode,
-  kTrTeleop,
-  kTrCamera,
-  kSelVectTp,
-  kTeleGains,
-  kMaxTelVel,
-  kReflectGains,
-  kMaxReflectTorque,
-  // joint sensor
-  kJointSensorGain,
-  kJointSensorZone,
-  kMaxJointSensorVel,
-  // springs
-  kSelVectSp,
-  kSpringGains,
-  kMaxSpringVel,
-  // monitors
-  kPosThreshold,
-  kOrientThreshold,
-  kForceThreshold,
-  kTorqueThreshold,
-  kJSafetyLimit,
-  kSelect,
-  kEndTime,
-  kTestTime,
-  kEndTransErr,
-  kEndAngErr,
-  kEndTransVel,
-  kEndAngVel,
-  kEndForceErr,
-  kEndTorqueErr,
-  kEndForceVel,
-  kEndTorqueVel,
-  // start() arguments
-  kInitialJoints,
-};
+/// The parameter (or start() argument) a ValidationError names: X(enumerator, stable name (the
+/// paper's parameter name, used in logs and JSON), task-file key (host_sim/taskfile's dotted key
+/// of that parameter; empty for kNone)).
+#define GCMSC_PARAM_FIELDS(X)                                                  \
+  X(kNone, "none", "")                                                         \
+  /* system */                                                                 \
+  X(kTrBase, "trBase", "system.trBase")                                        \
+  X(kCartesianPeriod, "cartesianPeriod", "system.cartesianPeriod")             \
+  X(kTrTool, "trTool", "system.trTool")                                        \
+  X(kTrSensor, "trSensor", "system.trSensor")                                  \
+  X(kMaxSensorAge, "maxSensorAge", "system.maxSensorAge")                      \
+  /* trajectory */                                                             \
+  X(kTrNom, "trNom", "trajectory.trNom")                                       \
+  X(kTrTnDest, "trTnDest", "trajectory.trTnDest")                              \
+  X(kTimeVelSel, "timeVelSel", "trajectory.timeVelSel")                        \
+  X(kTimeVelVal, "timeVelVal", "trajectory.timeVelVal")                        \
+  X(kTimeVelAngVal, "timeVelAngVal", "trajectory.timeVelAngVal")               \
+  X(kAccTime, "accTime", "trajectory.accTime")                                 \
+  /* force */                                                                  \
+  X(kMassPropMass, "massProp.mass", "sensor.force.massProp.mass_kg")           \
+  X(kMassPropCom, "massProp.com", "sensor.force.massProp.com_mm")              \
+  X(kTrSense, "trSense", "sensor.force.trSense")                               \
+  X(kTrForce, "trForce", "sensor.force.trForce")                               \
+  X(kDeadZone, "deadZone", "sensor.force.deadZone")                            \
+  X(kSelVectFc, "selVectFc", "sensor.force.selVectFc")                         \
+  X(kForceSetpoints, "forceSetpoints", "sensor.force.forceSetpoints")          \
+  X(kForceGains, "forceGains", "sensor.force.forceGains")                      \
+  X(kMaxForceVel, "maxForceVel", "sensor.force.maxForceVel")                   \
+  /* dither */                                                                 \
+  X(kTrDither, "trDither", "sensor.dither.trDither")                           \
+  X(kDitherMag, "ditherMag", "sensor.dither.ditherMag")                        \
+  X(kDitherPeriod, "ditherPeriod", "sensor.dither.ditherPeriod")               \
+  X(kDitherWave, "ditherWave", "sensor.dither.ditherWave")                     \
+  /* teleoperation */                                                          \
+  X(kTeleMode, "teleMode", "sensor.teleop.teleMode")                           \
+  X(kTrTeleop, "trTeleop", "sensor.teleop.trTeleop")                           \
+  X(kTrCamera, "trCamera", "sensor.teleop.trCamera")                           \
+  X(kSelVectTp, "selVectTp", "sensor.teleop.selVectTp")                        \
+  X(kTeleGains, "teleGains", "sensor.teleop.teleGains")                        \
+  X(kMaxTelVel, "maxTelVel", "sensor.teleop.maxTelVel")                        \
+  X(kReflectGains, "reflectGains", "sensor.teleop.reflectGains")               \
+  X(kMaxReflectTorque, "maxReflectTorque", "sensor.teleop.maxReflectTorque")   \
+  /* joint sensor */                                                           \
+  X(kJointSensorGain, "jointSensorGain", "sensor.joint.jointSensorGain")       \
+  X(kJointSensorZone, "jointSensorZone", "sensor.joint.jointSensorZone")       \
+  X(kMaxJointSensorVel, "maxJointSensorVel", "sensor.joint.maxJointSensorVel") \
+  /* springs */                                                                \
+  X(kSelVectSp, "selVectSp", "sensor.springs.selVectSp")                       \
+  X(kSpringGains, "springGains", "sensor.springs.springGains")                 \
+  X(kMaxSpringVel, "maxSpringVel", "sensor.springs.maxSpringVel")              \
+  /* monitors */                                                               \
+  X(kPosThreshold, "posThreshold", "monitor.posThreshold")                     \
+  X(kOrientThreshold, "orientThreshold", "monitor.orientThreshold")            \
+  X(kForceThreshold, "forceThreshold", "monitor.forceThreshold")               \
+  X(kTorqueThreshold, "torqueThreshold", "monitor.torqueThreshold")            \
+  X(kJSafetyLimit, "jSafetyLimit", "monitor.jSafetyLimit")                     \
+  X(kSelect, "select", "monitor.select")                                       \
+  X(kEndTime, "endTime", "monitor.endTime")                                    \
+  X(kTestTime, "testTime", "monitor.testTime")                                 \
+  X(kEndTransErr, "endTransErr", "monitor.endTransErr")                        \
+  X(kEndAngErr, "endAngErr", "monitor.endAngErr")                              \
+  X(kEndTransVel, "endTransVel", "monitor.endTransVel")                        \
+  X(kEndAngVel, "endAngVel", "monitor.endAngVel")                              \
+  X(kEndForceErr, "endForceErr", "monitor.endForceErr")                        \
+  X(kEndTorqueErr, "endTorqueErr", "monitor.endTorqueErr")                     \
+  X(kEndForceVel, "endForceVel", "monitor.endForceVel")                        \
+  X(kEndTorqueVel, "endTorqueVel", "monitor.endTorqueVel")                     \
+  /* start() arguments */                                                      \
+  X(kInitialJoints, "initialJoints", "(initial joint angles)")
+enum class ParamField : std::uint8_t { GCMSC_PARAM_FIELDS(GCMSC_ENUMERATOR) };
+GCMSC_ENUM_NAMES(ParamField, GCMSC_PARAM_FIELDS)
 
-/// Why the field was rejected.
-enum class ParamReason : std::uint8_t {
-  kOk,
-  kNotFinite,           ///< NaN or infinite
-  kNegative,            ///< must be >= 0
-  kNotPositive,         ///< must be > 0
-  kOutOfRange,          ///< outside its documented range
-  kNotRigid,            ///< transform not orthonormal with det +1 (tolerance 1e-9)
-  kNotWholeMs,          ///< cartesianPeriod is not a whole number of milliseconds
-  kBadEnum,             ///< enum value outside its declared values
-  kSelectedZeroGain,    ///< a selected DOF has a zero gain or a zero velocity limit
-  kWindowTooLong,       ///< testTime needs more samples than config::kMaxMonitorWindowSamples
-  kNotMultipleOf200ms,  ///< testTime is not a whole number of 200 ms samples (>= 1)
-  kProfileTooShort,     ///< time mode: 2 * accTime > timeVelVal
-  kUnreachable,         ///< start(): destination has no IK solution from the current joints
-  kOutsideJointLimits,  ///< start(): current joints outside the arm's limits
-  kNothingSelected,     ///< force control or teleoperation enabled with an empty selection
-};
+/// Why the field was rejected (stable snake-case names).
+#define GCMSC_PARAM_REASONS(X)                                                                 \
+  X(kOk, "ok")                                                                                 \
+  X(kNotFinite, "not_finite")     /* NaN or infinite */                                        \
+  X(kNegative, "negative")        /* must be >= 0 */                                           \
+  X(kNotPositive, "not_positive") /* must be > 0 */                                            \
+  X(kOutOfRange, "out_of_range")  /* outside its documented range */                           \
+  X(kNotRigid, "not_rigid")       /* transform not orthonormal with det +1 (tolerance 1e-9) */ \
+  X(kNotWholeMs, "not_whole_ms")  /* cartesianPeriod is not a whole number of milliseconds */  \
+  X(kBadEnum, "bad_enum")         /* enum value outside its declared values */                 \
+  /* a selected DOF has a zero gain or a zero velocity limit */                                \
+  X(kSelectedZeroGain, "selected_zero_gain")                                                   \
+  /* testTime needs more samples than config::kMaxMonitorWindowSamples */                      \
+  X(kWindowTooLong, "window_too_long")                                                         \
+  /* testTime is not a whole number of 200 ms samples (>= 1) */                                \
+  X(kNotMultipleOf200ms, "not_multiple_of_200ms")                                              \
+  X(kProfileTooShort, "profile_too_short") /* time mode: 2 * accTime > timeVelVal */           \
+  /* start(): destination has no IK solution from the current joints */                        \
+  X(kUnreachable, "unreachable")                                                               \
+  /* start(): current joints outside the arm's limits */                                       \
+  X(kOutsideJointLimits, "outside_joint_limits")                                               \
+  /* force control or teleoperation enabled with an empty selection */                         \
+  X(kNothingSelected, "nothing_selected")
+
+enum class ParamReason : std::uint8_t { GCMSC_PARAM_REASONS(GCMSC_ENUMERATOR) };
+GCMSC_ENUM_NAMES(ParamReason, GCMSC_PARAM_REASONS)
 
 /// First failing field (index: vector element, or -1). ok() when the set is valid.
 struct ValidationError {
@@ -293,9 +311,13 @@ struct ValidationError {
 };
 
 /// Stable names (used in logs and JSON): the paper's parameter name, e.g. "forceGains".
-const char* toString(ParamField f);
+constexpr const char* toString(ParamField f) {
+  return enumName(f);
+}
 /// Stable snake-case reason names, e.g. "not_finite".
-const char* toString(ParamReason r);
+constexpr const char* toString(ParamReason r) {
+  return enumName(r);
+}
 
 /// Checks every field of p (each is checked, whether or not its source is enabled): finite,
 /// in range, rotations orthonormal, selections consistent (a selected force or teleoperation

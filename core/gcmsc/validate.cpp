@@ -79,9 +79,7 @@ ValidationError checkSystem(const SystemParams& s) {
 ValidationError checkTrajectory(const TrajectoryParams& t) {
   GCMSC_CHECK(checkTransform(F::kTrNom, t.trNom));
   GCMSC_CHECK(checkTransform(F::kTrTnDest, t.trTnDest));
-  if (t.timeVelSel != TimeVelSel::kTime && t.timeVelSel != TimeVelSel::kVelocity) {
-    return fail(F::kTimeVelSel, R::kBadEnum);
-  }
+  if (!enumDeclared(t.timeVelSel)) return fail(F::kTimeVelSel, R::kBadEnum);
   if (t.timeVelSel == TimeVelSel::kTime) {
     GCMSC_CHECK(checkScalar(F::kTimeVelVal, t.timeVelVal, 0.0, 3600.0, true));  // [s]
   } else {
@@ -148,18 +146,12 @@ ValidationError checkDither(const DitherParams& d) {
     if (m > hi(i)) return fail(F::kDitherMag, R::kOutOfRange, i);
   }
   GCMSC_CHECK(checkVec<6>(F::kDitherPeriod, d.ditherPeriod, 0.0, 600.0, true));
-  if (d.ditherWave != DitherWave::kTriangle && d.ditherWave != DitherWave::kSine &&
-      d.ditherWave != DitherWave::kSquare) {
-    return fail(F::kDitherWave, R::kBadEnum);
-  }
+  if (!enumDeclared(d.ditherWave)) return fail(F::kDitherWave, R::kBadEnum);
   return okResult();
 }
 
 ValidationError checkTeleop(const TeleopParams& t) {
-  if (t.teleMode != TeleMode::kTool && t.teleMode != TeleMode::kWorld &&
-      t.teleMode != TeleMode::kCamera) {
-    return fail(F::kTeleMode, R::kBadEnum);
-  }
+  if (!enumDeclared(t.teleMode)) return fail(F::kTeleMode, R::kBadEnum);
   GCMSC_CHECK(checkTransform(F::kTrTeleop, t.trTeleop));
   GCMSC_CHECK(checkTransform(F::kTrCamera, t.trCamera));
   GCMSC_CHECK(checkVec<6>(F::kTeleGains, t.teleGains, 0.0, 100.0));
@@ -256,160 +248,6 @@ ValidationError validate(const GcmscParams& p) {
     return fail(F::kTimeVelSel, R::kOutOfRange);  // without a trajectory only a time is meaningful
   }
   return okResult();
-}
-
-const char* toString(ParamField f) {
-  switch (f) {
-    case F::kNone:
-      return "none";
-    case F::kTrBase:
-      return "trBase";
-    case F::kCartesianPeriod:
-      return "cartesianPeriod";
-    case F::kTrTool:
-      return "trTool";
-    case F::kTrSensor:
-      return "trSensor";
-    case F::kMaxSensorAge:
-      return "maxSensorAge";
-    case F::kTrNom:
-      return "trNom";
-    case F::kTrTnDest:
-      return "trTnDest";
-    case F::kTimeVelSel:
-      return "timeVelSel";
-    case F::kTimeVelVal:
-      return "timeVelVal";
-    case F::kTimeVelAngVal:
-      return "timeVelAngVal";
-    case F::kAccTime:
-      return "accTime";
-    case F::kMassPropMass:
-      return "massProp.mass";
-    case F::kMassPropCom:
-      return "massProp.com";
-    case F::kTrSense:
-      return "trSense";
-    case F::kTrForce:
-      return "trForce";
-    case F::kDeadZone:
-      return "deadZone";
-    case F::kSelVectFc:
-      return "selVectFc";
-    case F::kForceSetpoints:
-      return "forceSetpoints";
-    case F::kForceGains:
-      return "forceGains";
-    case F::kMaxForceVel:
-      return "maxForceVel";
-    case F::kTrDither:
-      return "trDither";
-    case F::kDitherMag:
-      return "ditherMag";
-    case F::kDitherPeriod:
-      return "ditherPeriod";
-    case F::kDitherWave:
-      return "ditherWave";
-    case F::kTeleMode:
-      return "teleMode";
-    case F::kTrTeleop:
-      return "trTeleop";
-    case F::kTrCamera:
-      return "trCamera";
-    case F::kSelVectTp:
-      return "selVectTp";
-    case F::kTeleGains:
-      return "teleGains";
-    case F::kMaxTelVel:
-      return "maxTelVel";
-    case F::kReflectGains:
-      return "reflectGains";
-    case F::kMaxReflectTorque:
-      return "maxReflectTorque";
-    case F::kJointSensorGain:
-      return "jointSensorGain";
-    case F::kJointSensorZone:
-      return "jointSensorZone";
-    case F::kMaxJointSensorVel:
-      return "maxJointSensorVel";
-    case F::kSelVectSp:
-      return "selVectSp";
-    case F::kSpringGains:
-      return "springGains";
-    case F::kMaxSpringVel:
-      return "maxSpringVel";
-    case F::kPosThreshold:
-      return "posThreshold";
-    case F::kOrientThreshold:
-      return "orientThreshold";
-    case F::kForceThreshold:
-      return "forceThreshold";
-    case F::kTorqueThreshold:
-      return "torqueThreshold";
-    case F::kJSafetyLimit:
-      return "jSafetyLimit";
-    case F::kSelect:
-      return "select";
-    case F::kEndTime:
-      return "endTime";
-    case F::kTestTime:
-      return "testTime";
-    case F::kEndTransErr:
-      return "endTransErr";
-    case F::kEndAngErr:
-      return "endAngErr";
-    case F::kEndTransVel:
-      return "endTransVel";
-    case F::kEndAngVel:
-      return "endAngVel";
-    case F::kEndForceErr:
-      return "endForceErr";
-    case F::kEndTorqueErr:
-      return "endTorqueErr";
-    case F::kEndForceVel:
-      return "endForceVel";
-    case F::kEndTorqueVel:
-      return "endTorqueVel";
-    case F::kInitialJoints:
-      return "initialJoints";
-  }
-  return "unknown";
-}
-
-const char* toString(ParamReason r) {
-  switch (r) {
-    case R::kOk:
-      return "ok";
-    case R::kNotFinite:
-      return "not_finite";
-    case R::kNegative:
-      return "negative";
-    case R::kNotPositive:
-      return "not_positive";
-    case R::kOutOfRange:
-      return "out_of_range";
-    case R::kNotRigid:
-      return "not_rigid";
-    case R::kNotWholeMs:
-      return "not_whole_ms";
-    case R::kBadEnum:
-      return "bad_enum";
-    case R::kSelectedZeroGain:
-      return "selected_zero_gain";
-    case R::kWindowTooLong:
-      return "window_too_long";
-    case R::kNotMultipleOf200ms:
-      return "not_multiple_of_200ms";
-    case R::kProfileTooShort:
-      return "profile_too_short";
-    case R::kUnreachable:
-      return "unreachable";
-    case R::kOutsideJointLimits:
-      return "outside_joint_limits";
-    case R::kNothingSelected:
-      return "nothing_selected";
-  }
-  return "unknown";
 }
 
 }  // namespace gcmsc

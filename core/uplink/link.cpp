@@ -8,20 +8,6 @@
 
 namespace gcmsc::uplink {
 
-const char* toString(SendStatus s) {
-  switch (s) {
-    case SendStatus::kOk:
-      return "ok";
-    case SendStatus::kWindowFull:
-      return "window_full";
-    case SendStatus::kTooLarge:
-      return "too_large";
-    case SendStatus::kNotReliable:
-      return "not_reliable";
-  }
-  return "unknown";
-}
-
 Link::Link(std::uint8_t self, std::uint8_t peer, const MacPort& mac, const LinkConfig& cfg,
            std::uint64_t first_packet)
     : self_(self), peer_(peer), mac_(mac), cfg_(cfg), next_packet_(first_packet) {

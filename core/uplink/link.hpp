@@ -31,13 +31,18 @@ struct LinkConfig {
   double link_timeout = 20.0;     ///< no authenticated rx for this long = link lost [s]
 };
 
-enum class SendStatus : std::uint8_t {
-  kOk,
-  kWindowFull,   ///< kWindow messages unacknowledged: try again later, nothing was sent
-  kTooLarge,     ///< payload longer than kMaxPayload (a programmer error upstream)
-  kNotReliable,  ///< sendReliable with an unreliable type, or the reverse
-};
-const char* toString(SendStatus s);
+#define GCMSC_SEND_STATUSES(X)                                                                  \
+  X(kOk, "ok")                                                                                  \
+  /* kWindow messages unacknowledged: try again later, nothing was sent */                      \
+  X(kWindowFull, "window_full")                                                                 \
+  X(kTooLarge, "too_large") /* payload longer than kMaxPayload (a programmer error upstream) */ \
+  X(kNotReliable, "not_reliable") /* sendReliable with an unreliable type, or the reverse */
+
+enum class SendStatus : std::uint8_t { GCMSC_SEND_STATUSES(GCMSC_ENUMERATOR) };
+GCMSC_ENUM_NAMES(SendStatus, GCMSC_SEND_STATUSES)
+constexpr const char* toString(SendStatus s) {
+  return enumName(s);
+}
 
 struct LinkCounters {
   DecodeCounters rx;              ///< every received frame by outcome

@@ -167,10 +167,7 @@ void writeBlock(ByteWriter& w, const StatusBlock& s) {
 bool readBlock(ByteReader& r, StatusBlock& s) {
   In in{r};
   visitBlock(in, s);
-  if (static_cast<std::uint8_t>(s.segment) > static_cast<std::uint8_t>(GcmscSegment::kStopped) ||
-      static_cast<std::uint8_t>(s.result) > static_cast<std::uint8_t>(kLastGcmscResult) ||
-      static_cast<std::uint8_t>(s.nearest_monitor) >
-          static_cast<std::uint8_t>(GcmscMonitor::kJointSafetyLimit)) {
+  if (!enumDeclared(s.segment) || !enumDeclared(s.result) || !enumDeclared(s.nearest_monitor)) {
     r.fail();
   }
   s.cycle = r.u32();
@@ -195,8 +192,7 @@ void readError(ByteReader& r, ValidationError& e) {
   const std::uint8_t f = r.u8();
   const std::uint8_t re = r.u8();
   const std::int8_t idx = r.i8();
-  if (f > static_cast<std::uint8_t>(ParamField::kInitialJoints) ||
-      re > static_cast<std::uint8_t>(ParamReason::kNothingSelected) || idx < -1 || idx > 5) {
+  if (!enumDeclared<ParamField>(f) || !enumDeclared<ParamReason>(re) || idx < -1 || idx > 5) {
     r.fail();
     return;
   }
@@ -296,7 +292,7 @@ bool decode(const Message& m, CommandReply& c) {
   readError(r, tmp.error);
   tmp.queue_depth = r.u8();
   if (!r.ok() || !knownType(cmd) || !stationToRemote(static_cast<MsgType>(cmd)) ||
-      code >= static_cast<std::uint8_t>(ReplyCode::kCount)) {
+      !enumDeclared<ReplyCode>(code)) {
     return false;
   }
   tmp.command = static_cast<MsgType>(cmd);
@@ -344,7 +340,7 @@ bool decode(const Message& m, StatusReport& s) {
   tmp.authority = r.u8();
   tmp.queue_depth = r.u8();
   tmp.links_alive = r.u8();
-  if (st > static_cast<std::uint8_t>(RemoteState::kHolding) || tmp.authority > kMaxStations ||
+  if (!enumDeclared<RemoteState>(st) || tmp.authority > kMaxStations ||
       (tmp.links_alive >> kMaxStations) != 0) {
     return false;
   }
@@ -372,8 +368,7 @@ bool decode(const Message& m, ResultReport& rr) {
   const std::uint8_t kind = r.u8();
   const std::uint8_t res = r.u8();
   readError(r, tmp.error);
-  if (kind > static_cast<std::uint8_t>(ResultKind::kStartRefused) ||
-      res > static_cast<std::uint8_t>(kLastGcmscResult)) {
+  if (!enumDeclared<ResultKind>(kind) || !enumDeclared<GcmscResult>(res)) {
     return false;
   }
   tmp.kind = static_cast<ResultKind>(kind);
@@ -399,84 +394,12 @@ bool decode(const Message& m, AuthorityNotice& a) {
   const std::uint8_t ev = r.u8();
   tmp.by = r.u8();
   if (!r.ok() || tmp.holder > kMaxStations || tmp.by > kMaxStations ||
-      ev > static_cast<std::uint8_t>(AuthorityEvent::kRequested)) {
+      !enumDeclared<AuthorityEvent>(ev)) {
     return false;
   }
   tmp.event = static_cast<AuthorityEvent>(ev);
   a = tmp;
   return true;
-}
-
-const char* toString(ReplyCode c) {
-  switch (c) {
-    case ReplyCode::kAccepted:
-      return "accepted";
-    case ReplyCode::kNoAuthority:
-      return "no_authority";
-    case ReplyCode::kInvalidParameters:
-      return "invalid_parameters";
-    case ReplyCode::kQueueFull:
-      return "queue_full";
-    case ReplyCode::kBusy:
-      return "busy";
-    case ReplyCode::kHolding:
-      return "holding";
-    case ReplyCode::kBadPayload:
-      return "bad_payload";
-    case ReplyCode::kAuthorityGranted:
-      return "authority_granted";
-    case ReplyCode::kAuthorityHeld:
-      return "authority_held";
-    case ReplyCode::kAuthorityReleased:
-      return "authority_released";
-    case ReplyCode::kNotHolder:
-      return "not_holder";
-    case ReplyCode::kBadHandoverTarget:
-      return "bad_handover_target";
-    case ReplyCode::kCount:
-      break;
-  }
-  return "unknown";
-}
-
-const char* toString(RemoteState s) {
-  switch (s) {
-    case RemoteState::kIdle:
-      return "idle";
-    case RemoteState::kRunning:
-      return "running";
-    case RemoteState::kHolding:
-      return "holding";
-  }
-  return "unknown";
-}
-
-const char* toString(ResultKind k) {
-  switch (k) {
-    case ResultKind::kExecuted:
-      return "executed";
-    case ResultKind::kFlushed:
-      return "flushed";
-    case ResultKind::kStartRefused:
-      return "start_refused";
-  }
-  return "unknown";
-}
-
-const char* toString(AuthorityEvent e) {
-  switch (e) {
-    case AuthorityEvent::kGranted:
-      return "granted";
-    case AuthorityEvent::kReleased:
-      return "released";
-    case AuthorityEvent::kHandedOver:
-      return "handed_over";
-    case AuthorityEvent::kLinkLost:
-      return "link_lost";
-    case AuthorityEvent::kRequested:
-      return "requested";
-  }
-  return "unknown";
 }
 
 }  // namespace gcmsc::uplink

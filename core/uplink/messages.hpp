@@ -48,22 +48,29 @@ inline constexpr std::size_t kSimpleCommandSize = 5;
 [[nodiscard]] bool decode(const Message& m, SimpleCommand& c);
 
 /// The remote's answer to every command (kCommandReply).
-enum class ReplyCode : std::uint8_t {
-  kAccepted,           ///< start/queue queued, stop/abort done, status sent
-  kNoAuthority,        ///< the sending station does not hold control authority
-  kInvalidParameters,  ///< validate() refused the set (field/reason/index say why)
-  kQueueFull,
-  kBusy,        ///< start while a primitive runs or the queue is not empty
-  kHolding,     ///< queue while the remote holds after a failure, stop or link loss
-  kBadPayload,  ///< authenticated but malformed
-  kAuthorityGranted,
-  kAuthorityHeld,  ///< the other station holds it (it has been told of the request)
-  kAuthorityReleased,
-  kNotHolder,          ///< release from a station that does not hold authority
-  kBadHandoverTarget,  ///< handover to an unknown, silent or the same station
-  kCount
-};
-const char* toString(ReplyCode c);
+#define GCMSC_REPLY_CODES(X)                                                                   \
+  X(kAccepted, "accepted")        /* start/queue queued, stop/abort done, status sent */       \
+  X(kNoAuthority, "no_authority") /* the sending station does not hold control authority */    \
+  /* validate() refused the set (field/reason/index say why) */                                \
+  X(kInvalidParameters, "invalid_parameters")                                                  \
+  X(kQueueFull, "queue_full")                                                                  \
+  X(kBusy, "busy")       /* start while a primitive runs or the queue is not empty */          \
+  X(kHolding, "holding") /* queue while the remote holds after a failure, stop or link loss */ \
+  X(kBadPayload, "bad_payload") /* authenticated but malformed */                              \
+  X(kAuthorityGranted, "authority_granted")                                                    \
+  /* the other station holds it (it has been told of the request) */                           \
+  X(kAuthorityHeld, "authority_held")                                                          \
+  X(kAuthorityReleased, "authority_released")                                                  \
+  X(kNotHolder, "not_holder") /* release from a station that does not hold authority */        \
+  /* handover to an unknown, silent or the same station */                                     \
+  X(kBadHandoverTarget, "bad_handover_target")
+
+/// kCount is the number of codes (counter arrays), not a code.
+enum class ReplyCode : std::uint8_t { GCMSC_REPLY_CODES(GCMSC_ENUMERATOR) kCount };
+GCMSC_ENUM_NAMES(ReplyCode, GCMSC_REPLY_CODES)
+constexpr const char* toString(ReplyCode c) {
+  return enumName(c);
+}
 
 struct CommandReply {
   std::uint32_t command_id = 0;
@@ -96,8 +103,12 @@ struct StatusBlock {
 inline constexpr std::size_t kStatusBlockSize = 5 + 4 + 3 * 8 + 2 * 96 + 3 * 48;
 StatusBlock toBlock(const GcmscStatus& s);
 
-enum class RemoteState : std::uint8_t { kIdle, kRunning, kHolding };
-const char* toString(RemoteState s);
+#define GCMSC_REMOTE_STATES(X) X(kIdle, "idle") X(kRunning, "running") X(kHolding, "holding")
+enum class RemoteState : std::uint8_t { GCMSC_REMOTE_STATES(GCMSC_ENUMERATOR) };
+GCMSC_ENUM_NAMES(RemoteState, GCMSC_REMOTE_STATES)
+constexpr const char* toString(RemoteState s) {
+  return enumName(s);
+}
 
 /// kStatus: decimated while running, on request, and at the heartbeat rate when idle.
 struct StatusReport {
@@ -113,8 +124,13 @@ inline constexpr std::size_t kStatusReportSize = 8 + kStatusBlockSize;
 [[nodiscard]] bool decode(const Message& m, StatusReport& s);
 
 /// kResult: how a primitive ended, or that it never ran (flushed, or start() refused it).
-enum class ResultKind : std::uint8_t { kExecuted, kFlushed, kStartRefused };
-const char* toString(ResultKind k);
+#define GCMSC_RESULT_KINDS(X) \
+  X(kExecuted, "executed") X(kFlushed, "flushed") X(kStartRefused, "start_refused")
+enum class ResultKind : std::uint8_t { GCMSC_RESULT_KINDS(GCMSC_ENUMERATOR) };
+GCMSC_ENUM_NAMES(ResultKind, GCMSC_RESULT_KINDS)
+constexpr const char* toString(ResultKind k) {
+  return enumName(k);
+}
 struct ResultReport {
   std::uint32_t command_id = 0;
   ResultKind kind = ResultKind::kExecuted;
@@ -127,14 +143,17 @@ inline constexpr std::size_t kResultReportSize = 9 + kStatusBlockSize;
 [[nodiscard]] bool decode(const Message& m, ResultReport& r);
 
 /// kAuthority: sent to both stations whenever the holder changes or is asked to give it up.
-enum class AuthorityEvent : std::uint8_t {
-  kGranted,
-  kReleased,
-  kHandedOver,
-  kLinkLost,
-  kRequested
-};
-const char* toString(AuthorityEvent e);
+#define GCMSC_AUTHORITY_EVENTS(X) \
+  X(kGranted, "granted")          \
+  X(kReleased, "released")        \
+  X(kHandedOver, "handed_over")   \
+  X(kLinkLost, "link_lost")       \
+  X(kRequested, "requested")
+enum class AuthorityEvent : std::uint8_t { GCMSC_AUTHORITY_EVENTS(GCMSC_ENUMERATOR) };
+GCMSC_ENUM_NAMES(AuthorityEvent, GCMSC_AUTHORITY_EVENTS)
+constexpr const char* toString(AuthorityEvent e) {
+  return enumName(e);
+}
 struct AuthorityNotice {
   std::uint8_t holder = 0;  ///< 0 if none
   AuthorityEvent event = AuthorityEvent::kGranted;

@@ -5,26 +5,6 @@
 
 namespace gcmsc::uplink {
 
-bool knownType(std::uint8_t t) {
-  switch (static_cast<MsgType>(t)) {
-    case MsgType::kStart:
-    case MsgType::kQueue:
-    case MsgType::kStop:
-    case MsgType::kAbort:
-    case MsgType::kStatusRequest:
-    case MsgType::kAuthorityRequest:
-    case MsgType::kAuthorityRelease:
-    case MsgType::kCommandReply:
-    case MsgType::kResult:
-    case MsgType::kStatus:
-    case MsgType::kAuthority:
-    case MsgType::kHeartbeat:
-    case MsgType::kAck:
-      return true;
-  }
-  return false;
-}
-
 bool stationToRemote(MsgType t) {
   const auto v = static_cast<std::uint8_t>(t);
   return (v >= 1 && v <= 7) || t == MsgType::kHeartbeat || t == MsgType::kAck;
@@ -37,82 +17,6 @@ bool remoteToStation(MsgType t) {
 
 bool reliableType(MsgType t) {
   return t != MsgType::kStatus && t != MsgType::kHeartbeat && t != MsgType::kAck;
-}
-
-const char* toString(MsgType t) {
-  switch (t) {
-    case MsgType::kStart:
-      return "start";
-    case MsgType::kQueue:
-      return "queue";
-    case MsgType::kStop:
-      return "stop";
-    case MsgType::kAbort:
-      return "abort";
-    case MsgType::kStatusRequest:
-      return "status_request";
-    case MsgType::kAuthorityRequest:
-      return "authority_request";
-    case MsgType::kAuthorityRelease:
-      return "authority_release";
-    case MsgType::kCommandReply:
-      return "command_reply";
-    case MsgType::kResult:
-      return "result";
-    case MsgType::kStatus:
-      return "status";
-    case MsgType::kAuthority:
-      return "authority";
-    case MsgType::kHeartbeat:
-      return "heartbeat";
-    case MsgType::kAck:
-      return "ack";
-  }
-  return "unknown";
-}
-
-const char* toString(DecodeStatus s) {
-  switch (s) {
-    case DecodeStatus::kOk:
-      return "ok";
-    case DecodeStatus::kTooShort:
-      return "too_short";
-    case DecodeStatus::kTooLong:
-      return "too_long";
-    case DecodeStatus::kBadMagic:
-      return "bad_magic";
-    case DecodeStatus::kBadVersion:
-      return "bad_version";
-    case DecodeStatus::kLengthMismatch:
-      return "length_mismatch";
-    case DecodeStatus::kUnknownSource:
-      return "unknown_source";
-    case DecodeStatus::kBadMac:
-      return "bad_mac";
-    case DecodeStatus::kBadType:
-      return "bad_type";
-    case DecodeStatus::kWrongDirection:
-      return "wrong_direction";
-    case DecodeStatus::kWrongDestination:
-      return "wrong_destination";
-    case DecodeStatus::kBadSeq:
-      return "bad_seq";
-    case DecodeStatus::kZeroPacket:
-      return "zero_packet";
-    case DecodeStatus::kReplayed:
-      return "replayed";
-    case DecodeStatus::kTooOld:
-      return "too_old";
-    case DecodeStatus::kBadPayload:
-      return "bad_payload";
-    case DecodeStatus::kSeqOutOfWindow:
-      return "seq_out_of_window";
-    case DecodeStatus::kDuplicate:
-      return "duplicate";
-    case DecodeStatus::kCount:
-      break;
-  }
-  return "unknown";
 }
 
 std::uint32_t DecodeCounters::rejected() const {

@@ -23,6 +23,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "core/enum_names.hpp"
+
 namespace gcmsc::uplink {
 
 inline constexpr std::uint8_t kMagic0 = 0x47;  // 'G'
@@ -43,56 +45,77 @@ inline constexpr std::uint8_t kStation1 = 1;
 inline constexpr std::uint8_t kStation2 = 2;
 inline constexpr int kMaxStations = 2;
 
-enum class MsgType : std::uint8_t {
-  // local site -> remote site, reliable
-  kStart = 1,             ///< start a primitive now (remote idle, queue empty); clears a hold
-  kQueue = 2,             ///< append a primitive to the queue
-  kStop = 3,              ///< operator stop of the running primitive; flush the queue; hold
-  kAbort = 4,             ///< abort the running primitive (kAborted); flush the queue; hold
-  kStatusRequest = 5,     ///< answer with one status report now
-  kAuthorityRequest = 6,  ///< ask for control authority
-  kAuthorityRelease = 7,  ///< give it up, optionally handing it over to the other station
-  // remote site -> local site
-  kCommandReply = 16,  ///< reliable: accepted or refused (with its code) for every command
-  kResult = 17,        ///< reliable: how a queued primitive ended (or that it was flushed)
-  kStatus = 18,        ///< unreliable, decimated status report
-  kAuthority = 19,     ///< reliable: who holds control authority now, and why it changed
-  // both directions, unreliable
-  kHeartbeat = 32,  ///< keeps the link alive when there is nothing else to send
-  kAck = 33,        ///< carries ack/sack only
-};
+/// Message types with their wire values and stable names.
+#define GCMSC_MSG_TYPES(X)                                                                     \
+  /* local site -> remote site, reliable */                                                    \
+  X(kStart, 1, "start") /* start a primitive now (remote idle, queue empty); clears a hold */  \
+  X(kQueue, 2, "queue") /* append a primitive to the queue */                                  \
+  /* operator stop of the running primitive; flush the queue; hold */                          \
+  X(kStop, 3, "stop")                                                                          \
+  /* abort the running primitive (kAborted); flush the queue; hold */                          \
+  X(kAbort, 4, "abort")                                                                        \
+  X(kStatusRequest, 5, "status_request")       /* answer with one status report now */         \
+  X(kAuthorityRequest, 6, "authority_request") /* ask for control authority */                 \
+  /* give it up, optionally handing it over to the other station */                            \
+  X(kAuthorityRelease, 7, "authority_release")                                                 \
+  /* remote site -> local site */                                                              \
+  /* reliable: accepted or refused (with its code) for every command */                        \
+  X(kCommandReply, 16, "command_reply")                                                        \
+  /* reliable: how a queued primitive ended (or that it was flushed) */                        \
+  X(kResult, 17, "result")                                                                     \
+  X(kStatus, 18, "status") /* unreliable, decimated status report */                           \
+  /* reliable: who holds control authority now, and why it changed */                          \
+  X(kAuthority, 19, "authority")                                                               \
+  /* both directions, unreliable */                                                            \
+  X(kHeartbeat, 32, "heartbeat") /* keeps the link alive when there is nothing else to send */ \
+  X(kAck, 33, "ack")             /* carries ack/sack only */
+
+enum class MsgType : std::uint8_t { GCMSC_MSG_TYPES(GCMSC_ENUMERATOR_AT) };
+GCMSC_ENUM_NAMES_AT(MsgType, GCMSC_MSG_TYPES)
 
 /// Is t a known type? Which direction may send it? Is it carried by the reliable stream?
-[[nodiscard]] bool knownType(std::uint8_t t);
+[[nodiscard]] constexpr bool knownType(std::uint8_t t) {
+  return enumDeclared<MsgType>(t);
+}
 [[nodiscard]] bool stationToRemote(MsgType t);
 [[nodiscard]] bool remoteToStation(MsgType t);
 [[nodiscard]] bool reliableType(MsgType t);
-const char* toString(MsgType t);
+constexpr const char* toString(MsgType t) {
+  return enumName(t);
+}
 
 /// Why a datagram was rejected, one reason each; every one is counted (DecodeCounters).
 /// Nothing rejected is ever executed.
-enum class DecodeStatus : std::uint8_t {
-  kOk,
-  kTooShort,  ///< shorter than header + MAC
-  kTooLong,   ///< longer than kMaxFrame
-  kBadMagic,
-  kBadVersion,
-  kLengthMismatch,    ///< payload length field disagrees with the datagram size
-  kUnknownSource,     ///< src is not a node this endpoint talks to (no key for it)
-  kBadMac,            ///< forged or corrupted
-  kBadType,           ///< unknown message type
-  kWrongDirection,    ///< type not allowed from this src (e.g. a station sending kResult)
-  kWrongDestination,  ///< dst is not this endpoint
-  kBadSeq,            ///< reliable type with seq 0, or unreliable with seq != 0
-  kZeroPacket,        ///< packet number 0 is reserved
-  kReplayed,          ///< packet number already seen (replay or network duplicate)
-  kTooOld,            ///< packet number below the replay window
-  kBadPayload,        ///< payload length or content wrong for its type
-  kSeqOutOfWindow,    ///< reliable seq beyond what the receiver can buffer
-  kDuplicate,         ///< reliable message already received (a retransmission): re-acked, not run
-  kCount
-};
-const char* toString(DecodeStatus s);
+#define GCMSC_DECODE_STATUSES(X)                                                                 \
+  X(kOk, "ok")                                                                                   \
+  X(kTooShort, "too_short") /* shorter than header + MAC */                                      \
+  X(kTooLong, "too_long")   /* longer than kMaxFrame */                                          \
+  X(kBadMagic, "bad_magic")                                                                      \
+  X(kBadVersion, "bad_version")                                                                  \
+  /* payload length field disagrees with the datagram size */                                    \
+  X(kLengthMismatch, "length_mismatch")                                                          \
+  /* src is not a node this endpoint talks to (no key for it) */                                 \
+  X(kUnknownSource, "unknown_source")                                                            \
+  X(kBadMac, "bad_mac")   /* forged or corrupted */                                              \
+  X(kBadType, "bad_type") /* unknown message type */                                             \
+  /* type not allowed from this src (e.g. a station sending kResult) */                          \
+  X(kWrongDirection, "wrong_direction")                                                          \
+  X(kWrongDestination, "wrong_destination") /* dst is not this endpoint */                       \
+  X(kBadSeq, "bad_seq")         /* reliable type with seq 0, or unreliable with seq != 0 */      \
+  X(kZeroPacket, "zero_packet") /* packet number 0 is reserved */                                \
+  X(kReplayed, "replayed")      /* packet number already seen (replay or network duplicate) */   \
+  X(kTooOld, "too_old")         /* packet number below the replay window */                      \
+  X(kBadPayload, "bad_payload") /* payload length or content wrong for its type */               \
+  X(kSeqOutOfWindow, "seq_out_of_window") /* reliable seq beyond what the receiver can buffer */ \
+  /* reliable message already received (a retransmission): re-acked, not run */                  \
+  X(kDuplicate, "duplicate")
+
+/// kCount is the number of statuses (array sizes), not a status.
+enum class DecodeStatus : std::uint8_t { GCMSC_DECODE_STATUSES(GCMSC_ENUMERATOR) kCount };
+GCMSC_ENUM_NAMES(DecodeStatus, GCMSC_DECODE_STATUSES)
+constexpr const char* toString(DecodeStatus s) {
+  return enumName(s);
+}
 
 struct DecodeCounters {
   std::array<std::uint32_t, static_cast<std::size_t>(DecodeStatus::kCount)> by_status{};

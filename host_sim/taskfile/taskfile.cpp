@@ -479,121 +479,13 @@ LoadResult loadFile(const std::string& path) {
 }
 
 std::string keyFor(ParamField f) {
-  switch (f) {
-    case ParamField::kNone:
-      return "";
-    case ParamField::kTrBase:
-      return "system.trBase";
-    case ParamField::kCartesianPeriod:
-      return "system.cartesianPeriod";
-    case ParamField::kTrTool:
-      return "system.trTool";
-    case ParamField::kTrSensor:
-      return "system.trSensor";
-    case ParamField::kMaxSensorAge:
-      return "system.maxSensorAge";
-    case ParamField::kTrNom:
-      return "trajectory.trNom";
-    case ParamField::kTrTnDest:
-      return "trajectory.trTnDest";
-    case ParamField::kTimeVelSel:
-      return "trajectory.timeVelSel";
-    case ParamField::kTimeVelVal:
-      return "trajectory.timeVelVal";
-    case ParamField::kTimeVelAngVal:
-      return "trajectory.timeVelAngVal";
-    case ParamField::kAccTime:
-      return "trajectory.accTime";
-    case ParamField::kMassPropMass:
-      return "sensor.force.massProp.mass_kg";
-    case ParamField::kMassPropCom:
-      return "sensor.force.massProp.com_mm";
-    case ParamField::kTrSense:
-      return "sensor.force.trSense";
-    case ParamField::kTrForce:
-      return "sensor.force.trForce";
-    case ParamField::kDeadZone:
-      return "sensor.force.deadZone";
-    case ParamField::kSelVectFc:
-      return "sensor.force.selVectFc";
-    case ParamField::kForceSetpoints:
-      return "sensor.force.forceSetpoints";
-    case ParamField::kForceGains:
-      return "sensor.force.forceGains";
-    case ParamField::kMaxForceVel:
-      return "sensor.force.maxForceVel";
-    case ParamField::kTrDither:
-      return "sensor.dither.trDither";
-    case ParamField::kDitherMag:
-      return "sensor.dither.ditherMag";
-    case ParamField::kDitherPeriod:
-      return "sensor.dither.ditherPeriod";
-    case ParamField::kDitherWave:
-      return "sensor.dither.ditherWave";
-    case ParamField::kTeleMode:
-      return "sensor.teleop.teleMode";
-    case ParamField::kTrTeleop:
-      return "sensor.teleop.trTeleop";
-    case ParamField::kTrCamera:
-      return "sensor.teleop.trCamera";
-    case ParamField::kSelVectTp:
-      return "sensor.teleop.selVectTp";
-    case ParamField::kTeleGains:
-      return "sensor.teleop.teleGains";
-    case ParamField::kMaxTelVel:
-      return "sensor.teleop.maxTelVel";
-    case ParamField::kReflectGains:
-      return "sensor.teleop.reflectGains";
-    case ParamField::kMaxReflectTorque:
-      return "sensor.teleop.maxReflectTorque";
-    case ParamField::kJointSensorGain:
-      return "sensor.joint.jointSensorGain";
-    case ParamField::kJointSensorZone:
-      return "sensor.joint.jointSensorZone";
-    case ParamField::kMaxJointSensorVel:
-      return "sensor.joint.maxJointSensorVel";
-    case ParamField::kSelVectSp:
-      return "sensor.springs.selVectSp";
-    case ParamField::kSpringGains:
-      return "sensor.springs.springGains";
-    case ParamField::kMaxSpringVel:
-      return "sensor.springs.maxSpringVel";
-    case ParamField::kPosThreshold:
-      return "monitor.posThreshold";
-    case ParamField::kOrientThreshold:
-      return "monitor.orientThreshold";
-    case ParamField::kForceThreshold:
-      return "monitor.forceThreshold";
-    case ParamField::kTorqueThreshold:
-      return "monitor.torqueThreshold";
-    case ParamField::kJSafetyLimit:
-      return "monitor.jSafetyLimit";
-    case ParamField::kSelect:
-      return "monitor.select";
-    case ParamField::kEndTime:
-      return "monitor.endTime";
-    case ParamField::kTestTime:
-      return "monitor.testTime";
-    case ParamField::kEndTransErr:
-      return "monitor.endTransErr";
-    case ParamField::kEndAngErr:
-      return "monitor.endAngErr";
-    case ParamField::kEndTransVel:
-      return "monitor.endTransVel";
-    case ParamField::kEndAngVel:
-      return "monitor.endAngVel";
-    case ParamField::kEndForceErr:
-      return "monitor.endForceErr";
-    case ParamField::kEndTorqueErr:
-      return "monitor.endTorqueErr";
-    case ParamField::kEndForceVel:
-      return "monitor.endForceVel";
-    case ParamField::kEndTorqueVel:
-      return "monitor.endTorqueVel";
-    case ParamField::kInitialJoints:
-      return "(initial joint angles)";
-  }
-  return "";
+  // The third column of core's ParamField list (core/gcmsc/params.hpp).
+#define GCMSC_TASKFILE_KEY(id, name, key) key,
+  static constexpr const char* kKeys[] = {GCMSC_PARAM_FIELDS(GCMSC_TASKFILE_KEY)};
+#undef GCMSC_TASKFILE_KEY
+  static_assert(std::size(kKeys) == enumCount<ParamField>(), "one key per ParamField");
+  const auto i = static_cast<std::size_t>(f);
+  return i < std::size(kKeys) ? kKeys[i] : "";
 }
 
 }  // namespace gcmsc::taskfile
