@@ -1,4 +1,4 @@
-// Gcmsc: start() and step(). The control law of one Cartesian cycle,
+// Gcmsc: start() and step(). The control law of one Cartesian cycle, in named steps,
 // in order (paper Sec. III-V):
 //   sensor checks -> FK and Jacobian at the measured joints -> contact wrench -> trDrive
 //   (nominal segment) -> trDel updated by force control (eq. 5), dither (eq. 6), teleoperation,
@@ -47,7 +47,32 @@ Gcmsc::Gcmsc(const ArmModel<6>& arm) : arm_(arm) {
   state_.hc_cache = DhCache(handControllerModel());
 }
 
+// The poses start() computes before it changes anything.
+struct Gcmsc::StartPoses {
+  Transform trTool_inv;
+  Transform trTnInit;  ///< measured TN at start
+  Transform dest;      ///< absolute destination of TN (trTnInit without a trajectory)
+};
+
 ValidationError Gcmsc::start(const GcmscParams& p, const JointArg<6>& q_now) {
+  StartPoses poses;
+  const ValidationError e = checkStart(p, q_now, poses);
+  if (!e.ok()) return e;
+  params_ = p;
+  armState(q_now, poses);
+  status_ = GcmscStatus{};
+  status_.segment = GcmscSegment::kNominal;
+  status_.result = GcmscResult::kRunning;
+  status_.q = q_now;
+  status_.q_cmd = q_now;
+  status_.trTn = poses.trTnInit;
+  return e;
+}
+
+// The parameter set, the start configuration and the destination's reachability; computed into
+// poses only, so that a rejection changes nothing.
+ValidationError Gcmsc::checkStart(const GcmscParams& p, const JointArg<6>& q_now,
+                                  StartPoses& poses) const {
   const ValidationError e = validate(p);
   if (!e.ok()) return e;
   for (int i = 0; i < 6; ++i) {
@@ -58,19 +83,23 @@ ValidationError Gcmsc::start(const GcmscParams& p, const JointArg<6>& q_now) {
   if (!withinJointLimits(arm_, q_now)) {
     return ValidationError{ParamField::kInitialJoints, ParamReason::kOutsideJointLimits, -1};
   }
-  // Everything below is computed into locals first so that a rejection changes nothing.
-  const Transform trTool_inv = p.system.trTool.inverse(Eigen::Isometry);
-  const Transform trTnInit = forwardKinematics(arm_, q_now) * p.system.trTool;
-  const Transform dest =
-      p.fusion.trajectory ? absoluteDestination(p.trajectory, trTnInit) : trTnInit;
+  poses.trTool_inv = p.system.trTool.inverse(Eigen::Isometry);
+  poses.trTnInit = forwardKinematics(arm_, q_now) * p.system.trTool;
+  poses.dest =
+      p.fusion.trajectory ? absoluteDestination(p.trajectory, poses.trTnInit) : poses.trTnInit;
   if (p.fusion.trajectory) {
     JointVec<6> q_dest;
-    if (puma560::ik(arm_, dest * trTool_inv, q_now, q_dest) != puma560::IkStatus::kOk) {
+    if (puma560::ik(arm_, poses.dest * poses.trTool_inv, q_now, q_dest) != puma560::IkStatus::kOk) {
       return ValidationError{ParamField::kTrTnDest, ParamReason::kUnreachable, -1};
     }
   }
+  return e;
+}
 
-  params_ = p;
+// A fresh state for params_ (the kinematics caches are kept): per-sample gains as rates, the
+// constant frame products, the trajectory plan and the monitor window.
+void Gcmsc::armState(const JointArg<6>& q_now, const StartPoses& poses) {
+  const GcmscParams& p = params_;
   const DhCache arm_cache = state_.arm_cache;
   const DhCache hc_cache = state_.hc_cache;
   state_ = GcmscState{};
@@ -84,36 +113,29 @@ ValidationError Gcmsc::start(const GcmscParams& p, const JointArg<6>& q_now) {
   for (int i = 0; i < 4; ++i) spring_rate(i) = -std::log(1.0 - p.springs.springGains(i)) / tp;
   s.spring_frac = springFractions(spring_rate, s.dt);
   s.joint_rate = p.jointSensor.jointSensorGain / tp;
-  s.trTool_inv = trTool_inv;
-  s.trTnInit = trTnInit;
-  s.trTnDestAbs = dest;
+  s.trTool_inv = poses.trTool_inv;
+  s.trTnInit = poses.trTnInit;
+  s.trTnDestAbs = poses.dest;
   s.trForceToTeleop = p.force.trForce.inverse(Eigen::Isometry) * p.teleop.trTeleop;
   s.tn_sense = p.trajectory.trNom * p.force.trSense;
   s.tn_force = p.trajectory.trNom * p.force.trForce;
-  s.dest_nom = dest * p.trajectory.trNom;
+  s.dest_nom = poses.dest * p.trajectory.trNom;
   s.nom_inv = p.trajectory.trNom.inverse(Eigen::Isometry);
-  const Transform drive0 = p.fusion.trajectory ? initialDrive(trTnInit, p.trajectory.trNom, dest)
-                                               : Transform::Identity();
+  const Transform drive0 = p.fusion.trajectory
+                               ? initialDrive(poses.trTnInit, p.trajectory.trNom, poses.dest)
+                               : Transform::Identity();
   s.plan = planTrajectory(p.trajectory, drive0);
   if (!p.fusion.trajectory) {
     s.plan.duration = p.trajectory.timeVelVal;  // hold NOM for the nominal segment's time
   }
   s.trDrive = drive0;
-  s.trTn = trTnInit;
+  s.trTn = poses.trTnInit;
   s.q_cmd = q_now;
   s.need_wrench = p.fusion.force || p.monitor.forceMonitor || p.monitor.torqueMonitor ||
                   (p.fusion.teleop && p.teleop.forceReflection) || selectsForce(p.monitor.select);
   s.window = static_cast<int>(std::lround(p.monitor.testTime / config::kMonitorSamplePeriodS));
   s.next_sample = config::kMonitorSamplePeriodS;
   s.termination.reset(s.window, p.monitor.select);
-
-  status_ = GcmscStatus{};
-  status_.segment = GcmscSegment::kNominal;
-  status_.result = GcmscResult::kRunning;
-  status_.q = q_now;
-  status_.q_cmd = q_now;
-  status_.trTn = trTnInit;
-  return e;
 }
 
 GcmscResult Gcmsc::step(const GcmscInputs& in, GcmscOutputs& out) {
@@ -131,202 +153,219 @@ GcmscResult Gcmsc::step(const GcmscInputs& in, GcmscOutputs& out) {
   return status_.result;
 }
 
-void Gcmsc::stepRunning(const GcmscInputs& in, GcmscOutputs& out) {
-  GcmscState& s = state_;
-  const GcmscParams& p = params_;
-  const double dt = s.dt;
+// One cycle's intermediate values, handed from one step of stepRunning() to the next.
+struct Gcmsc::Cycle {
+  double t_prev = 0.0;         ///< time at the previous cycle [s]
+  double t_now = 0.0;          ///< [s]
+  double seg_t = 0.0;          ///< time in the segment [s]
+  std::array<Transform, 7> f;  ///< measured T1..T6 frames (f[6] = T6)
+  Transform tn;                ///< measured TN
+  Mat3 r_world_tn;             ///< TN orientation w.r.t. WORLD
+  ForceControlOut fc;
+  JointSensorOut js;
+  Jacobian<6> j_hc;  ///< hand-controller Jacobian (teleoperation only)
+  Transform grip = Transform::Identity();
+  Mat3 r_world_teleop;
+  Transform del;           ///< trDel updated by this cycle's sensor-based motion
+  Transform trTn;          ///< commanded TN from the ring equation
+  bool at_sample = false;  ///< a termination sample is due this cycle
+  MonitoredValues monitored;
+};
 
+void Gcmsc::stepRunning(const GcmscInputs& in, GcmscOutputs& out) {
+  if (!checkInputs(in)) return;
+  Cycle c;
+  advanceClock(in, c);
+  measure(in, c, out);
+  fuseSources(in, c);
+  if (!applyThresholdMonitors(c)) return;
+  if (!commandJoints(c, out)) return;
+  stepSegment(c);
+}
+
+bool Gcmsc::checkInputs(const GcmscInputs& in) {
+  const GcmscParams& p = params_;
   if (in.operator_stop) {
     abort(GcmscResult::kOperatorStop);
-    return;
+    return false;
   }
   // Sensors: a sample the primitive needs that is flagged, invalid, too old or not finite is a
   // fault, not a value.
   if (in.sensor_fault || !in.q.allFinite()) {
     abort(GcmscResult::kSensorFault);
-    return;
+    return false;
   }
-  if (s.need_wrench &&
+  if (state_.need_wrench &&
       (!in.wrench_valid || !(in.wrench_age <= p.system.maxSensorAge) || !in.wrench.allFinite())) {
     abort(GcmscResult::kSensorFault);
-    return;
+    return false;
   }
   if (p.fusion.teleop &&
       (!in.hand_valid || !(in.hand_age <= p.system.maxSensorAge) || !in.hand.allFinite())) {
     abort(GcmscResult::kSensorFault);
-    return;
+    return false;
   }
+  return true;
+}
 
+void Gcmsc::advanceClock(const GcmscInputs& in, Cycle& c) {
+  GcmscState& s = state_;
+  const double dt = s.dt;
   ++status_.cycle;
   ++s.segment_cycles;
-  const double t_prev = static_cast<double>(status_.cycle - 1) * dt;
-  const double t_now = static_cast<double>(status_.cycle) * dt;
-  const double seg_t = static_cast<double>(s.segment_cycles) * dt;
-  status_.time = t_now;
-  status_.segment_time = seg_t;
+  c.t_prev = static_cast<double>(status_.cycle - 1) * dt;
+  c.t_now = static_cast<double>(status_.cycle) * dt;
+  c.seg_t = static_cast<double>(s.segment_cycles) * dt;
+  status_.time = c.t_now;
+  status_.segment_time = c.seg_t;
   status_.q = in.q;
+}
 
+// Measured pose, contact wrench and the nominal motion of this cycle.
+void Gcmsc::measure(const GcmscInputs& in, Cycle& c, GcmscOutputs& out) {
+  GcmscState& s = state_;
+  const GcmscParams& p = params_;
   // Measured pose: T6 frames, TN, orientation w.r.t. WORLD, Jacobian at TN.
-  std::array<Transform, 7> f;
-  s.arm_cache.forwardAll(in.q, f);
-  const Transform tn = f[6] * p.system.trTool;
-  const Mat3 r_world_tn = p.system.trBase.linear() * tn.linear();
+  s.arm_cache.forwardAll(in.q, c.f);
+  c.tn = c.f[6] * p.system.trTool;
+  c.r_world_tn = p.system.trBase.linear() * c.tn.linear();
 
   // Contact wrench (also for the monitors and force reflection).
-  ForceControlOut fc;
   if (s.need_wrench) {
-    forceControl(p.force, p.system.trSensor, s.tn_sense, s.tn_force, s.force_rate, r_world_tn,
-                 in.wrench, dt, fc);
+    forceControl(p.force, p.system.trSensor, s.tn_sense, s.tn_force, s.force_rate, c.r_world_tn,
+                 in.wrench, s.dt, c.fc);
   }
-  out.contact_force = fc.contact_force;
-  out.sense_force = fc.sense;
-  status_.contact_force = fc.contact_force;
+  out.contact_force = c.fc.contact_force;
+  out.sense_force = c.fc.sense;
+  status_.contact_force = c.fc.contact_force;
 
   // Trajectory (nominal segment only).
   if (status_.segment == GcmscSegment::kNominal) {
-    s.trDrive = p.fusion.trajectory ? driveTransform(s.plan, profile(s.plan, seg_t))
+    s.trDrive = p.fusion.trajectory ? driveTransform(s.plan, profile(s.plan, c.seg_t))
                                     : Transform::Identity();
   } else {
     s.trDrive = Transform::Identity();
   }
+}
 
-  // Sensor-based motion (paper III): the sources' differential motions are merged at the
-  // current NOM frame and the sum is integrated into trDel by one premultiplication (eqs. 5, 6;
-  // to first order the same as premultiplying each in turn, and one rotation instead of four).
-  // Force control and dither enter as the paper defines them; teleoperation and the joint
-  // sensor compute a desired motion of NOM and enter with a minus sign (a perturbation d on
-  // trDel moves NOM by -d, ring equation).
+// Sensor-based motion (paper III): the sources' differential motions are merged at the
+// current NOM frame and the sum is integrated into trDel by one premultiplication (eqs. 5, 6;
+// to first order the same as premultiplying each in turn, and one rotation instead of four).
+// Force control and dither enter as the paper defines them; teleoperation and the joint
+// sensor compute a desired motion of NOM and enter with a minus sign (a perturbation d on
+// trDel moves NOM by -d, ring equation). Then the springs and the ring equation.
+void Gcmsc::fuseSources(const GcmscInputs& in, Cycle& c) {
+  GcmscState& s = state_;
+  const GcmscParams& p = params_;
+  const double dt = s.dt;
   Vec6 d_sum = Vec6::Zero();
-  if (p.fusion.force) d_sum += fc.d_nom;                              // eq. 5
-  if (p.fusion.dither) d_sum += ditherStep(p.dither, t_prev, t_now);  // eq. 6
+  if (p.fusion.force) d_sum += c.fc.d_nom;                                // eq. 5
+  if (p.fusion.dither) d_sum += ditherStep(p.dither, c.t_prev, c.t_now);  // eq. 6
 
-  Jacobian<6> j_hc;
-  Transform grip = Transform::Identity();
-  const bool hc_needed = p.fusion.teleop;
-  const Mat3 r_world_teleop = r_world_tn * p.trajectory.trNom.linear() * p.teleop.trTeleop.linear();
-  if (hc_needed) {
-    std::array<Transform, 7> hf;
-    s.hc_cache.forwardAll(in.hand, hf);
-    grip = hf[6];
-    jacobianFromFrames(hf, Vec3::Zero(), j_hc);
-    if (s.hand_prev_valid) {
-      const JointVec<6> dh = in.hand - s.hand_prev;
-      d_sum -= teleopStep(p.teleop, j_hc, grip.linear(), r_world_teleop, dh, dt);
-    }
-    s.hand_prev = in.hand;
-    s.hand_prev_valid = true;
-  }
+  c.r_world_teleop = c.r_world_tn * p.trajectory.trNom.linear() * p.teleop.trTeleop.linear();
+  if (p.fusion.teleop) teleopMotion(in, c, d_sum);
 
-  JointSensorOut js;
   if (p.fusion.jointSensor || p.monitor.jSafetyMonitor) {
     Jacobian<6> j_arm;
-    jacobianFromFrames(f, p.system.trTool.translation(), j_arm);
-    jointSensor(p.jointSensor, s.joint_rate, p.monitor.jSafetyLimit, arm_, in.q, j_arm, tn.linear(),
-                p.trajectory.trNom, dt, p.fusion.jointSensor, js);
-    if (p.fusion.jointSensor) d_sum -= js.d_nom;
+    jacobianFromFrames(c.f, p.system.trTool.translation(), j_arm);
+    jointSensor(p.jointSensor, s.joint_rate, p.monitor.jSafetyLimit, arm_, in.q, j_arm,
+                c.tn.linear(), p.trajectory.trNom, dt, p.fusion.jointSensor, c.js);
+    if (p.fusion.jointSensor) d_sum -= c.js.d_nom;
   }
-  Transform del = s.trDel;
-  if (!d_sum.isZero(0.0)) premultiply(d_sum, del);
-  if (p.fusion.springs) applySprings(p.springs, s.spring_frac, dt, del);  // eq. 8
+  c.del = s.trDel;
+  if (!d_sum.isZero(0.0)) premultiply(d_sum, c.del);
+  if (p.fusion.springs) applySprings(p.springs, s.spring_frac, dt, c.del);  // eq. 8
 
   // Ring equation (eq. 1).
   // trTn = trTnDest trNom trDrive^-1 trDel^-1 trNom^-1 (solveRing with the constant products
   // taken once at start).
-  const Transform trTn =
-      s.dest_nom * s.trDrive.inverse(Eigen::Isometry) * del.inverse(Eigen::Isometry) * s.nom_inv;
+  c.trTn =
+      s.dest_nom * s.trDrive.inverse(Eigen::Isometry) * c.del.inverse(Eigen::Isometry) * s.nom_inv;
+}
 
-  // Threshold monitors on the updated trDel and this cycle's contact wrench.
-  const double pos = del.translation().norm();
+// Teleoperation: the hand controller's pose and Jacobian, and its motion since the last cycle.
+void Gcmsc::teleopMotion(const GcmscInputs& in, Cycle& c, Vec6& d_sum) {
+  GcmscState& s = state_;
+  const GcmscParams& p = params_;
+  std::array<Transform, 7> hf;
+  s.hc_cache.forwardAll(in.hand, hf);
+  c.grip = hf[6];
+  jacobianFromFrames(hf, Vec3::Zero(), c.j_hc);
+  if (s.hand_prev_valid) {
+    const JointVec<6> dh = in.hand - s.hand_prev;
+    d_sum -= teleopStep(p.teleop, c.j_hc, c.grip.linear(), c.r_world_teleop, dh, s.dt);
+  }
+  s.hand_prev = in.hand;
+  s.hand_prev_valid = true;
+}
+
+// Threshold monitors on the updated trDel and this cycle's contact wrench; trDel is kept.
+// False when one fired (this cycle's setpoint is not sent: the arm holds the last one).
+bool Gcmsc::applyThresholdMonitors(Cycle& c) {
+  GcmscState& s = state_;
+  const GcmscParams& p = params_;
   // The equivalent angle costs a quaternion and an atan2: only when something uses it.
-  const bool at_sample =
-      status_.segment == GcmscSegment::kEnding && seg_t >= s.next_sample - kTimeEps;
-  const double ang =
-      (p.monitor.orientMonitor || at_sample) ? equivalentAxisAngle(del.linear()).angle : 0.0;
-  const double fmag = fc.contact_force.head<3>().norm();
-  const double tmag = fc.contact_force.tail<3>().norm();
-  struct Check {
-    bool on;
-    double value;
-    double threshold;
-    GcmscMonitor id;
-    GcmscResult result;
-  };
-  const Check checks[] = {
-      {p.monitor.posMonitor, pos, p.monitor.posThreshold, GcmscMonitor::kPosThreshold,
-       GcmscResult::kPosThreshold},
-      {p.monitor.orientMonitor, ang, p.monitor.orientThreshold, GcmscMonitor::kOrientThreshold,
-       GcmscResult::kOrientThreshold},
-      {p.monitor.forceMonitor, fmag, p.monitor.forceThreshold, GcmscMonitor::kForceThreshold,
-       GcmscResult::kForceThreshold},
-      {p.monitor.torqueMonitor, tmag, p.monitor.torqueThreshold, GcmscMonitor::kTorqueThreshold,
-       GcmscResult::kTorqueThreshold},
-  };
-  status_.nearest_monitor = GcmscMonitor::kNone;
-  status_.nearest_ratio = 0.0;
-  GcmscResult fired = GcmscResult::kRunning;
-  for (const Check& c : checks) {
-    if (!c.on) continue;
-    const double ratio = c.value / c.threshold;
-    if (ratio > status_.nearest_ratio) {
-      status_.nearest_ratio = ratio;
-      status_.nearest_monitor = c.id;
-    }
-    if (fired == GcmscResult::kRunning && c.value > c.threshold) fired = c.result;
+  c.at_sample = status_.segment == GcmscSegment::kEnding && c.seg_t >= s.next_sample - kTimeEps;
+  c.monitored = monitoredValues(c.del, c.fc.contact_force, p.monitor.orientMonitor || c.at_sample);
+  const MonitorVerdict v = thresholdMonitors(p.monitor, c.monitored, c.js.nearest);
+  status_.nearest_monitor = v.nearest;
+  status_.nearest_ratio = v.nearest_ratio;
+  s.trDel = c.del;
+  status_.trDel = c.del;
+  if (v.fired != GcmscResult::kRunning) {
+    abort(v.fired);
+    return false;
   }
-  if (p.monitor.jSafetyMonitor && js.nearest.joint >= 0) {
-    if (js.nearest.ratio > status_.nearest_ratio) {
-      status_.nearest_ratio = js.nearest.ratio;
-      status_.nearest_monitor = GcmscMonitor::kJointSafetyLimit;
-    }
-    if (fired == GcmscResult::kRunning && js.nearest.ratio > 1.0) {
-      fired = GcmscResult::kJointSafetyLimit;
-    }
-  }
-  s.trDel = del;
-  status_.trDel = del;
-  if (fired != GcmscResult::kRunning) {
-    abort(fired);  // this cycle's setpoint is not sent: the arm holds the last one
-    return;
-  }
+  return true;
+}
 
-  // Inverse kinematics from the last setpoint (keeps the configuration, continuous).
+// Inverse kinematics from the last setpoint (keeps the configuration, continuous), then force
+// reflection. False when the pose is unreachable.
+bool Gcmsc::commandJoints(const Cycle& c, GcmscOutputs& out) {
+  GcmscState& s = state_;
+  const GcmscParams& p = params_;
   JointVec<6> q_new;
-  if (puma560::ik(arm_, trTn * s.trTool_inv, s.q_cmd, q_new) != puma560::IkStatus::kOk) {
+  if (puma560::ik(arm_, c.trTn * s.trTool_inv, s.q_cmd, q_new) != puma560::IkStatus::kOk) {
     abort(GcmscResult::kIkFailure);
-    return;
+    return false;
   }
   s.q_cmd = q_new;
-  s.trTn = trTn;
+  s.trTn = c.trTn;
   status_.q_cmd = q_new;
-  status_.trTn = trTn;
+  status_.trTn = c.trTn;
 
   // Force reflection.
-  if (hc_needed && p.teleop.forceReflection) {
-    out.hand_torque = forceReflection(p.teleop, j_hc, grip.linear(), r_world_teleop,
-                                      s.trForceToTeleop, fc.contact_force);
+  if (p.fusion.teleop && p.teleop.forceReflection) {
+    out.hand_torque = forceReflection(p.teleop, c.j_hc, c.grip.linear(), c.r_world_teleop,
+                                      s.trForceToTeleop, c.fc.contact_force);
   } else {
     out.hand_torque.setZero();
   }
+  return true;
+}
 
-  // Segments.
+// Segments: the nominal segment ends with its motion; the ending segment tests the termination
+// conditions every 200 ms, then stops at endTime.
+void Gcmsc::stepSegment(const Cycle& c) {
+  GcmscState& s = state_;
+  const GcmscParams& p = params_;
   if (status_.segment == GcmscSegment::kNominal) {
-    if (seg_t >= s.plan.duration - kTimeEps) {
+    if (c.seg_t >= s.plan.duration - kTimeEps) {
       status_.segment = GcmscSegment::kEnding;
       s.segment_cycles = 0;
       s.next_sample = config::kMonitorSamplePeriodS;
     }
     return;
   }
-  // Ending segment: termination conditions every 200 ms, then endTime.
-  if (at_sample) {
+  if (c.at_sample) {
     s.next_sample += config::kMonitorSamplePeriodS;
     TerminationSample ts;
-    ts.trans_err = pos;
+    ts.trans_err = c.monitored.pos;
     ts.ang_err = anyOrientationSpring(p.springs.selVectSp)
-                     ? springAngle(p.springs.selVectSp, del.linear()).theta
-                     : ang;
-    ts.force_err = fc.error.head<3>().norm();
-    ts.torque_err = fc.error.tail<3>().norm();
+                     ? springAngle(p.springs.selVectSp, c.del.linear()).theta
+                     : c.monitored.ang;
+    ts.force_err = c.fc.error.head<3>().norm();
+    ts.torque_err = c.fc.error.tail<3>().norm();
     const std::uint8_t met = s.termination.add(ts, p.monitor);
     status_.conditions_met = met;
     status_.window_full = s.termination.full();
@@ -335,7 +374,7 @@ void Gcmsc::stepRunning(const GcmscInputs& in, GcmscOutputs& out) {
       return;
     }
   }
-  if (seg_t >= p.monitor.endTime - kTimeEps) {
+  if (c.seg_t >= p.monitor.endTime - kTimeEps) {
     abort(GcmscResult::kEndTime);
   }
 }

@@ -108,7 +108,23 @@ class Gcmsc {
   [[nodiscard]] const ArmModel<6>& arm() const { return arm_; }
 
  private:
+  struct StartPoses;  // the poses start() checks (gcmsc.cpp)
+  struct Cycle;       // one cycle's intermediate values (gcmsc.cpp)
+
+  [[nodiscard]] ValidationError checkStart(const GcmscParams& p, const JointArg<6>& q_now,
+                                           StartPoses& poses) const;
+  void armState(const JointArg<6>& q_now, const StartPoses& poses);
+
+  // The steps of one running cycle, in order; a step that stops the primitive returns false.
   void stepRunning(const GcmscInputs& in, GcmscOutputs& out);
+  [[nodiscard]] bool checkInputs(const GcmscInputs& in);
+  void advanceClock(const GcmscInputs& in, Cycle& c);
+  void measure(const GcmscInputs& in, Cycle& c, GcmscOutputs& out);
+  void fuseSources(const GcmscInputs& in, Cycle& c);
+  void teleopMotion(const GcmscInputs& in, Cycle& c, Vec6& d_sum);
+  [[nodiscard]] bool applyThresholdMonitors(Cycle& c);
+  [[nodiscard]] bool commandJoints(const Cycle& c, GcmscOutputs& out);
+  void stepSegment(const Cycle& c);
 
   ArmModel<6> arm_;
   GcmscParams params_;

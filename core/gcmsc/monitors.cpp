@@ -2,7 +2,60 @@
 
 #include <cmath>
 
+#include "core/geometry/geometry.hpp"
+
 namespace gcmsc {
+
+MonitoredValues monitoredValues(const Transform& trDel, const Vec6& contact_force,
+                                bool with_angle) {
+  MonitoredValues v;
+  v.pos = trDel.translation().norm();
+  v.ang = with_angle ? equivalentAxisAngle(trDel.linear()).angle : 0.0;
+  v.force = contact_force.head<3>().norm();
+  v.torque = contact_force.tail<3>().norm();
+  return v;
+}
+
+MonitorVerdict thresholdMonitors(const MonitorParams& p, const MonitoredValues& v,
+                                 const JointLimitDistance& joint) {
+  struct Check {
+    bool on;
+    double value;
+    double threshold;
+    GcmscMonitor id;
+    GcmscResult result;
+  };
+  const Check checks[] = {
+      {p.posMonitor, v.pos, p.posThreshold, GcmscMonitor::kPosThreshold,
+       GcmscResult::kPosThreshold},
+      {p.orientMonitor, v.ang, p.orientThreshold, GcmscMonitor::kOrientThreshold,
+       GcmscResult::kOrientThreshold},
+      {p.forceMonitor, v.force, p.forceThreshold, GcmscMonitor::kForceThreshold,
+       GcmscResult::kForceThreshold},
+      {p.torqueMonitor, v.torque, p.torqueThreshold, GcmscMonitor::kTorqueThreshold,
+       GcmscResult::kTorqueThreshold},
+  };
+  MonitorVerdict out;
+  for (const Check& c : checks) {
+    if (!c.on) continue;
+    const double ratio = c.value / c.threshold;
+    if (ratio > out.nearest_ratio) {
+      out.nearest_ratio = ratio;
+      out.nearest = c.id;
+    }
+    if (out.fired == GcmscResult::kRunning && c.value > c.threshold) out.fired = c.result;
+  }
+  if (p.jSafetyMonitor && joint.joint >= 0) {
+    if (joint.ratio > out.nearest_ratio) {
+      out.nearest_ratio = joint.ratio;
+      out.nearest = GcmscMonitor::kJointSafetyLimit;
+    }
+    if (out.fired == GcmscResult::kRunning && joint.ratio > 1.0) {
+      out.fired = GcmscResult::kJointSafetyLimit;
+    }
+  }
+  return out;
+}
 
 void TerminationMonitor::reset(int window, std::uint8_t select) {
   GCMSC_ASSERT(window >= 1 && static_cast<std::size_t>(window) <= config::kMaxMonitorWindowSamples);

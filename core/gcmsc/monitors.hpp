@@ -28,9 +28,37 @@
 #include <cstdint>
 
 #include "core/config.hpp"
+#include "core/eigen.hpp"
+#include "core/gcmsc/joint_sensor.hpp"
 #include "core/gcmsc/params.hpp"
+#include "core/gcmsc/result.hpp"
 
 namespace gcmsc {
+
+/// What the threshold monitors watch this cycle.
+struct MonitoredValues {
+  double pos = 0.0;     ///< |trDel p| [m]
+  double ang = 0.0;     ///< equivalent angle of trDel [rad] (0 when not computed)
+  double force = 0.0;   ///< |contact force| at FORCE [N]
+  double torque = 0.0;  ///< |contact torque| at FORCE [N m]
+};
+
+/// @param trDel the updated trDel; @param contact_force contact wrench at FORCE [N, N m]
+/// @param with_angle compute the equivalent angle (a quaternion and an atan2)
+[[nodiscard]] MonitoredValues monitoredValues(const Transform& trDel, const Vec6& contact_force,
+                                              bool with_angle);
+
+/// The threshold monitors' outcome for one cycle.
+struct MonitorVerdict {
+  GcmscResult fired = GcmscResult::kRunning;   ///< the first that fired, kRunning if none
+  GcmscMonitor nearest = GcmscMonitor::kNone;  ///< the enabled monitor nearest to firing
+  double nearest_ratio = 0.0;  ///< its value / threshold (>= 1 fires); 0 if none enabled
+};
+
+/// Evaluates the enabled threshold monitors in the order above.
+/// @param joint the joint sensor's nearest approach (joint -1: not computed this cycle)
+[[nodiscard]] MonitorVerdict thresholdMonitors(const MonitorParams& p, const MonitoredValues& v,
+                                               const JointLimitDistance& joint);
 
 /// The four sampled quantities.
 struct TerminationSample {

@@ -60,8 +60,9 @@ struct In {
   }
 };
 
+// The parameter set in params.hpp declaration order, a few parameter groups per visitor.
 template <class IO, class P>
-void visit(IO& io, P& p) {
+void visitSystemTrajectory(IO& io, P& p) {
   auto& s = p.system;
   io.t(s.trBase);
   io.d(s.cartesianPeriod);
@@ -83,6 +84,10 @@ void visit(IO& io, P& p) {
   io.b(fu.teleop);
   io.b(fu.jointSensor);
   io.b(fu.springs);
+}
+
+template <class IO, class P>
+void visitForceDither(IO& io, P& p) {
   auto& f = p.force;
   io.d(f.massProp.mass);
   io.v(f.massProp.com);
@@ -98,6 +103,10 @@ void visit(IO& io, P& p) {
   io.v(di.ditherMag);
   io.v(di.ditherPeriod);
   io.e(di.ditherWave);
+}
+
+template <class IO, class P>
+void visitTeleopJointSprings(IO& io, P& p) {
   auto& te = p.teleop;
   io.e(te.teleMode);
   io.t(te.trTeleop);
@@ -117,6 +126,10 @@ void visit(IO& io, P& p) {
   io.sel(sp.selVectSp);
   io.v(sp.springGains);
   io.v(sp.maxSpringVel);
+}
+
+template <class IO, class P>
+void visitMonitor(IO& io, P& p) {
   auto& m = p.monitor;
   io.b(m.posMonitor);
   io.d(m.posThreshold);
@@ -139,6 +152,14 @@ void visit(IO& io, P& p) {
   io.d(m.endTorqueErr);
   io.d(m.endForceVel);
   io.d(m.endTorqueVel);
+}
+
+template <class IO, class P>
+void visit(IO& io, P& p) {
+  visitSystemTrajectory(io, p);
+  visitForceDither(io, p);
+  visitTeleopJointSprings(io, p);
+  visitMonitor(io, p);
 }
 
 template <class IO, class B>

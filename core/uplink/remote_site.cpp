@@ -69,40 +69,7 @@ bool RemoteSite::handle(std::uint8_t src, const Message& m, double now, Primitiv
     id = r.u32();
   }
   if (t == MsgType::kStart || t == MsgType::kQueue) {
-    if (!decode(m, cmd_)) {
-      linkOf(src).countBadPayload();
-      reply(src, id, t, ReplyCode::kBadPayload);
-      return true;
-    }
-    if (authority_ != src) {
-      reply(src, id, t, ReplyCode::kNoAuthority);
-      return true;
-    }
-    const ValidationError e = validate(cmd_.params);
-    if (!e.ok()) {
-      reply(src, id, t, ReplyCode::kInvalidParameters, e);
-      return true;
-    }
-    if (t == MsgType::kStart && (active_ || q_count_ > 0)) {
-      reply(src, id, t, ReplyCode::kBusy);
-      return true;
-    }
-    if (t == MsgType::kQueue && holding_) {
-      reply(src, id, t, ReplyCode::kHolding);
-      return true;
-    }
-    if (q_count_ >= kQueueDepth) {
-      reply(src, id, t, ReplyCode::kQueueFull);
-      return true;
-    }
-    if (t == MsgType::kStart) holding_ = false;
-    Queued& q = queue_[(q_head_ + q_count_) % kQueueDepth];
-    q.command_id = cmd_.command_id;
-    q.accept_mask = cmd_.accept_mask;
-    q.station = src;
-    q.params = cmd_.params;
-    ++q_count_;
-    reply(src, id, t, ReplyCode::kAccepted);
+    handlePrimitive(src, id, m);
     return true;
   }
   SimpleCommand c;
@@ -131,41 +98,87 @@ bool RemoteSite::handle(std::uint8_t src, const Message& m, double now, Primitiv
       status_due_[src - 1] = true;
       return false;
     case MsgType::kAuthorityRequest:
-      if (authority_ == 0 || authority_ == src) {
-        authority_ = src;
-        reply(src, id, t, ReplyCode::kAuthorityGranted);
-        notifyAuthority(AuthorityEvent::kGranted, src);
-      } else {
-        reply(src, id, t, ReplyCode::kAuthorityHeld);
-        notifyAuthority(AuthorityEvent::kRequested, src);
-      }
+    case MsgType::kAuthorityRelease:
+      handleAuthority(src, id, t, c.handover_to, now);
       return false;
-    case MsgType::kAuthorityRelease: {
-      if (authority_ != src) {
-        reply(src, id, t, ReplyCode::kNotHolder);
-        return false;
-      }
-      const std::uint8_t to = c.handover_to;
-      if (to == 0) {
-        authority_ = 0;
-        reply(src, id, t, ReplyCode::kAuthorityReleased);
-        notifyAuthority(AuthorityEvent::kReleased, src);
-        return false;
-      }
-      if (to == src || !linkOf(to).alive(now)) {
-        reply(src, id, t, ReplyCode::kBadHandoverTarget);
-        return false;
-      }
-      authority_ = to;
-      reply(src, id, t, ReplyCode::kAuthorityReleased);
-      notifyAuthority(AuthorityEvent::kHandedOver, src);
-      return false;
-    }
     default:
       // Link only delivers reliable station->remote types; the primitive ones are above.
       GCMSC_ASSERT(false);
   }
   return false;
+}
+
+// kStart / kQueue: decoded, authorised, validated, then queued (or refused with its code).
+void RemoteSite::handlePrimitive(std::uint8_t src, std::uint32_t id, const Message& m) {
+  const MsgType t = m.header.type;
+  if (!decode(m, cmd_)) {
+    linkOf(src).countBadPayload();
+    reply(src, id, t, ReplyCode::kBadPayload);
+    return;
+  }
+  if (authority_ != src) {
+    reply(src, id, t, ReplyCode::kNoAuthority);
+    return;
+  }
+  const ValidationError e = validate(cmd_.params);
+  if (!e.ok()) {
+    reply(src, id, t, ReplyCode::kInvalidParameters, e);
+    return;
+  }
+  if (t == MsgType::kStart && (active_ || q_count_ > 0)) {
+    reply(src, id, t, ReplyCode::kBusy);
+    return;
+  }
+  if (t == MsgType::kQueue && holding_) {
+    reply(src, id, t, ReplyCode::kHolding);
+    return;
+  }
+  if (q_count_ >= kQueueDepth) {
+    reply(src, id, t, ReplyCode::kQueueFull);
+    return;
+  }
+  if (t == MsgType::kStart) holding_ = false;
+  Queued& q = queue_[(q_head_ + q_count_) % kQueueDepth];
+  q.command_id = cmd_.command_id;
+  q.accept_mask = cmd_.accept_mask;
+  q.station = src;
+  q.params = cmd_.params;
+  ++q_count_;
+  reply(src, id, t, ReplyCode::kAccepted);
+}
+
+// kAuthorityRequest / kAuthorityRelease (release to nobody, or hand over to handover_to).
+void RemoteSite::handleAuthority(std::uint8_t src, std::uint32_t id, MsgType t,
+                                 std::uint8_t handover_to, double now) {
+  if (t == MsgType::kAuthorityRequest) {
+    if (authority_ == 0 || authority_ == src) {
+      authority_ = src;
+      reply(src, id, t, ReplyCode::kAuthorityGranted);
+      notifyAuthority(AuthorityEvent::kGranted, src);
+    } else {
+      reply(src, id, t, ReplyCode::kAuthorityHeld);
+      notifyAuthority(AuthorityEvent::kRequested, src);
+    }
+    return;
+  }
+  if (authority_ != src) {
+    reply(src, id, t, ReplyCode::kNotHolder);
+    return;
+  }
+  const std::uint8_t to = handover_to;
+  if (to == 0) {
+    authority_ = 0;
+    reply(src, id, t, ReplyCode::kAuthorityReleased);
+    notifyAuthority(AuthorityEvent::kReleased, src);
+    return;
+  }
+  if (to == src || !linkOf(to).alive(now)) {
+    reply(src, id, t, ReplyCode::kBadHandoverTarget);
+    return;
+  }
+  authority_ = to;
+  reply(src, id, t, ReplyCode::kAuthorityReleased);
+  notifyAuthority(AuthorityEvent::kHandedOver, src);
 }
 
 void RemoteSite::reply(std::uint8_t station, std::uint32_t id, MsgType cmd, ReplyCode code,
@@ -292,10 +305,30 @@ void RemoteSite::flushAndHold() {
 }
 
 void RemoteSite::tick(double now, PrimitiveHost& host, DatagramPort& port) {
-  // 0. The next delivered command, in stream order per station; the stations take turns. After
-  //    a heavy datagram a start/queue waits for the next tick (and blocks its station's stream:
-  //    commands run in order). Commands go before starts: what arrived together is queued
-  //    before the next primitive starts, as when every command was handled on arrival.
+  const bool heavy = takeCommand(now, host);
+  checkLinkLoss(now, host);
+  // The running primitive stopped by itself (or through stop/abort).
+  if (active_ && host.status().result != GcmscResult::kRunning) finishCurrent(host);
+  // The next queued primitive, unless this tick already had its heavy job.
+  if (!heavy && !active_ && !holding_ && q_count_ > 0) startNext(host);
+  // Decimated status to every station that is listening.
+  const double period = active_ ? cfg_.status_period : cfg_.idle_status_period;
+  if (now - last_status_ >= period) {
+    last_status_ = now;
+    for (std::uint8_t s = 1; s <= kMaxStations; ++s) {
+      if (linkOf(s).alive(now)) status_due_[s - 1] = true;
+    }
+  }
+  // The frames: replies and results, status, retransmissions, acks, heartbeats (bounded).
+  for (std::uint8_t s = 1; s <= kMaxStations; ++s) sendFrames(s, now, host, port);
+}
+
+// The next delivered command, in stream order per station; the stations take turns. After a
+// heavy datagram a start/queue waits for the next tick (and blocks its station's stream:
+// commands run in order). Commands go before starts: what arrived together is queued before
+// the next primitive starts, as when every command was handled on arrival. Returns whether this
+// tick had its heavy job (a heavy datagram verified, or a parameter set decoded).
+bool RemoteSite::takeCommand(double now, PrimitiveHost& host) {
   bool heavy = heavy_rx_;
   heavy_rx_ = false;
   std::size_t handled = 0;
@@ -311,58 +344,51 @@ void RemoteSite::tick(double now, PrimitiveHost& host, DatagramPort& port) {
     if (handle(s, scratch_, now, host)) heavy = true;
     next_station_ = static_cast<std::uint8_t>(s % kMaxStations + 1);
   }
-  // 1. Link loss of the supervising station.
+  return heavy;
+}
+
+// Link loss of the supervising station: the primitive stops, the queue is flushed, the remote
+// holds and authority is withdrawn.
+void RemoteSite::checkLinkLoss(double now, PrimitiveHost& host) {
   const std::uint8_t supervisor = authority_ != 0 ? authority_ : (active_ ? current_.station : 0);
-  if (supervisor != 0 && !linkOf(supervisor).alive(now)) {
-    if (active_ && host.status().result == GcmscResult::kRunning) {
-      host.abort(GcmscResult::kLinkLoss);
-      ++counters_.link_loss_stops;
-    }
-    if (active_ && host.status().result != GcmscResult::kRunning) finishCurrent(host);
-    flushAndHold();
-    if (authority_ != 0) {
-      authority_ = 0;
-      notifyAuthority(AuthorityEvent::kLinkLost, supervisor);
-    }
+  if (supervisor == 0 || linkOf(supervisor).alive(now)) return;
+  if (active_ && host.status().result == GcmscResult::kRunning) {
+    host.abort(GcmscResult::kLinkLoss);
+    ++counters_.link_loss_stops;
   }
-  // 2. The running primitive stopped by itself (or through stop/abort).
   if (active_ && host.status().result != GcmscResult::kRunning) finishCurrent(host);
-  // 3. The next queued primitive, unless this tick already had its heavy job.
-  if (!heavy && !active_ && !holding_ && q_count_ > 0) {
-    const Queued& q = queue_[q_head_];
-    current_.command_id = q.command_id;
-    current_.accept_mask = q.accept_mask;
-    current_.station = q.station;
-    const ValidationError e = host.start(q.params);
-    q_head_ = (q_head_ + 1) % kQueueDepth;
-    --q_count_;
-    if (e.ok()) {
-      active_ = true;
-      ++counters_.started;
-      last_status_ = -1e300;
-    } else {
-      ResultReport r;
-      r.command_id = current_.command_id;
-      r.kind = ResultKind::kStartRefused;
-      r.result = GcmscResult::kInvalidParameters;
-      r.error = e;
-      r.status = toBlock(host.status());
-      ++counters_.start_refused;
-      const std::size_t n = encode(r, enc_.data(), enc_.size());
-      postAll(MsgType::kResult, enc_.data(), n);
-      flushAndHold();
-    }
+  flushAndHold();
+  if (authority_ != 0) {
+    authority_ = 0;
+    notifyAuthority(AuthorityEvent::kLinkLost, supervisor);
   }
-  // 4. Decimated status to every station that is listening.
-  const double period = active_ ? cfg_.status_period : cfg_.idle_status_period;
-  if (now - last_status_ >= period) {
-    last_status_ = now;
-    for (std::uint8_t s = 1; s <= kMaxStations; ++s) {
-      if (linkOf(s).alive(now)) status_due_[s - 1] = true;
-    }
+}
+
+// Starts the queue's head; a refused start is reported and flushes the queue.
+void RemoteSite::startNext(PrimitiveHost& host) {
+  const Queued& q = queue_[q_head_];
+  current_.command_id = q.command_id;
+  current_.accept_mask = q.accept_mask;
+  current_.station = q.station;
+  const ValidationError e = host.start(q.params);
+  q_head_ = (q_head_ + 1) % kQueueDepth;
+  --q_count_;
+  if (e.ok()) {
+    active_ = true;
+    ++counters_.started;
+    last_status_ = -1e300;
+    return;
   }
-  // 5. The frames: replies and results, status, retransmissions, acks, heartbeats (bounded).
-  for (std::uint8_t s = 1; s <= kMaxStations; ++s) sendFrames(s, now, host, port);
+  ResultReport r;
+  r.command_id = current_.command_id;
+  r.kind = ResultKind::kStartRefused;
+  r.result = GcmscResult::kInvalidParameters;
+  r.error = e;
+  r.status = toBlock(host.status());
+  ++counters_.start_refused;
+  const std::size_t n = encode(r, enc_.data(), enc_.size());
+  postAll(MsgType::kResult, enc_.data(), n);
+  flushAndHold();
 }
 
 }  // namespace gcmsc::uplink

@@ -1,4 +1,4 @@
-// The remote-site endpoint (paper Sec. I, V, VI; issue 7 item 1): receives the local sites'
+// The remote-site endpoint (paper Sec. I, V, VI): receives the local sites'
 // commands over two authenticated links, validates every parameter set again, keeps a bounded
 // static queue, executes it in order by driving a primitive through PrimitiveHost, and sends
 // command replies, results and decimated status reports.
@@ -173,6 +173,13 @@ class RemoteSite {
 
   /// Handles one command; true if it was a start/queue (its parameter set decoded).
   bool handle(std::uint8_t src, const Message& m, double now, PrimitiveHost& host);
+  void handlePrimitive(std::uint8_t src, std::uint32_t id, const Message& m);
+  void handleAuthority(std::uint8_t src, std::uint32_t id, MsgType t, std::uint8_t handover_to,
+                       double now);
+  // The steps of tick(), in order.
+  bool takeCommand(double now, PrimitiveHost& host);
+  void checkLinkLoss(double now, PrimitiveHost& host);
+  void startNext(PrimitiveHost& host);
   void sendFrames(std::uint8_t station, double now, const PrimitiveHost& host, DatagramPort& port);
   void reply(std::uint8_t station, std::uint32_t id, MsgType cmd, ReplyCode code,
              const ValidationError& e = ValidationError{});
