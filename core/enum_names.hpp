@@ -1,6 +1,6 @@
 // Names as data: an enum's values and their names are declared once, in an X-macro list beside
 // the enum (ETL's include/etl/enum_type.h keeps values and names together the same way). The
-// enum, its name table and therefore toString(), the decoders' range checks (enumDeclared) and
+// enum, its name table and toString(), the decoders' range checks (enumDeclared) and
 // name look-ups (enumFromName) all come from that one list:
 //
 //   #define GCMSC_SEGMENTS(X) X(kIdle, "idle") X(kNominal, "nominal") ...
@@ -81,7 +81,8 @@ constexpr bool enumFromName(std::string_view name, E& out) {
 #define GCMSC_ENUM_ENTRY_(id, name, ...) {E::id, name},
 #define GCMSC_ENUM_ENTRY_AT_(id, value, name, ...) {E::id, name},
 
-/// The name table of Enum from its list, and enumTable(Enum) for the look-ups above.
+/// The name table of Enum from its list, enumTable(Enum) for the look-ups above and
+/// toString(Enum), the stable name ("unknown" for an undeclared value).
 #define GCMSC_ENUM_NAMES(Enum, LIST) GCMSC_ENUM_TABLE_(Enum, LIST, GCMSC_ENUM_ENTRY_)
 /// The same for a list of X(enumerator, value, "name").
 #define GCMSC_ENUM_NAMES_AT(Enum, LIST) GCMSC_ENUM_TABLE_(Enum, LIST, GCMSC_ENUM_ENTRY_AT_)
@@ -93,4 +94,7 @@ constexpr bool enumFromName(std::string_view name, E& out) {
   };                                                                \
   constexpr const auto& enumTable(Enum) {                           \
     return Enum##Names::kTable;                                     \
+  }                                                                 \
+  constexpr const char* toString(Enum v) {                          \
+    return ::gcmsc::enumName(v);                                    \
   }

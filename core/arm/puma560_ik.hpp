@@ -39,10 +39,7 @@ namespace gcmsc::puma560 {
   X(kInvalidPose, "invalid pose")
 enum class IkStatus : std::uint8_t { GCMSC_IK_STATUSES(GCMSC_ENUMERATOR) };
 GCMSC_ENUM_NAMES(IkStatus, GCMSC_IK_STATUSES)
-/// Stable lower-case name of a status ("ok", "out of reach", "joint limit", "invalid pose").
-constexpr const char* toString(IkStatus s) {
-  return enumName(s);
-}
+// toString(IkStatus): the stable lower-case name ("ok", "out of reach", "joint limit", ...).
 
 /// Arm configuration bits (geometric definitions; they reproduce the labels of Corke's book,
 /// "Robotics, Vision and Control" Sec. 7.3, where ikine6s(fkine(qn), 'ru') returns

@@ -310,14 +310,8 @@ struct ValidationError {
   [[nodiscard]] constexpr bool ok() const { return reason == ParamReason::kOk; }
 };
 
-/// Stable names (used in logs and JSON): the paper's parameter name, e.g. "forceGains".
-constexpr const char* toString(ParamField f) {
-  return enumName(f);
-}
-/// Stable snake-case reason names, e.g. "not_finite".
-constexpr const char* toString(ParamReason r) {
-  return enumName(r);
-}
+// toString(ParamField) is the paper's parameter name ("forceGains"), toString(ParamReason) a
+// snake-case reason ("not_finite"); both stable (logs, JSON).
 
 /// Checks every field of p (each is checked, whether or not its source is enabled): finite,
 /// in range, rotations orthonormal, selections consistent (a selected force or teleoperation

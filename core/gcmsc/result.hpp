@@ -48,10 +48,7 @@ GCMSC_ENUM_NAMES(GcmscResult, GCMSC_RESULTS)
 inline constexpr GcmscResult kLastGcmscResult = GcmscResult::kHandControllerLost;
 static_assert(static_cast<std::size_t>(kLastGcmscResult) + 1 == enumCount<GcmscResult>(),
               "kLastGcmscResult is the last result code");
-/// "pos_threshold", "end_conditions_met", ...
-constexpr const char* toString(GcmscResult r) {
-  return enumName(r);
-}
+// toString(GcmscResult): "pos_threshold", "end_conditions_met", ...
 
 #define GCMSC_SEGMENTS(X) \
   X(kIdle, "idle")        \
@@ -61,9 +58,6 @@ constexpr const char* toString(GcmscResult r) {
 
 enum class GcmscSegment : std::uint8_t { GCMSC_SEGMENTS(GCMSC_ENUMERATOR) };
 GCMSC_ENUM_NAMES(GcmscSegment, GCMSC_SEGMENTS)
-constexpr const char* toString(GcmscSegment s) {
-  return enumName(s);
-}
 
 /// Threshold monitors, for "the monitor nearest to firing".
 #define GCMSC_MONITORS(X)                 \
@@ -76,8 +70,5 @@ constexpr const char* toString(GcmscSegment s) {
 
 enum class GcmscMonitor : std::uint8_t { GCMSC_MONITORS(GCMSC_ENUMERATOR) };
 GCMSC_ENUM_NAMES(GcmscMonitor, GCMSC_MONITORS)
-constexpr const char* toString(GcmscMonitor m) {
-  return enumName(m);
-}
 
 }  // namespace gcmsc

@@ -40,9 +40,6 @@ struct LinkConfig {
 
 enum class SendStatus : std::uint8_t { GCMSC_SEND_STATUSES(GCMSC_ENUMERATOR) };
 GCMSC_ENUM_NAMES(SendStatus, GCMSC_SEND_STATUSES)
-constexpr const char* toString(SendStatus s) {
-  return enumName(s);
-}
 
 struct LinkCounters {
   DecodeCounters rx;              ///< every received frame by outcome

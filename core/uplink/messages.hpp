@@ -68,9 +68,6 @@ inline constexpr std::size_t kSimpleCommandSize = 5;
 /// kCount is the number of codes (counter arrays), not a code.
 enum class ReplyCode : std::uint8_t { GCMSC_REPLY_CODES(GCMSC_ENUMERATOR) kCount };
 GCMSC_ENUM_NAMES(ReplyCode, GCMSC_REPLY_CODES)
-constexpr const char* toString(ReplyCode c) {
-  return enumName(c);
-}
 
 struct CommandReply {
   std::uint32_t command_id = 0;
@@ -106,9 +103,6 @@ StatusBlock toBlock(const GcmscStatus& s);
 #define GCMSC_REMOTE_STATES(X) X(kIdle, "idle") X(kRunning, "running") X(kHolding, "holding")
 enum class RemoteState : std::uint8_t { GCMSC_REMOTE_STATES(GCMSC_ENUMERATOR) };
 GCMSC_ENUM_NAMES(RemoteState, GCMSC_REMOTE_STATES)
-constexpr const char* toString(RemoteState s) {
-  return enumName(s);
-}
 
 /// kStatus: decimated while running, on request, and at the heartbeat rate when idle.
 struct StatusReport {
@@ -128,9 +122,6 @@ inline constexpr std::size_t kStatusReportSize = 8 + kStatusBlockSize;
   X(kExecuted, "executed") X(kFlushed, "flushed") X(kStartRefused, "start_refused")
 enum class ResultKind : std::uint8_t { GCMSC_RESULT_KINDS(GCMSC_ENUMERATOR) };
 GCMSC_ENUM_NAMES(ResultKind, GCMSC_RESULT_KINDS)
-constexpr const char* toString(ResultKind k) {
-  return enumName(k);
-}
 struct ResultReport {
   std::uint32_t command_id = 0;
   ResultKind kind = ResultKind::kExecuted;
@@ -151,9 +142,6 @@ inline constexpr std::size_t kResultReportSize = 9 + kStatusBlockSize;
   X(kRequested, "requested")
 enum class AuthorityEvent : std::uint8_t { GCMSC_AUTHORITY_EVENTS(GCMSC_ENUMERATOR) };
 GCMSC_ENUM_NAMES(AuthorityEvent, GCMSC_AUTHORITY_EVENTS)
-constexpr const char* toString(AuthorityEvent e) {
-  return enumName(e);
-}
 struct AuthorityNotice {
   std::uint8_t holder = 0;  ///< 0 if none
   AuthorityEvent event = AuthorityEvent::kGranted;

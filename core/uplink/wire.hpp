@@ -80,9 +80,6 @@ GCMSC_ENUM_NAMES_AT(MsgType, GCMSC_MSG_TYPES)
 [[nodiscard]] bool stationToRemote(MsgType t);
 [[nodiscard]] bool remoteToStation(MsgType t);
 [[nodiscard]] bool reliableType(MsgType t);
-constexpr const char* toString(MsgType t) {
-  return enumName(t);
-}
 
 /// Why a datagram was rejected, one reason each; every one is counted (DecodeCounters).
 /// Nothing rejected is ever executed.
@@ -113,9 +110,6 @@ constexpr const char* toString(MsgType t) {
 /// kCount is the number of statuses (array sizes), not a status.
 enum class DecodeStatus : std::uint8_t { GCMSC_DECODE_STATUSES(GCMSC_ENUMERATOR) kCount };
 GCMSC_ENUM_NAMES(DecodeStatus, GCMSC_DECODE_STATUSES)
-constexpr const char* toString(DecodeStatus s) {
-  return enumName(s);
-}
 
 struct DecodeCounters {
   std::array<std::uint32_t, static_cast<std::size_t>(DecodeStatus::kCount)> by_status{};
