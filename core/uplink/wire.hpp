@@ -138,7 +138,7 @@ struct Message {
   [[nodiscard]] std::size_t size() const { return header.payload_len; }
 };
 
-/// The keyed MAC, implemented per target (host: libsodium crypto_auth, host_sim/uplink).
+/// The keyed MAC, implemented per target (Linux: libsodium crypto_auth, drivers/uplink).
 /// One instance per peer key.
 class MacPort {
  public:

@@ -2,6 +2,7 @@
 // [monitor], converted to SI (units.hpp) into Task::params.
 #include <cmath>
 
+#include "core/enum_names.hpp"
 #include "host_sim/taskfile/loader.hpp"
 #include "host_sim/taskfile/units.hpp"
 
@@ -32,6 +33,16 @@ Transform toTransform(const RawTransform& r) {
 }
 
 /// Reads an optional transform key into out (unchanged when absent); returns true if present.
+// An enum-valued key: its allowed names are the enum's own (core/enum_names.hpp), in declaration
+// order. False when the key is absent or not one of them (the Section has said why).
+template <class E>
+bool readEnum(Section& s, std::string_view key, Need need, E& out) {
+  std::vector<std::string> names;
+  for (const EnumName<E>& e : enumTable(E{})) names.emplace_back(e.name);
+  const auto v = s.string(key, need, names);
+  return v && enumFromName(*v, out);
+}
+
 bool readTransform(Section& s, std::string_view key, Need need, Transform& out) {
   if (auto r = s.transform(key, need)) {
     out = toTransform(*r);
@@ -98,11 +109,8 @@ void Loader::readTrajectory(Section& s, bool trajectory_on) {
     p.trTnDest = toTransform(*r);
     p.destIsRelative = r->relative;
   }
-  bool velocity = false;
-  if (auto v = s.string("timeVelSel", Need::kRequired, {"time", "velocity"})) {
-    velocity = *v == "velocity";
-    p.timeVelSel = velocity ? TimeVelSel::kVelocity : TimeVelSel::kTime;
-  }
+  (void)readEnum(s, "timeVelSel", Need::kRequired, p.timeVelSel);
+  const bool velocity = p.timeVelSel == TimeVelSel::kVelocity;
   if (auto v = s.number("timeVelVal", Need::kRequired, positive(velocity ? "mm/s" : "s"))) {
     p.timeVelVal = velocity ? mmPerSToMPerS(*v) : secondToSecond(*v);
   }
@@ -153,21 +161,14 @@ void Loader::readDither(Section& s) {
         p.ditherMag);
   read6(s, "ditherPeriod", Need::kRequired, positive("s"), positive("s"), secondToSecond,
         secondToSecond, p.ditherPeriod);
-  if (auto v = s.string("ditherWave", Need::kOptional, {"triangle", "sine", "square"})) {
-    p.ditherWave = *v == "sine"     ? DitherWave::kSine
-                   : *v == "square" ? DitherWave::kSquare
-                                    : DitherWave::kTriangle;
-  }
+  (void)readEnum(s, "ditherWave", Need::kOptional, p.ditherWave);
   s.finish();
 }
 
 void Loader::readTeleop(Section& s) {
   auto& p = task.params.teleop;
-  bool camera = false;
-  if (auto v = s.string("teleMode", Need::kRequired, {"tool", "world", "camera"})) {
-    camera = *v == "camera";
-    p.teleMode = *v == "tool" ? TeleMode::kTool : camera ? TeleMode::kCamera : TeleMode::kWorld;
-  }
+  (void)readEnum(s, "teleMode", Need::kRequired, p.teleMode);
+  const bool camera = p.teleMode == TeleMode::kCamera;
   readTransform(s, "trTeleop", Need::kRequired, p.trTeleop);
   readTransform(s, "trCamera", camera ? Need::kRequired : Need::kOptional, p.trCamera);
   readSel(s, "selVectTp", Need::kRequired, p.selVectTp);
