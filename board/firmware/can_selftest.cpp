@@ -12,6 +12,8 @@
 #include <cmath>
 
 #include "executive/executive.hpp"
+#include "executive/frame_plan.hpp"
+#include "executive/safety_latch.hpp"
 #include "board/firmware/can_selftest.hpp"
 #include "board/firmware/loopback_can.hpp"
 #include "executive/scenario.hpp"
@@ -29,15 +31,6 @@ namespace p = can::protocol;
 namespace sh = semihost;
 
 constexpr std::uint32_t kCanFrames = 100;
-constexpr std::uint32_t kUs = 1000;
-
-struct CanArmPort final : ArmSafetyPort {
-  bool enabled = false;
-  double scale = 0.0;
-  void setAmplifiersEnabled(bool on) override { enabled = on; }
-  void holdPosition() override {}
-  void setTorqueScale(double s) override { scale = s; }
-};
 
 LoopbackCanNet g_net[p::kBusCount];
 int g_next_port[p::kBusCount] = {1, 1, 1};  // port 0 of each bus: the master
@@ -68,7 +61,7 @@ hostsim::DeviceEmulators g_dev{g_rig.enc, g_rig.amp, *g_rig.fts, *g_rig.hc,
 const ArmModel<6> g_can_model = puma560::model();
 JointServo<6> g_can_servo{
     g_can_model, servoGainsForBandwidth(g_can_model, scenario::startQ(), 10.0, 1.0), 0.001};
-CanArmPort g_can_arm;
+SafetyLatch g_can_arm;
 
 struct CanState {
   std::uint64_t frame = 0;
@@ -135,9 +128,9 @@ bool ampsOff(void*) {
 }
 
 const TaskSpec g_can_tasks[] = {
-    {"sync", 1, 0, 0, 100 * kUs, 200 * kUs, kAlwaysStates, syncTask, nullptr},
-    {"devices", 1, 0, 200 * kUs, 300 * kUs, 600 * kUs, kAlwaysStates, devicesTask, nullptr},
-    {"servo", 1, 0, 600 * kUs, 300 * kUs, 950 * kUs, kAlwaysStates, canServoTask, nullptr},
+    frame_plan::task(frame_plan::kLoopback.sync, syncTask, nullptr),
+    frame_plan::task(frame_plan::kLoopback.devices, devicesTask, nullptr),
+    frame_plan::task(frame_plan::kLoopback.servo, canServoTask, nullptr),
 };
 const StartCheck g_can_checks[] = {{"amplifiers disabled before start", ampsOff, nullptr}};
 Executive g_can_exec{kDefaultExecConfig, g_can_tasks, 3,      g_can_checks, 1,

@@ -11,6 +11,8 @@
 #include <cmath>
 
 #include "executive/executive.hpp"
+#include "executive/frame_plan.hpp"
+#include "executive/safety_latch.hpp"
 #include "board/firmware/door_selftest.hpp"
 #include "board/firmware/door_task.hpp"
 #include "board/firmware/semihosting.hpp"
@@ -24,15 +26,6 @@ namespace {
 #include "door_recorded.inc"
 
 namespace sh = semihost;
-constexpr std::uint32_t kUs = 1000;
-
-struct DoorArm final : ArmSafetyPort {
-  bool enabled = false;
-  double scale = 0.0;
-  void setAmplifiersEnabled(bool on) override { enabled = on; }
-  void holdPosition() override {}
-  void setTorqueScale(double s) override { scale = s; }
-};
 
 JointVec<6> vec6(const double* x) {
   JointVec<6> v;
@@ -46,7 +39,7 @@ JointVec<6> vec6(const double* x) {
 // were the linkFrames miscompile described above.)
 JointServo<6>* g_door_servo_p = nullptr;
 Gcmsc* g_door_prim_p = nullptr;
-DoorArm g_door_arm;
+SafetyLatch g_door_arm;
 
 struct DoorState {
   int k = 0;  // cycle of this frame
@@ -101,9 +94,8 @@ bool doorAmpsOff(void*) {
 }
 
 const TaskSpec g_door_tasks[] = {
-    {"servo", 1, 0, 0, 150 * kUs, 200 * kUs, kActiveStates, doorServoTask, nullptr},
-    {"cartesian", 1, 0, 200 * kUs, 400 * kUs, 700 * kUs, stateBit(ExecState::kRunning),
-     doorCartesianTask, nullptr},
+    frame_plan::task(frame_plan::kPlain.servo, doorServoTask, nullptr),
+    frame_plan::task(frame_plan::kPlain.cartesian, doorCartesianTask, nullptr),
 };
 const StartCheck g_door_checks[] = {{"amplifiers disabled before start", doorAmpsOff, nullptr}};
 Executive g_door_exec{kDefaultExecConfig, g_door_tasks, 2,      g_door_checks, 1,

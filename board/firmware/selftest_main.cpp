@@ -17,7 +17,9 @@
 #include <cstring>
 
 #include "executive/executive.hpp"
+#include "executive/frame_plan.hpp"
 #include "executive/primitive_stop.hpp"
+#include "executive/safety_latch.hpp"
 #include "board/firmware/can_selftest.hpp"
 #include "board/firmware/door_selftest.hpp"
 #include "board/firmware/emergency.hpp"
@@ -37,7 +39,6 @@ namespace {
 namespace sh = semihost;
 
 constexpr std::uint32_t kFrames = scenario::kSteps;
-constexpr std::uint32_t kUs = 1000;
 
 double kinematicsMaxError(bool perturb) {
   const ArmModel<6> arm = puma560::model();
@@ -67,14 +68,7 @@ double kinematicsMaxError(bool perturb) {
 }
 
 // ---- the arm side of the self-test: a perfect plant (measured = commanded).
-struct Arm final : ArmSafetyPort {
-  bool enabled = false;
-  double scale = 0.0;
-  int holds = 0;
-  void setAmplifiersEnabled(bool on) override { enabled = on; }
-  void holdPosition() override { ++holds; }
-  void setTorqueScale(double s) override { scale = s; }
-};
+using Arm = SafetyLatch;
 
 struct ServoCtx {
   JointServo<6>* servo;
@@ -158,13 +152,13 @@ Gcmsc g_prim{g_model};
 CartCtx g_cart_ctx{&g_prim, &g_servo_ctx, &g_servo, 0, false, 0.0, 0, 0.0};
 Counter g_cmd{0}, g_telem{0}, g_house{0};
 
+constexpr const frame_plan::ArmPlan& kPlan = frame_plan::kPlain;
 const TaskSpec g_tasks[] = {
-    {"servo", 1, 0, 0, 150 * kUs, 200 * kUs, kActiveStates, servoTask, &g_servo_ctx},
-    {"cartesian", 1, 0, 200 * kUs, 400 * kUs, 700 * kUs, stateBit(ExecState::kRunning),
-     cartesianTask, &g_cart_ctx},
-    {"command", 1, 0, 700 * kUs, 50 * kUs, 800 * kUs, kAlwaysStates, countTask, &g_cmd},
-    {"telemetry", 10, 0, 800 * kUs, 100 * kUs, 950 * kUs, kAlwaysStates, countTask, &g_telem},
-    {"housekeeping", 100, 5, 800 * kUs, 100 * kUs, 950 * kUs, kAlwaysStates, countTask, &g_house},
+    frame_plan::task(kPlan.servo, servoTask, &g_servo_ctx),
+    frame_plan::task(kPlan.cartesian, cartesianTask, &g_cart_ctx),
+    frame_plan::task(kPlan.command, countTask, &g_cmd),
+    frame_plan::task(kPlan.telemetry, countTask, &g_telem),
+    frame_plan::task(kPlan.housekeeping, countTask, &g_house),
 };
 const StartCheck g_checks[] = {{"amplifiers disabled before start", checkAmpsDisabled, &g_arm}};
 Executive g_exec{kDefaultExecConfig, g_tasks, 5, g_checks, 1, sysTick(), g_arm, nullptr};
@@ -173,43 +167,8 @@ bool has(const char* cmdline, const char* word) {
   return std::strstr(cmdline, word) != nullptr;
 }
 
-int runExecutive(bool miss) {
-  g_cart_ctx.miss_once = miss;
-  setFirmwareEmergencyStop(emergencyOff, &g_arm);
-  if (g_exec.init() != ExecStatus::kOk) {
-    sh::write("executive: init refused the table\n");
-    return 2;
-  }
-  g_servo.reset(g_servo_ctx.q);
-  g_exec.setStopHook(abortPrimitiveOnStop, &g_prim);
-  if (!g_prim.start(scenario::params(), g_servo_ctx.q).ok()) {
-    sh::write("primitive: the scenario's parameter set was refused\n");
-    return 2;
-  }
-  SysTickTime& st = sysTick();
-  st.setTickHook(watchdogTick, &g_exec);
-  st.start(kDefaultExecConfig.frame_ns);
-  if (g_exec.requestStart() != ExecStatus::kOk || !g_arm.enabled) {
-    sh::write("executive: safe start refused\n");
-    return 2;
-  }
-  // Frame k starts at SysTick tick first + k, whose time is (first + k) * frame_ns by the time
-  // source's definition (the first reload may come at once after start()).
-  const std::uint64_t first = st.ticks() + 1;
-  std::uint64_t frame = 0;
-  bool stop_sent = false;
-  // kFrames running, then the safe stop (bounded: hold + ramp frames, plus margin).
-  const std::uint64_t limit =
-      kFrames + kDefaultExecConfig.hold_frames + kDefaultExecConfig.ramp_frames + 10;
-  for (; frame < limit; ++frame) {
-    st.waitForTick(first + frame);
-    g_exec.runFrame(frame, (first + frame) * kDefaultExecConfig.frame_ns);
-    if (frame + 1 == kFrames && g_exec.state() == ExecState::kRunning) {
-      stop_sent = g_exec.requestStop() == ExecStatus::kOk;
-    }
-    if (g_exec.state() == ExecState::kIdle || g_exec.state() == ExecState::kFault) break;
-  }
-  st.setTickHook(nullptr, nullptr);
+// The executive's, every task's and the primitive's figures.
+void printExecutiveReport() {
   sh::write("executive: frames ");
   sh::writeUint(g_exec.framesRun());
   sh::write(" skipped ");
@@ -250,6 +209,10 @@ int runExecutive(bool miss) {
   sh::write("\nframe: max busy ns ");
   sh::writeUint(g_exec.maxFrameBusyNs());
   sh::write("\n");
+}
+
+// The verdict of part 2: 0, or the exit code (after its FAIL line).
+int executiveVerdict(bool stop_sent) {
   if (g_exec.stopCause() == StopCause::kDeadlineMissed &&
       g_prim.result() != GcmscResult::kDeadlineMissed) {
     sh::write("primitive: FAIL (not ended with deadline_missed)\n");
@@ -278,6 +241,50 @@ int runExecutive(bool miss) {
   }
   sh::write("executive: ok\n");
   return 0;
+}
+
+// Part 2: the executive on the SysTick tick with the scenario, then its safe stop. The start and
+// the frame loop stay in this one function: the instructions between a tick and the first task
+// set the phase of the SysTick counts the self-test prints.
+int runExecutive(bool miss) {
+  g_cart_ctx.miss_once = miss;
+  setFirmwareEmergencyStop(emergencyOff, &g_arm);
+  if (g_exec.init() != ExecStatus::kOk) {
+    sh::write("executive: init refused the table\n");
+    return 2;
+  }
+  g_servo.reset(g_servo_ctx.q);
+  g_exec.setStopHook(abortPrimitiveOnStop, &g_prim);
+  if (!g_prim.start(scenario::params(), g_servo_ctx.q).ok()) {
+    sh::write("primitive: the scenario's parameter set was refused\n");
+    return 2;
+  }
+  SysTickTime& st = sysTick();
+  st.setTickHook(watchdogTick, &g_exec);
+  st.start(kDefaultExecConfig.frame_ns);
+  if (g_exec.requestStart() != ExecStatus::kOk || !g_arm.enabled) {
+    sh::write("executive: safe start refused\n");
+    return 2;
+  }
+  // Frame k starts at SysTick tick first + k, whose time is (first + k) * frame_ns by the time
+  // source's definition (the first reload may come at once after start()).
+  const std::uint64_t first = st.ticks() + 1;
+  std::uint64_t frame = 0;
+  bool stop_sent = false;
+  // kFrames running, then the safe stop (bounded: hold + ramp frames, plus margin).
+  const std::uint64_t limit =
+      kFrames + kDefaultExecConfig.hold_frames + kDefaultExecConfig.ramp_frames + 10;
+  for (; frame < limit; ++frame) {
+    st.waitForTick(first + frame);
+    g_exec.runFrame(frame, (first + frame) * kDefaultExecConfig.frame_ns);
+    if (frame + 1 == kFrames && g_exec.state() == ExecState::kRunning) {
+      stop_sent = g_exec.requestStop() == ExecStatus::kOk;
+    }
+    if (g_exec.state() == ExecState::kIdle || g_exec.state() == ExecState::kFault) break;
+  }
+  st.setTickHook(nullptr, nullptr);
+  printExecutiveReport();
+  return executiveVerdict(stop_sent);
 }
 
 }  // namespace

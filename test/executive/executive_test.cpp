@@ -6,6 +6,8 @@
 
 #include <vector>
 
+#include "executive/frame_plan.hpp"
+
 namespace gcmsc::board {
 namespace {
 
@@ -84,15 +86,14 @@ struct Fixture : ::testing::Test {
   StartCheck checks[3] = {{"encoders fresh", Check::run, &checks_state[0]},
                           {"amplifiers ready", Check::run, &checks_state[1]},
                           {"joints within limits", Check::run, &checks_state[2]}};
-  // Listed out of offset order on purpose: the executive sorts by offset.
+  // The product's plan (executive/frame_plan.hpp), listed out of offset order on purpose: the
+  // executive sorts by offset.
   TaskSpec table[5] = {
-      {"cartesian", 1, 0, 200 * kUs, 400 * kUs, 700 * kUs, stateBit(ExecState::kRunning),
-       FakeTask::run, &cart},
-      {"servo", 1, 0, 0, 150 * kUs, 200 * kUs, kActiveStates, FakeTask::run, &servo},
-      {"command", 1, 0, 700 * kUs, 60 * kUs, 800 * kUs, kAlwaysStates, FakeTask::run, &cmd},
-      {"telemetry", 10, 0, 800 * kUs, 100 * kUs, 950 * kUs, kAlwaysStates, FakeTask::run, &telem},
-      {"housekeeping", 100, 5, 800 * kUs, 100 * kUs, 950 * kUs, kAlwaysStates, FakeTask::run,
-       &house},
+      frame_plan::task(frame_plan::kPlain.cartesian, FakeTask::run, &cart),
+      frame_plan::task(frame_plan::kPlain.servo, FakeTask::run, &servo),
+      frame_plan::task(frame_plan::kPlain.command, FakeTask::run, &cmd),
+      frame_plan::task(frame_plan::kPlain.telemetry, FakeTask::run, &telem),
+      frame_plan::task(frame_plan::kPlain.housekeeping, FakeTask::run, &house),
   };
   ExecConfig cfg = kDefaultExecConfig;
   std::uint64_t frame = 0;
@@ -376,10 +377,10 @@ TEST_F(Fixture, BadConfigurationsAreRejectedAndNamed) {
   table[0].fn = nullptr;
   expectBad(ConfigError::kNullTask);
   table[0] = good;
-  // Budgets of one frame over 1 ms: servo 150 + cart 400 + cmd 60 + telem 100 + this 350.
+  // Budgets of one frame over 1 ms: servo 150 + cart 400 + cmd 50 + telem 100 + this 350.
   table[4] = {"heavy", 10, 0, 0, 350 * kUs, 900 * kUs, kAlwaysStates, FakeTask::run, &house};
   expectBad(ConfigError::kFrameOverload);
-  table[4].phase_frames = 1;  // moved to a frame without telemetry: 1010 - 100 fits
+  table[4].phase_frames = 1;  // moved to a frame without telemetry: 1050 - 100 fits
   Executive ok = make();
   EXPECT_EQ(ok.init(), ExecStatus::kOk);
   // Period 997, phase 3 meets telemetry (period 10, phase 0) only in frame 1000 of the 9970-frame
@@ -387,7 +388,7 @@ TEST_F(Fixture, BadConfigurationsAreRejectedAndNamed) {
   table[4].period_frames = 997;
   table[4].phase_frames = 3;
   expectBad(ConfigError::kFrameOverload);
-  table[4].budget_ns = 250 * kUs;  // 960 us in that frame: fits
+  table[4].budget_ns = 250 * kUs;  // 950 us in that frame: fits
   Executive ok2 = make();
   EXPECT_EQ(ok2.init(), ExecStatus::kOk);
   table[3].period_frames = 991;
