@@ -7,21 +7,24 @@
 // door-task inputs, which the firmware can take in the same form when they exist.
 #pragma once
 
+#include "core/arm/puma560.hpp"
 #include "core/gcmsc/gcmsc.hpp"
 #include "core/gcmsc/hand_controller.hpp"
 #include "core/geometry/geometry.hpp"
 
 namespace gcmsc::board::scenario {
 
+/// The scenario's name in the WCET report (tools/wcet: "worst_path") and the benchmark's label
+/// (test/bench/gcmsc_bench.cpp BM_GcmscStep_AllSources).
+inline constexpr const char* kName = "executive/scenario.hpp all-sources";
 inline constexpr int kSteps = 200;
 /// Largest allowed |firmware - host| of a joint setpoint [rad] over the whole run (libm ULPs
 /// accumulate through the closed loop).
 inline constexpr double kQTolerance = 1e-9;
 
+/// The start posture: the PUMA's home posture.
 inline JointVec<6> startQ() {
-  JointVec<6> q;
-  q << 0.0, 0.7853981633974483, -3.141592653589793, 0.0, 0.7853981633974483, 0.0;
-  return q;
+  return puma560::homeQ();
 }
 
 inline GcmscParams params() {

@@ -16,6 +16,7 @@
 #pragma once
 
 #include "core/arm/arm_model.hpp"
+#include "core/arm/puma560.hpp"
 #include "core/gcmsc/gcmsc.hpp"
 #include "core/geometry/geometry.hpp"
 
@@ -31,12 +32,9 @@ inline Vec3 loadComTn() {
 inline Transform trSensor() {
   return trans(0.0, 0.0, 0.05);
 }
-/// Start posture [rad]: the firmware scenario's (q2 = 45 deg, q3 = -180 deg, q5 = 45 deg), away
-/// from the wrist and elbow singularities.
+/// Start posture: the PUMA's home posture, as the firmware scenario's.
 inline JointVec<6> startQ() {
-  JointVec<6> q;
-  q << 0.0, 0.7853981633974483, -3.141592653589793, 0.0, 0.7853981633974483, 0.0;
-  return q;
+  return puma560::homeQ();
 }
 /// Relative TN motion of the move.
 inline Transform motion() {

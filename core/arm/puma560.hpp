@@ -27,6 +27,15 @@ inline constexpr double kD4 = 0.4318;   // [m] [RTB]
 
 ArmModel<kJoints> model();
 
+/// The home posture [rad]: q2 = 45 deg, q3 = -180 deg, q5 = 45 deg, away from the wrist and
+/// elbow singularities. The start of the firmware's scenario, the card's built-in move and the
+/// uplink's kinematic plant.
+inline JointVec<kJoints> homeQ() {
+  JointVec<kJoints> q;
+  q << 0.0, 0.7853981633974483, -3.141592653589793, 0.0, 0.7853981633974483, 0.0;
+  return q;
+}
+
 /// Gravity [m/s^2] along -z of the base frame (the issue fixes g = 9.81).
 inline constexpr double kGravity = 9.81;
 

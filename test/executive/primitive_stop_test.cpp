@@ -19,12 +19,6 @@ GcmscParams holdParams() {
   return p;
 }
 
-JointVec<6> nominalQ() {
-  JointVec<6> q;
-  q << 0.0, 0.7853981633974483, -3.141592653589793, 0.0, 0.7853981633974483, 0.0;
-  return q;
-}
-
 TEST(PrimitiveStop, EachCauseHasItsResultCode) {
   EXPECT_EQ(primitiveResultFor(StopCause::kDeadlineMissed), GcmscResult::kDeadlineMissed);
   EXPECT_EQ(primitiveResultFor(StopCause::kWatchdogExpired), GcmscResult::kDeadlineMissed);
@@ -83,9 +77,9 @@ TEST(DriverFaults, HandControllerFaultsConcernOnlyATeleoperatingPrimitive) {
 
 TEST(PrimitiveStop, HookAbortsARunningPrimitiveWithDeadlineMissed) {
   static Gcmsc g{puma560::model()};
-  ASSERT_TRUE(g.start(holdParams(), nominalQ()).ok());
+  ASSERT_TRUE(g.start(holdParams(), puma560::homeQ()).ok());
   GcmscInputs in;
-  in.q = nominalQ();
+  in.q = puma560::homeQ();
   in.wrench_valid = true;
   in.hand_valid = true;
   GcmscOutputs out;

@@ -51,12 +51,6 @@ host::Key key(std::uint8_t salt) {
   return k;
 }
 
-JointVec<6> homeQ() {  // host_sim/uplink/kinematic_plant.hpp KinematicPlant::homeQ
-  JointVec<6> q;
-  q << 0.0, 0.7853981633974483, -3.141592653589793, 0.0, 0.7853981633974483, 0.0;
-  return q;
-}
-
 // The quick sequence's first command: compliant_grasp with quick.toml's overrides.
 PrimitiveCommand quickGrasp() {
   const auto r = taskfile::loadFile("tasks/paper/compliant_grasp.toml");
@@ -176,7 +170,7 @@ BENCHMARK(BM_Validate);
 void BM_GcmscStart(benchmark::State& state) {
   Gcmsc prim(puma560::model());
   const GcmscParams p = fx().cmd.params;
-  const JointVec<6> q = homeQ();
+  const JointVec<6> q = puma560::homeQ();
   for (auto _ : state) {
     benchmark::DoNotOptimize(prim.start(p, q));
     prim.abort(GcmscResult::kAborted);
@@ -230,7 +224,7 @@ struct Remote {
   std::unique_ptr<RemoteSite> rs;
   double now = 0.0;
   Remote() {
-    host.setMeasuredJoints(homeQ());
+    host.setMeasuredJoints(puma560::homeQ());
     rs = std::make_unique<RemoteSite>(fx().mac1, fx().mac2, RemoteConfig{});
     const std::uint8_t grant[kSimpleCommandSize] = {9, 0, 0, 0, 0};
     const auto f = fx().frame(MsgType::kAuthorityRequest, 1, 1, grant, sizeof grant);

@@ -51,12 +51,6 @@ struct UdpPort final : DatagramPort {
   }
 };
 
-JointVec<6> homeQ() {  // host_sim/uplink/kinematic_plant.hpp KinematicPlant::homeQ
-  JointVec<6> q;
-  q << 0.0, 0.7853981633974483, -3.141592653589793, 0.0, 0.7853981633974483, 0.0;
-  return q;
-}
-
 constexpr int kCommands = 2;
 
 PrimitiveCommand command(int k) {
@@ -78,7 +72,7 @@ struct Outcome {
 // The card's uplink Cartesian cycle on its perfect plant, command after command.
 void predict(Outcome out[kCommands]) {
   static Gcmsc prim(puma560::model());
-  JointVec<6> q = homeQ();
+  JointVec<6> q = puma560::homeQ();
   for (int k = 0; k < kCommands; ++k) {
     const PrimitiveCommand c = command(k);
     if (!prim.start(c.params, q).ok()) {
