@@ -61,15 +61,8 @@ bool CanArm::wrenchValid() const noexcept {
 void CanArm::command(const JointVec<6>& tau, bool enable) noexcept {
   can::AmplifierCommand amps[p::kJoints];
   for (int j = 0; j < p::kJoints; ++j) {
-    if (enable) {
-      amps[j].controlword = can::enableControlword(master_.amplifier(j).statusword);
-      const double t = tau(j);
-      amps[j].torque_nm =
-          t > kTorqueLimitNm ? kTorqueLimitNm : (t < -kTorqueLimitNm ? -kTorqueLimitNm : t);
-    } else {
-      amps[j].controlword = p::kCwShutdown;
-      amps[j].torque_nm = 0.0;
-    }
+    amps[j] =
+        can::amplifierCommand(master_.amplifier(j).statusword, tau(j), enable, kTorqueLimitNm);
   }
   can::HandCommand hand;  // no force reflection on the card's tasks yet: disabled, zero torques
   master_.sendCommands(amps, hand);

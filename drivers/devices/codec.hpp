@@ -129,6 +129,20 @@ struct Emcy {
   return protocol::kCwEnableOperation;                                  // switched on / enabled
 }
 
+/// One amplifier's command of a cycle. While `enable`: the controlword of the CiA 402 enable
+/// sequence for its statusword, and the torque clamped to +-limit_nm (within the amplifier's
+/// limit and TargetTorque's wire range). Otherwise Shutdown and zero torque.
+/// @param torque_nm wanted torque [N m]; @param limit_nm the amplifier's peak torque [N m]
+[[nodiscard]] constexpr AmplifierCommand amplifierCommand(std::uint16_t statusword,
+                                                          double torque_nm, bool enable,
+                                                          double limit_nm) noexcept {
+  AmplifierCommand c;
+  if (!enable) return c;  // Shutdown, zero torque
+  c.controlword = enableControlword(statusword);
+  c.torque_nm = torque_nm > limit_nm ? limit_nm : (torque_nm < -limit_nm ? -limit_nm : torque_nm);
+  return c;
+}
+
 /// Next SYNC counter value (1..kSyncCounterOverflow, wrapping).
 [[nodiscard]] constexpr std::uint8_t nextSyncCounter(std::uint8_t c) noexcept {
   return c >= protocol::kSyncCounterOverflow ? std::uint8_t{1} : static_cast<std::uint8_t>(c + 1u);

@@ -43,7 +43,9 @@
 #include "core/arm/dynamics.hpp"
 #include "core/arm/kinematics.hpp"
 #include "core/arm/puma560.hpp"
+#include "core/gcmsc/force_control.hpp"
 #include "core/gcmsc/hand_controller.hpp"
+#include "core/geometry/geometry.hpp"
 #include "core/servo/joint_servo.hpp"
 #include "drivers/socketcan/socketcan_bus.hpp"
 #include "drivers/emu/devices.hpp"
@@ -89,17 +91,12 @@ struct Plant {
 
   // The payload's weight on the sensor, in SENSOR axes at the SENSOR origin.
   void sensorWrench(double (&w)[6]) const {
-    const Transform tn = forwardKinematics(arm, q);
-    const Transform tr_sensor = board::move_task::trSensor();
-    const Transform ws = tn * tr_sensor;
-    const Vec3 f_world(0.0, 0.0, -puma560::kGravity * board::move_task::kLoadMassKg);
-    const Vec3 f = ws.linear().transpose() * f_world;
-    const Vec3 c = tr_sensor.inverse() * board::move_task::loadComTn();
-    const Vec3 mom = c.cross(f);
-    for (int i = 0; i < 3; ++i) {
-      w[i] = f(i);
-      w[3 + i] = mom(i);
-    }
+    MassProp load;
+    load.mass = board::move_task::kLoadMassKg;
+    load.com = board::move_task::loadComTn();
+    const Vec6 ws = wrenchToFrame(board::move_task::trSensor(),
+                                  gravityWrenchTn(load, forwardKinematics(arm, q).linear()));
+    for (int i = 0; i < 6; ++i) w[i] = ws(i);
   }
 };
 
