@@ -1,0 +1,38 @@
+// gcmsc-board --uplink PORT --key1 FILE [--key2 FILE] (without --can): the remote site of the
+// uplink (uplink.hpp, docs/uplink.md): core's RemoteSite, the same code as in gcmsc-sim
+// --remote, serves the stations' authenticated commands in the command task; the primitives
+// they start run on the perfect plant with a zero, valid wrench and a still hand controller from
+// the kinematic plant's home posture (puma560::homeQ(), as host_sim/uplink/kinematic_plant.hpp),
+// each stepped once per its Cartesian period. The task timing is frame_plan::kUplink.
+#pragma once
+
+#include <cstdint>
+
+#include "board/linux/app.hpp"
+#include "board/linux/uplink.hpp"
+#include "core/uplink/remote_site.hpp"
+
+namespace gcmsc::board {
+
+/// The uplink's parts on the card (one static instance in main.cpp).
+struct UplinkSite {
+  UplinkSite(Gcmsc& prim, const JointVec<6>& q) : host(prim, q) {}
+  BoardMac mac1, mac2;
+  BoardUdpPort port;
+  BoardPrimitiveHost host;
+  // The remote site's static storage (about 200 kB): constructed once for the warm-up,
+  // destroyed, then constructed again for service (placement new: no heap).
+  alignas(uplink::RemoteSite) unsigned char storage[sizeof(uplink::RemoteSite)];
+  uplink::RemoteSite* remote = nullptr;
+  std::uint64_t t0_ns = 0;  // CLOCK_MONOTONIC at the start of service [ns]
+};
+
+/// Loads the keys, opens the port, runs the command path once on a throwaway instance and
+/// constructs the remote site for service; sets a.uplink and the joints to the home posture.
+/// False (after a message on stderr) if a step fails.
+bool openUplink(App& a, UplinkSite& u);
+
+/// The remote site's counters, one line.
+void printUplinkSummary(const UplinkSite& u);
+
+}  // namespace gcmsc::board
