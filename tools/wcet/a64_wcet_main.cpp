@@ -1,29 +1,28 @@
 // gcmsc-wcet-a64: the aarch64 instruction-count program of make wcet (tools/wcet/wcet.sh), run
-// under qemu-aarch64 with tools/wcet/insn_plugin.c. The executive (same sources as the card)
-// runs the firmware's task table (servo, cartesian, command, telemetry, housekeeping) for
-// kFrames frames per scenario on a perfect plant, with a stepping fake clock (the instruction
-// counts come from the plugin, not from the clock):
-//   worst_path            the firmware self-test's all-sources scenario
-//   (executive/scenario.hpp) worst_path_singular   the same from 0.03 rad off the wrist
-//   singularity, position monitor 1 mm
-//                         above the motion (the host timing's worst path)
+// under qemu-aarch64 with tools/wcet/insn_plugin.c. The executive (the card's sources) runs the
+// card's frame plan (executive/frame_plan.hpp kPlain) with the card's servo and Cartesian bodies
+// (executive/arm_tasks.hpp) for kFrames frames per scenario on a perfect plant
+// (tools/wcet/plant_run.hpp), with a stepping fake clock (the instruction counts come from the
+// plugin, not from the clock):
+//   worst_path            the firmware self-test's all-sources scenario (executive/scenario.hpp)
+//   worst_path_singular   the same from 0.03 rad off the wrist singularity, position monitor 1 mm
+//                         above the motion
 //   card_move             gcmsc-board's CAN move (board/linux/move_task.hpp)
 //   <paper task>          every tasks/paper/*.toml parameter set (raw bytes from the host,
 //                         gcmsc-wcet-params), wrench = payload weight + force setpoint, hand home
-// A primitive that ends is restarted. Marker functions around the servo task, the Cartesian task
-// and each whole frame (Executive::runFrame) are where the plugin counts; the program prints the
-// marker addresses are read from the ELF by nm. INSTRUCTIONS, NOT CYCLES.
+// A primitive that ends is restarted. The plugin counts between marker functions around the
+// servo body, the Cartesian body and each whole frame (Executive::runFrame); wcet.sh reads their
+// addresses from the ELF with nm. INSTRUCTIONS, NOT CYCLES.
 #include <cstdio>
 #include <cstring>
 
-#include "executive/executive.hpp"
-#include "executive/scenario.hpp"
 #include "board/linux/move_task.hpp"
-#include "tools/wcet/start_postures.hpp"
-#include "core/arm/kinematics.hpp"
-#include "core/arm/puma560.hpp"
 #include "core/gcmsc/hand_controller.hpp"
-#include "core/servo/joint_servo.hpp"
+#include "executive/arm_tasks.hpp"
+#include "executive/executive.hpp"
+#include "executive/frame_plan.hpp"
+#include "executive/scenario.hpp"
+#include "tools/wcet/plant_run.hpp"
 
 namespace {
 #include "paper_params.inc"
@@ -70,85 +69,40 @@ struct FakeTime final : TimeSource {
   }
 };
 
-struct Arm final : ArmSafetyPort {
-  bool enabled = false;
-  double scale = 0.0;
-  void setAmplifiersEnabled(bool on) override { enabled = on; }
-  void holdPosition() override {}
-  void setTorqueScale(double s) override { scale = s; }
-};
-
 enum class Inputs { kFirmware, kWeight };
 
 struct App {
-  ArmModel<6> model = puma560::model();
-  JointServo<6> servo{model, servoGainsForBandwidth(model, scenario::startQ(), 10.0, 1.0), 0.001};
-  Gcmsc prim{model};
-  Arm arm;
-  GcmscParams params;
-  JointVec<6> q0 = JointVec<6>::Zero();
-  JointVec<6> q = JointVec<6>::Zero();
-  JointVec<6> tau = JointVec<6>::Zero();
+  wcet::PlantRun run;
   Inputs inputs = Inputs::kFirmware;
-  int step = 0;
-  int restarts = 0;
-  int start_failures = 0;
   std::uint32_t counts = 0;
 };
 App g_app;
 
-using gcmsc::wcet::kPostures;
-using gcmsc::wcet::posture;
-
-void restart(App& a) {
-  a.step = 0;
-  for (int k = 0; k < kPostures; ++k) {
-    a.q = posture(k, a.q0);
-    a.servo.reset(a.q);
-    if (a.prim.start(a.params, a.q).ok()) return;
-  }
-  ++a.start_failures;
-}
-
 void servoTask(void* p) {
-  auto* a = static_cast<App*>(p);
+  wcet::PlantRun& r = static_cast<App*>(p)->run;
   gcmsc_wcet_b_servo();
-  (void)a->servo.step(a->q, a->tau);
-  a->tau *= a->arm.scale;
+  servoCycle(r.servo, r.arm, r.q, r.tau);
   gcmsc_wcet_e_servo();
 }
 
 void cartesianTask(void* p) {
   auto* a = static_cast<App*>(p);
-  if (!a->prim.running()) {
-    restart(*a);
-    ++a->restarts;
-  }
+  wcet::PlantRun& r = a->run;
+  if (!wcet::keepRunning(r)) return;
   GcmscInputs in;
-  in.q = a->q;
   if (a->inputs == Inputs::kFirmware) {
-    scenario::inputs(a->step % scenario::kSteps, in);
+    scenario::inputs(r.step % scenario::kSteps, in);
   } else {
-    const GcmscParams& pp = a->params;
-    const Transform ws = pp.system.trBase * forwardKinematics(a->model, a->q) * pp.system.trTool *
-                         pp.system.trSensor;
-    const Vec3 f =
-        ws.linear().transpose() * Vec3(0.0, 0.0, -puma560::kGravity * pp.force.massProp.mass);
-    const Vec3 c = pp.system.trSensor.inverse() * pp.force.massProp.com;
-    in.wrench << f, c.cross(f);
-    in.wrench += pp.force.forceSetpoints;
-    in.wrench(2) += 0.2 * static_cast<double>((a->step % 50) - 25) / 25.0;
+    in.wrench = wcet::weightWrench(r);
+    in.wrench(2) += 0.2 * static_cast<double>((r.step % 50) - 25) / 25.0;
     in.wrench_valid = true;
     in.hand = handControllerHome();
     in.hand_valid = true;
   }
-  GcmscOutputs out;
   gcmsc_wcet_b_cart();
-  (void)a->prim.step(in, out);
+  (void)perfectPlantCycle(r.prim, r.servo, in, r.q);
   gcmsc_wcet_e_cart();
-  a->servo.setTarget(out.q_cmd, a->params.system.cartesianPeriod);
-  a->q = out.q_cmd;
-  ++a->step;
+  ++r.step;
 }
 
 void countTask(void* p) {
@@ -156,37 +110,40 @@ void countTask(void* p) {
 }
 
 bool ampsOff(void* p) {
-  return !static_cast<App*>(p)->arm.enabled;
+  return !static_cast<App*>(p)->run.arm.enabled;
 }
 
-constexpr std::uint32_t kUs = 1000;
+// The card's frame plan; command, telemetry and housekeeping only count their runs here.
 const TaskSpec g_tasks[] = {
-    {"servo", 1, 0, 0, 150 * kUs, 200 * kUs, kActiveStates, servoTask, &g_app},
-    {"cartesian", 1, 0, 200 * kUs, 400 * kUs, 700 * kUs, stateBit(ExecState::kRunning),
-     cartesianTask, &g_app},
-    {"command", 1, 0, 700 * kUs, 50 * kUs, 800 * kUs, kAlwaysStates, countTask, &g_app},
-    {"telemetry", 10, 0, 800 * kUs, 100 * kUs, 950 * kUs, kAlwaysStates, countTask, &g_app},
-    {"housekeeping", 100, 5, 800 * kUs, 100 * kUs, 950 * kUs, kAlwaysStates, countTask, &g_app},
+    frame_plan::task(frame_plan::kPlain.servo, servoTask, &g_app),
+    frame_plan::task(frame_plan::kPlain.cartesian, cartesianTask, &g_app),
+    frame_plan::task(frame_plan::kPlain.command, countTask, &g_app),
+    frame_plan::task(frame_plan::kPlain.telemetry, countTask, &g_app),
+    frame_plan::task(frame_plan::kPlain.housekeeping, countTask, &g_app),
 };
 const StartCheck g_checks[] = {{"amplifiers disabled", ampsOff, &g_app}};
 
-void runScenario(const char* name, const GcmscParams& params, const JointVec<6>& q0, Inputs in) {
+// `source` says where the parameter set comes from (printed for the report).
+void runScenario(const char* name, const char* source, const GcmscParams& params,
+                 const JointVec<6>& q0, Inputs in) {
   App& a = g_app;
-  a.params = params;
-  a.q0 = q0;
+  wcet::PlantRun& r = a.run;
+  r.params = params;
+  r.q0 = q0;
   a.inputs = in;
-  a.restarts = a.start_failures = 0;
+  r.restarts = r.start_failures = 0;
   static FakeTime clock;
   ExecConfig cfg = kDefaultExecConfig;
   cfg.watchdog_timeout_ns = 1000000000u;
-  Executive exec{cfg, g_tasks, 5, g_checks, 1, clock, a.arm, nullptr};
+  Executive exec{cfg, g_tasks, 5, g_checks, 1, clock, r.arm, nullptr};
   if (exec.init() != ExecStatus::kOk) {
     std::printf("scenario %s: task table refused\n", name);
     return;
   }
-  restart(a);
-  if (!a.prim.running()) {
-    std::printf("scenario %s not_started (no start posture of %d accepted)\n", name, kPostures);
+  wcet::restart(r);
+  if (!r.prim.running()) {
+    std::printf("scenario %s not_started (no start posture of %d accepted)\n", name,
+                wcet::kPostures);
     return;
   }
   if (exec.requestStart() != ExecStatus::kOk) {
@@ -202,8 +159,9 @@ void runScenario(const char* name, const GcmscParams& params, const JointVec<6>&
     gcmsc_wcet_e_frame();
   }
   std::printf("scenario %s frames %d restarts %d start_failures %d state %u\n", name, kFrames,
-              a.restarts, a.start_failures, static_cast<unsigned>(exec.state()));
-  a.prim.abort(GcmscResult::kAborted);
+              r.restarts, r.start_failures, static_cast<unsigned>(exec.state()));
+  std::printf("source %s: %s\n", name, source);
+  r.prim.abort(GcmscResult::kAborted);
 }
 
 }  // namespace
@@ -213,17 +171,18 @@ int main(int argc, char** argv) {
   const char* only = argc >= 3 && std::strcmp(argv[1], "only") == 0 ? argv[2] : nullptr;
   auto want = [&](const char* n) { return only == nullptr || std::strcmp(only, n) == 0; };
   if (want("worst_path")) {
-    runScenario("worst_path", scenario::params(), scenario::startQ(), Inputs::kFirmware);
+    runScenario("worst_path", scenario::kName, scenario::params(), scenario::startQ(),
+                Inputs::kFirmware);
   }
   if (want("worst_path_singular")) {
-    GcmscParams p = scenario::params();
-    p.monitor.posThreshold = 0.0235;
-    JointVec<6> q = scenario::startQ();
-    q(4) = 0.03;
-    runScenario("worst_path_singular", p, q, Inputs::kFirmware);
+    GcmscParams p;
+    JointVec<6> q;
+    wcet::singularWorstPath(p, q);
+    runScenario("worst_path_singular", wcet::kSingularSource, p, q, Inputs::kFirmware);
   }
   if (want("card_move")) {
-    runScenario("card_move", move_task::params(), move_task::startQ(), Inputs::kWeight);
+    runScenario("card_move", "board/linux/move_task.hpp", move_task::params(), move_task::startQ(),
+                Inputs::kWeight);
   }
   for (int i = 0; i < kPaperTasks; ++i) {
     if (!want(kPaperNames[i])) continue;
@@ -233,7 +192,7 @@ int main(int argc, char** argv) {
     JointVec<6> q0;
     for (int j = 0; j < 6; ++j) q0(j) = kPaperStartQ[i][j];
     if (q0.isZero()) q0 = scenario::startQ();
-    runScenario(kPaperNames[i], p, q0, Inputs::kWeight);
+    runScenario(kPaperNames[i], "tasks/paper", p, q0, Inputs::kWeight);
   }
   std::printf("done\n");
   return 0;

@@ -5,7 +5,7 @@
 # SysTick count = 40 instructions), run twice to show the counts repeat exactly; worst-case stack
 # per task from the ELF's call graph (tools/wcet/stack.py, -fstack-usage files for dynamic
 # frames). Host execution-time distributions of every task (gcmsc-wcet-host: every paper task's
-# parameter set and a worst path, plain / under CPU stress / under stress with SCHED_FIFO):
+# parameter set and the worst paths, plain / under CPU stress / under stress with SCHED_FIFO):
 # REPORTED, NEVER ASSERTED. Writes $B/wcet/report.md and report.json. Instruction counts are
 # INSTRUCTIONS, NOT CYCLES.
 #   wcet.sh BUILD_ROOT   (exit 1 if the counts differ between runs or the stack check fails)
@@ -31,7 +31,7 @@ root=$(cd "$here/../.." && pwd)
 host_bin=$B/host/bin/gcmsc-wcet-host
 if [ "${WCET_HOST:-1}" != 0 ]; then
   [ -x "$host_bin" ] || { echo "wcet: no $host_bin (make wcet builds it)" >&2; exit 2; }
-  echo "wcet: host timing (${WCET_HOST_FRAMES:-1000} frames x $(ls "$root"/tasks/paper/*.toml | wc -l) paper tasks + worst path x ${WCET_HOST_CONDITIONS:-plain,stress,fifo})" >&2
+  echo "wcet: host timing (${WCET_HOST_FRAMES:-1000} frames x $(ls "$root"/tasks/paper/*.toml | wc -l) paper tasks + 2 worst paths x ${WCET_HOST_CONDITIONS:-plain,stress,fifo})" >&2
   "$host_bin" --frames "${WCET_HOST_FRAMES:-1000}" --conditions "${WCET_HOST_CONDITIONS:-plain,stress,fifo}" \
     "$root"/tasks/paper/*.toml >"$out/host.json" 2>"$out/host.log" || { cat "$out/host.log"; echo "wcet: host timing failed" >&2; exit 1; }
 else
@@ -75,7 +75,9 @@ for block in open(f"{out}/a64-run.txt").read().split("== ")[1:]:
                                "mean": int(m.group(5)) // max(1, int(m.group(2)))}
              for m in re.finditer(r"^insn pair (\d+) n (\d+) min (\d+) max (\d+) total (\d+)", block, re.M)}
     sc = re.search(r"^scenario \S+ frames (\d+) restarts (\d+) start_failures (\d+)", block, re.M)
-    a64.append({"scenario": name, "servo": pairs.get(0), "cartesian": pairs.get(1), "frame": pairs.get(2),
+    src = re.search(r"^source \S+: (.*)$", block, re.M)
+    a64.append({"scenario": name, "source": src.group(1) if src else None,
+                "servo": pairs.get(0), "cartesian": pairs.get(1), "frame": pairs.get(2),
                 "not_started": "not_started" in block,
                 "restarts": int(sc.group(2)) if sc else None,
                 "start_failures": int(sc.group(3)) if sc else None})
@@ -106,7 +108,10 @@ for m in re.finditer(r"^task (\S+) runs (\d+) budget_ns (\d+) max_ns (\d+) mean_
                   "stack_bytes_task": s,
                   "stack_bytes_worst_total": None if s is None else base + s + isr})
 frame = int(re.search(r"^frame: max busy ns (\d+)", run, re.M).group(1))
+# The firmware self-test's Cartesian task runs the scenario gcmsc-wcet-a64 calls worst_path.
+fw_scenario = next((s["source"] for s in a64 if s["scenario"] == "worst_path"), None)
 rep = {"isa": "Cortex-M7 (armv7e-m, qemu mps2-an500, -icount shift=0)",
+       "scenario": fw_scenario,
        "unit": "instructions (not cycles); resolution 40 instructions (one SysTick count)",
        "counts_repeat_exactly": repeat, "worst_frame_instructions_cm7": frame,
        "stack_check_ok": stack["ok"] and stack_rc == 0,
@@ -134,7 +139,9 @@ with open(f"{out}/report.md", "w") as f:
     f.write("Cortex-M7 firmware self-test on qemu-system-arm -M mps2-an500 with "
             "`-icount shift=0,sleep=off`: 1 instruction = 1 ns of virtual time, counted by "
             "SysTick (resolution 40 instructions). Scenario: servo (JointServo, gravity) + "
-            "Gcmsc::step with every source and monitor on, 200 frames at 1 ms.\n\n")
+            f"Gcmsc::step on **{fw_scenario}** (every source and monitor on; the parameter set "
+            "of BM_GcmscStep_AllSources), 200 frames at 1 ms, in the card's frame plan "
+            "(executive/frame_plan.hpp).\n\n")
     f.write(f"- counts repeat exactly over two runs: **{'yes' if repeat else 'NO'}**\n")
     f.write(f"- worst 1 ms frame: **{frame} instructions** (all tasks of the frame)\n")
     f.write(f"- stack check (no recursion, no unbounded frame): "
@@ -150,7 +157,8 @@ with open(f"{out}/report.md", "w") as f:
     f.write("\n## aarch64 instruction counts (instructions, not cycles)\n\n"
             "gcmsc-wcet-a64 (the executive and core, static aarch64, -O2) under qemu-aarch64 with the "
             "TCG plugin tools/wcet/insn_plugin.c: instructions between marker functions around the "
-            "servo task, the Cartesian step and each whole frame (Executive::runFrame), 200 frames "
+            "card's servo and Cartesian bodies (executive/arm_tasks.hpp) and each whole frame "
+            "(Executive::runFrame) of the card's frame plan, 200 frames "
             "per scenario, each scenario in its own run. Exact (per translated block), not cycles; "
             "no cache or pipeline model.\n\n")
     f.write(f"- counts repeat exactly over two runs: **{'yes' if A['counts_repeat_exactly'] else 'NO'}**\n")
@@ -159,22 +167,25 @@ with open(f"{out}/report.md", "w") as f:
     if ns:
         f.write(f"- not measured (start() refused the set from each of the 5 start postures tried; "
                 f"their scenes' start poses are host_sim's): {', '.join(ns)}\n\n")
-    f.write("| scenario | servo max | cartesian max | cartesian mean | frame max | restarts |\n"
-            "|---|---|---|---|---|---|\n")
+    f.write("| scenario | source | servo max | cartesian max | cartesian mean | frame max | restarts |\n"
+            "|---|---|---|---|---|---|---|\n")
     for sc in A["scenarios"]:
         if sc["not_started"]: continue
-        f.write(f"| {sc['scenario']} | {(sc['servo'] or {}).get('max')} | {(sc['cartesian'] or {}).get('max')} | "
-                f"{(sc['cartesian'] or {}).get('mean')} | {(sc['frame'] or {}).get('max')} | {sc['restarts']} |\n")
+        f.write(f"| {sc['scenario']} | {sc['source']} | {(sc['servo'] or {}).get('max')} | "
+                f"{(sc['cartesian'] or {}).get('max')} | {(sc['cartesian'] or {}).get('mean')} | "
+                f"{(sc['frame'] or {}).get('max')} | {sc['restarts']} |\n")
     f.write("\nThe aarch64 stack is not analysed (stack.py reads Thumb-2 call graphs); the 8 KiB "
             "budget is checked on the Cortex-M7 image.\n")
     if host:
         f.write("\n## Host execution times (reported, never asserted)\n\n")
-        f.write(f"gcmsc-wcet-host: the executive's host build runs gcmsc-board's task table for "
+        f.write(f"gcmsc-wcet-host: the executive's host build runs gcmsc-board's frame plan and "
+                f"servo and Cartesian bodies for "
                 f"{host['frames_per_run']} frames of 1 ms (clock_nanosleep; the executive sees nominal "
                 f"time so that a late wake-up does not stop the run) per scenario: every "
                 f"paper task's parameter set (tasks/paper/*.toml) on a perfect plant with scripted "
-                f"sensors, and the worst path (all sources and monitors on, wrist 0.03 rad from "
-                f"its singularity, position monitor 1 mm above the motion). Stress: "
+                f"sensors, and the worst paths: worst_path ({fw_scenario}) and worst_path_singular "
+                f"(the same with the wrist 0.03 rad from its singularity, position monitor 1 mm "
+                f"above the motion). Stress: "
                 f"{host['stress_threads']} spinning threads over 4 MiB each. A shared non-RT VM: "
                 f"these figures guarantee nothing.\n\n")
         for c in host["conditions"]:
