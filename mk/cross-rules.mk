@@ -4,18 +4,35 @@
 
 # ---- no-heap proof (STYLE.md rule 7). Any use of these fails the link (the __wrap_ symbols are
 # never defined), and mk/check_noheap.sh fails the build when nm finds them in an ELF. The lists
-# are exported so that the shell tests check the same symbols.
+# are exported: the shell tests (test/board/noheap_test.sh, test/core/noheap/nm_core_test.sh)
+# check these symbols and have no list of their own.
 NOHEAP_C_SYMS := malloc free calloc realloc _malloc_r _free_r _calloc_r _realloc_r _sbrk _sbrk_r
 NOHEAP_EXC_SYMS := __cxa_throw __cxa_allocate_exception
 NOHEAP_NEW_SYMS_A64 := _Znwm _Znam _ZnwmRKSt9nothrow_t _ZnamRKSt9nothrow_t _ZdlPv _ZdaPv _ZdlPvm _ZdaPvm
 NOHEAP_NEW_SYMS_CM7 := _Znwj _Znaj _ZnwjRKSt9nothrow_t _ZnajRKSt9nothrow_t _ZdlPv _ZdaPv _ZdlPvj _ZdaPvj
+# Core's proof on the host library forbids these as well (not wrapped: the targets' C and C++
+# runtimes use some of them): the other C allocators; rethrow, catch and unwinding (core is built
+# without exceptions, so none may appear); the guards of thread-safe local statics (a lock, and
+# possibly the heap). NOHEAP_CORE_PATTERNS: extended regular expressions over demangled names
+# for every operator new/delete and libstdc++'s std::__throw_* helpers (what std::vector,
+# std::array::at, std::string ... call to throw).
+NOHEAP_CORE_SYMS := reallocarray aligned_alloc posix_memalign memalign valloc pvalloc strdup strndup \
+  __cxa_rethrow __cxa_free_exception __cxa_begin_catch __cxa_end_catch _Unwind_Resume \
+  __gxx_personality_v0 __cxa_guard_acquire __cxa_guard_release
+NOHEAP_CORE_PATTERNS := ^operator.new ^operator.delete ^std::__throw_
 cross_comma := ,
 cross_empty :=
 cross_space := $(cross_empty) $(cross_empty)
 cross_wrap = -Wl,$(subst $(cross_space),$(cross_comma),$(addprefix --wrap=,$(1)))
 NOHEAP_CHECK := bash mk/check_noheap.sh
 export GCMSC_BUILD := $(O)
-export NOHEAP_C_SYMS NOHEAP_EXC_SYMS NOHEAP_NEW_SYMS_A64 NOHEAP_NEW_SYMS_CM7
+export NOHEAP_C_SYMS NOHEAP_EXC_SYMS NOHEAP_NEW_SYMS_A64 NOHEAP_NEW_SYMS_CM7 NOHEAP_CORE_SYMS
+export NOHEAP_CORE_PATTERNS
+# eval "$(make -s noheap-env)": the lists in a shell, to run the no-heap tests without make.
+.PHONY: noheap-env
+noheap-env:
+	@$(foreach v,NOHEAP_C_SYMS NOHEAP_EXC_SYMS NOHEAP_NEW_SYMS_A64 NOHEAP_NEW_SYMS_CM7 \
+	  NOHEAP_CORE_SYMS NOHEAP_CORE_PATTERNS,echo "export $(v)='$($(v))'";)
 
 # ---- aarch64 (the arm controller card)
 a64_obj = $(patsubst %.cpp,$(A64)/obj/%.o,$(1))

@@ -4,15 +4,20 @@
 #  1. a planted `new` (the pointer escapes, so GCC cannot elide it) fails the wrapped link;
 #  2. the same object linked without the wraps is flagged by mk/check_noheap.sh (nm);
 #  3. the real firmware ELF and the card's project objects pass the nm check.
+# The symbol lists are mk/cross-rules.mk's, exported by make; the test fails without them (run
+# it through make, or first: eval "$(make -s noheap-env)").
 # Prints "N passed, N failed".
 set -u
 here=$(cd "$(dirname "$0")/../.." && pwd)
 cd "$here"
 B=${GCMSC_BUILD:-build}
-: "${NOHEAP_C_SYMS:=malloc free calloc realloc _malloc_r _free_r _calloc_r _realloc_r _sbrk _sbrk_r}"
-: "${NOHEAP_EXC_SYMS:=__cxa_throw __cxa_allocate_exception}"
-: "${NOHEAP_NEW_SYMS_A64:=_Znwm _Znam _ZnwmRKSt9nothrow_t _ZnamRKSt9nothrow_t _ZdlPv _ZdaPv _ZdlPvm _ZdaPvm}"
-: "${NOHEAP_NEW_SYMS_CM7:=_Znwj _Znaj _ZnwjRKSt9nothrow_t _ZnajRKSt9nothrow_t _ZdlPv _ZdaPv _ZdlPvj _ZdaPvj}"
+for v in NOHEAP_C_SYMS NOHEAP_EXC_SYMS NOHEAP_NEW_SYMS_A64 NOHEAP_NEW_SYMS_CM7; do
+  if [ -z "${!v:-}" ]; then
+    echo "FAIL $v is not set (mk/cross-rules.mk exports it: run through make, or eval \"\$(make -s noheap-env)\")"
+    echo "0 passed, 1 failed"
+    exit 1
+  fi
+done
 wrap() { local s out=""; for s in "$@"; do out+=",--wrap=$s"; done; echo "-Wl${out}"; }
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 pass=0; fail=0

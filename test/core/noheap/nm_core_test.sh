@@ -1,21 +1,15 @@
 #!/usr/bin/env bash
-# No heap, no exceptions in core, proven on the built library (issue 2 item 5, STYLE.md rule 7):
+# No heap, no exceptions in core, proven on the built library (STYLE.md rule 7):
 # every object in libgcmsc_core.a is listed with nm and the test fails if any of them defines or
 # references an allocator or exception symbol. Then the check is run on copies of the archive
 # with a planted violation (a `new` whose pointer escapes, a malloc, a throw) and must fail on
 # each, so a pass above cannot be vacuous.
 #
-# Forbidden (demangled names):
-#   allocators    malloc calloc realloc reallocarray free aligned_alloc posix_memalign memalign
-#                 valloc pvalloc strdup strndup, every operator new / new[] / delete / delete[]
-#   exceptions    __cxa_throw __cxa_rethrow __cxa_allocate_exception __cxa_free_exception
-#                 __cxa_begin_catch __cxa_end_catch, libstdc++'s std::__throw_* helpers
-#                 (what std::vector, std::array::at, std::string ... call to throw)
-#   unwinding     _Unwind_Resume, __gxx_personality_v0: decided FORBIDDEN too. Core is built
-#                 with -fno-exceptions, so no landing pads exist; their presence would mean an
-#                 object was compiled with exceptions on, i.e. the core flags were bypassed.
-#   statics       __cxa_guard_acquire / __cxa_guard_release (thread-safe local statics, which
-#                 -fno-threadsafe-statics removes; they take a lock and may call into the heap).
+# Forbidden: the symbol lists of mk/cross-rules.mk, exported by make (NOHEAP_C_SYMS,
+# NOHEAP_EXC_SYMS, NOHEAP_CORE_SYMS: exact names; NOHEAP_CORE_PATTERNS: regular expressions over
+# demangled names, every operator new / delete and std::__throw_*). The test fails when they
+# are not in the environment: run it through make, or first
+#   eval "$(make -s noheap-env)"
 # Allowed: libm (sin, cos, sqrt, ...), gcmsc::assertFailed (the assert hook each target links).
 # A class with a virtual destructor would pull in `operator delete` through its deleting
 # destructor and is therefore rejected as well: core interfaces use protected non-virtual
@@ -31,7 +25,15 @@ fail=0
 ok() { pass=$((pass + 1)); echo "ok   $1"; }
 bad() { fail=$((fail + 1)); echo "FAIL $1"; }
 
-forbidden='^(malloc|calloc|realloc|reallocarray|free|aligned_alloc|posix_memalign|memalign|valloc|pvalloc|strdup|strndup|__cxa_throw|__cxa_rethrow|__cxa_allocate_exception|__cxa_free_exception|__cxa_begin_catch|__cxa_end_catch|_Unwind_Resume|__gxx_personality_v0|__cxa_guard_acquire|__cxa_guard_release)$|^operator (new|delete)|^std::__throw_'
+for v in NOHEAP_C_SYMS NOHEAP_EXC_SYMS NOHEAP_CORE_SYMS NOHEAP_CORE_PATTERNS; do
+  if [ -z "${!v:-}" ]; then
+    bad "$v is not set (mk/cross-rules.mk exports it: run through make, or eval \"\$(make -s noheap-env)\")"
+    echo "$pass passed, $fail failed"
+    exit 1
+  fi
+done
+# shellcheck disable=SC2086
+forbidden="^($(echo $NOHEAP_C_SYMS $NOHEAP_EXC_SYMS $NOHEAP_CORE_SYMS | tr ' ' '|'))\$|$(echo $NOHEAP_CORE_PATTERNS | tr ' ' '|')"
 
 # Prints "member: symbol" for every forbidden symbol (defined or referenced) in archive $1.
 violations() {
