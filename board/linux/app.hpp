@@ -23,6 +23,7 @@
 #include "core/gcmsc/gcmsc.hpp"
 #include "core/servo/joint_servo.hpp"
 #include "executive/executive.hpp"
+#include "executive/frame_plan.hpp"
 #include "executive/safety_latch.hpp"
 #include "executive/scenario.hpp"
 
@@ -83,6 +84,11 @@ void printSummary(const App& a, const TaskSpec* tasks, std::size_t n_tasks);
 std::size_t plainTasks(App& a, TaskSpec (&t)[kMaxTasks]);
 std::size_t canTasks(App& a, TaskSpec (&t)[kMaxTasks]);
 std::size_t uplinkTasks(App& a, TaskSpec (&t)[kMaxTasks]);
+
+/// The perfect plant's table of the plain and uplink modes: the plan's rows with the servo, the
+/// mode's Cartesian and command bodies, telemetry and housekeeping.
+std::size_t perfectPlantTasks(App& a, const frame_plan::ArmPlan& plan, void (*cartesian)(void*),
+                              void (*command)(void*), TaskSpec (&t)[kMaxTasks]);
 
 // ---- plain_tasks.cpp, can_tasks.cpp
 void servoTask(void* app);  // the perfect plant's servo (plain and uplink modes)

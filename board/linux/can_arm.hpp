@@ -1,7 +1,7 @@
 // The card's arm over CAN: the three SocketCAN buses of the layout (docs/can/protocol.md), the
 // drivers' CanMaster (SYNC producer, PDO consumer) and CanSupervisor (typed faults), and the
 // amplifier commands with the CiA 402 enable sequence. gcmsc-board's servo tasks call it once
-// per minor frame (board/linux/main.cpp):
+// per minor frame (board/linux/can_tasks.cpp):
 //
 //   sync(t)            task "sync" at the frame start: SYNC k on every bus
 //   sense(t, faults)   task "servo" after the sensor window: drain, decode, supervise cycle k

@@ -27,16 +27,20 @@ void servoTask(void* p) {
   servoCycle(a->servo, a->arm, a->q, a->tau);
 }
 
-std::size_t plainTasks(App& a, TaskSpec (&t)[kMaxTasks]) {
-  const frame_plan::ArmPlan& plan = frame_plan::kPlain;
+std::size_t perfectPlantTasks(App& a, const frame_plan::ArmPlan& plan, void (*cartesian)(void*),
+                              void (*command)(void*), TaskSpec (&t)[kMaxTasks]) {
   t[0] = frame_plan::task(plan.servo, servoTask, &a);
-  t[1] = frame_plan::task(plan.cartesian, cartesianTask, &a);
-  t[2] = frame_plan::task(plan.command, commandTask, &a);
+  t[1] = frame_plan::task(plan.cartesian, cartesian, &a);
+  t[2] = frame_plan::task(plan.command, command, &a);
   t[3] = frame_plan::task(plan.telemetry, telemetryTask, &a);
   t[4] = frame_plan::task(plan.housekeeping, housekeepingTask, &a);
   a.servo_task = 0;
   a.cart_task = 1;
   return 5;
+}
+
+std::size_t plainTasks(App& a, TaskSpec (&t)[kMaxTasks]) {
+  return perfectPlantTasks(a, frame_plan::kPlain, cartesianTask, commandTask, t);
 }
 
 void warmUpPlain(App& a) {

@@ -151,15 +151,7 @@ void uplinkCommandTask(void* p) {
 }  // namespace
 
 std::size_t uplinkTasks(App& a, TaskSpec (&t)[kMaxTasks]) {
-  const frame_plan::ArmPlan& plan = frame_plan::kUplink;
-  t[0] = frame_plan::task(plan.servo, servoTask, &a);
-  t[1] = frame_plan::task(plan.cartesian, uplinkCartesianTask, &a);
-  t[2] = frame_plan::task(plan.command, uplinkCommandTask, &a);
-  t[3] = frame_plan::task(plan.telemetry, telemetryTask, &a);
-  t[4] = frame_plan::task(plan.housekeeping, housekeepingTask, &a);
-  a.servo_task = 0;
-  a.cart_task = 1;
-  return 5;
+  return perfectPlantTasks(a, frame_plan::kUplink, uplinkCartesianTask, uplinkCommandTask, t);
 }
 
 bool openUplink(App& a, UplinkSite& u) {

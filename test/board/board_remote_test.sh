@@ -6,7 +6,7 @@
 # `gcmsc-umi simulate --plant kinematic` (host x86-64 vs aarch64, same core).
 # The remote site's work per frame is bounded (core/uplink/remote_site.hpp); with the
 # instruction-count plugin (tools/wcet/insn_plugin.c, built by make test / make wcet) the card's
-# uplink work per frame (one datagram, then the tick; markers in board/linux/main.cpp) is
+# uplink work per frame (one datagram, then the tick; markers in board/linux/uplink_tasks.cpp) is
 # counted in aarch64 instructions and must stay within 150,000 (the 300 us uplink command budget
 # at 0.5 instructions/ns), whatever arrived when.
 # 100 ms frames (FRAME_US to change): qemu-user runs on the host's wall clock, and on the shared
@@ -16,7 +16,7 @@
 # primitives step once per Cartesian cycle, so cycle counts compare, only slower (~20 s).
 # Needs build/aarch64/bin/gcmsc-board (make cross) and qemu-aarch64; reports 0 tests otherwise.
 set -u
-. "$(dirname "$0")/lib.sh"
+. "$(dirname "$0")/../lib/uplink.sh"
 board=$O/aarch64/bin/gcmsc-board
 if [ ! -x "$board" ] || ! command -v qemu-aarch64 >/dev/null; then
   echo "skipped: $board (make cross) or qemu-aarch64 missing"

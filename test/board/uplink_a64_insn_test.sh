@@ -9,7 +9,7 @@
 #  * onDatagram of a start frame is its MAC verify plus under 3,000 instructions (no decode,
 #    validate or reply in it: those cost about 52,000);
 #  * the worst tick and the worst frame (datagram + tick) are at most 150,000 instructions (the
-#    card's uplink command budget of 300 us, board/linux/main.cpp, at 0.5 instructions/ns).
+#    card's uplink command budget of 300 us, executive/frame_plan.hpp kUplink, at 0.5 instructions/ns).
 # Skipped (0 tests) without the program (make cross), the plugin or qemu-aarch64.
 set -u
 B=${GCMSC_BUILD:-build}

@@ -192,7 +192,7 @@ int main(int argc, char** argv) {
     JointVec<6> q0;
     for (int j = 0; j < 6; ++j) q0(j) = kPaperStartQ[i][j];
     if (q0.isZero()) q0 = scenario::startQ();
-    runScenario(kPaperNames[i], "tasks/paper", p, q0, Inputs::kWeight);
+    runScenario(kPaperNames[i], "tasks/paper/*.toml", p, q0, Inputs::kWeight);
   }
   std::printf("done\n");
   return 0;

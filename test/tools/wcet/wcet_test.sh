@@ -8,7 +8,7 @@
 # asserted.
 # Prints "N passed, N failed".
 set -u
-here=$(cd "$(dirname "$0")/../.." && pwd)
+here=$(cd "$(dirname "$0")/../../.." && pwd)
 B=${GCMSC_BUILD:-build}
 pass=0; fail=0
 ok() { pass=$((pass + 1)); echo "ok   $1"; }
