@@ -11,8 +11,8 @@
 // for both results and prints, per command, the card's result and cycle count and the
 // prediction: the same primitive stepped here on the card's perfect plant (measured = commanded,
 // zero valid wrench, still hand controller) from the kinematic plant's home posture, one after
-// the other (board/linux/uplink_tasks.cpp uplinkCartesian). Sends "quit" to BOARD_UDP_PORT at the end.
-// Exit 0 when every result equals its prediction, 1 otherwise, 2 on errors.
+// the other (board/linux/uplink_tasks.cpp uplinkCartesian). Sends "quit" to BOARD_UDP_PORT at the
+// end. Exit 0 when every result equals its prediction, 1 otherwise, 2 on errors.
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <poll.h>
