@@ -11,8 +11,8 @@
 // for both results and prints, per command, the card's result and cycle count and the
 // prediction: the same primitive stepped here on the card's perfect plant (measured = commanded,
 // zero valid wrench, still hand controller) from the kinematic plant's home posture, one after
-// the other (board/linux/main.cpp uplinkCartesian). Sends "quit" to BOARD_UDP_PORT at the end.
-// Exit 0 when every result equals its prediction, 1 otherwise, 2 on errors.
+// the other (board/linux/uplink_tasks.cpp uplinkCartesian). Sends "quit" to BOARD_UDP_PORT at the
+// end. Exit 0 when every result equals its prediction, 1 otherwise, 2 on errors.
 #include <time.h>
 
 #include <cstdio>
@@ -39,11 +39,6 @@ double nowS() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-JointVec<6> homeQ() {  // host_sim/uplink/kinematic_plant.hpp KinematicPlant::homeQ
-  JointVec<6> q;
-  q << 0.0, 0.7853981633974483, -3.141592653589793, 0.0, 0.7853981633974483, 0.0;
-  return q;
-}
 
 constexpr int kCommands = 2;
 
@@ -66,7 +61,7 @@ struct Outcome {
 // The card's uplink Cartesian cycle on its perfect plant, command after command.
 void predict(Outcome out[kCommands]) {
   static Gcmsc prim(puma560::model());
-  JointVec<6> q = homeQ();
+  JointVec<6> q = puma560::homeQ();
   for (int k = 0; k < kCommands; ++k) {
     const PrimitiveCommand c = command(k);
     if (!prim.start(c.params, q).ok()) {
