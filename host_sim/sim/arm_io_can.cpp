@@ -57,12 +57,11 @@ class CanArmIo final : public ArmIo {
 
   JointVec<6> command(const JointVec<6>& tau) override {
     can::AmplifierCommand amps[6];
+    // Within the amplifier's limit (also inside TargetTorque's wire range); beyond it the
+    // amplifier would clamp anyway.
     for (int j = 0; j < 6; ++j) {
-      amps[j].controlword = can::enableControlword(rig_.master().amplifier(j).statusword);
-      // Within the amplifier's limit (also inside TargetTorque's wire range); beyond it the
-      // amplifier would clamp anyway.
-      amps[j].torque_nm = std::max(-hostsim::AmplifierEmu::kTorqueLimitNm,
-                                   std::min(hostsim::AmplifierEmu::kTorqueLimitNm, tau(j)));
+      amps[j] = can::amplifierCommand(rig_.master().amplifier(j).statusword, tau(j), true,
+                                      hostsim::AmplifierEmu::kTorqueLimitNm);
     }
     can::HandCommand hc;  // gcmsc-sim has no force reflection: disabled, zero torques
     rig_.endCycle(amps, hc);

@@ -6,6 +6,7 @@
 #include "executive/primitive_stop.hpp"
 #include "host_sim/envs/envs.hpp"
 #include "host_sim/sim/anchored_env.hpp"
+#include "executive/frame_plan.hpp"
 #include "host_sim/sim/runner_impl.hpp"
 
 namespace gcmsc::sim {
@@ -143,8 +144,7 @@ bool SimRunner::Impl::settle() {
 bool SimRunner::Impl::startExecutive() {
   prim = std::make_unique<Gcmsc>(arm);
   safety.servo = servo.get();
-  tasks[0] =
-      board::TaskSpec{"servo", 1, 0, 0, kFrameNs, kFrameNs, board::kAlwaysStates, &servoTask, this};
+  tasks[0] = board::frame_plan::task(board::frame_plan::kSimServo, &servoTask, this);
   exec = std::make_unique<board::Executive>(board::kDefaultExecConfig, tasks, 1, nullptr, 0, clock,
                                             safety, nullptr);
   if (exec->init() != board::ExecStatus::kOk) {

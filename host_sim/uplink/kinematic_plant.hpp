@@ -20,11 +20,7 @@ namespace gcmsc::uplink::host {
 class KinematicPlant {
  public:
   /// A well-conditioned PUMA posture (as the core tests' nominalQ).
-  static JointVec<6> homeQ() {
-    JointVec<6> q;
-    q << 0.0, 0.7853981633974483, -3.141592653589793, 0.0, 0.7853981633974483, 0.0;
-    return q;
-  }
+  static JointVec<6> homeQ() { return puma560::homeQ(); }
 
   KinematicPlant() : prim_(std::make_unique<Gcmsc>(puma560::model())), host_(*prim_) {
     host_.setMeasuredJoints(q_);
