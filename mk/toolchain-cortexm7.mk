@@ -14,7 +14,7 @@ CM7_OPT ?= -O2 -g
 # inverseDynamics read an unwritten LinkFrames (zeros or stack garbage; gravityTorques, which
 # does not use linkFrames, was right). servoGainsForBandwidth then gave inf/garbage gains and the
 # door self-test's servo torques came out NaN. -fno-ivopts (or -fno-tree-ch) removes it; the
-# self-test's part 4 now gates the servo torques, so a recurrence fails `make firmware` tests.
+# self-test's door stage gates the servo torques, so a recurrence fails test/board/firmware_test.sh.
 CM7_CXXFLAGS := $(HOST_CXXSTD) $(CM7_ARCH) $(CM7_OPT) -fno-ivopts -ffp-contract=off -ffunction-sections \
                 -fdata-sections -fno-exceptions -fno-rtti -fno-threadsafe-statics \
                 -fno-use-cxa-atexit -fstack-usage -I. $(EIGEN_INC) -MMD -MP

@@ -1,4 +1,4 @@
-// Part 3 of the firmware self-test: the executive's CAN tasks through the firmware's CAN port
+// The firmware self-test's CAN stage: the executive's CAN tasks through the firmware's CAN port
 // (board/firmware/loopback_can.hpp: MPS2 AN500 has no CAN controller, so the port is the
 // documented in-memory loopback). On three loopback networks laid out as the arm's buses: the
 // drivers' CanMaster and CanSupervisor (port 0 of each bus) and host_sim's fourteen device

@@ -1,4 +1,4 @@
-// Part 4 of the firmware self-test: the door task's servo and Cartesian loops against inputs
+// The firmware self-test's door stage: the door task's servo and Cartesian loops against inputs
 // recorded from host_sim (gen/record_door.cpp: door_open_auto at 1 ms, MuJoCo arm and door, the
 // first door_task::kCycles cycles: measured joints, F/T wrench, hand controller) and compared
 // with the host's outputs for the same inputs: each cycle's q_cmd (within kQTolerance) and result

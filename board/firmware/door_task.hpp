@@ -1,4 +1,4 @@
-// The door task's parameter set for the firmware's recorded-input self-test (part 4), written
+// The door task's parameter set for the firmware's recorded-input self-test (the door stage), written
 // out in SI from tasks/paper/door_open_auto.toml (the firmware has no TOML parser), at the
 // product's 1 ms Cartesian period. trSensor comes from host_sim's plant, as gcmsc-sim's runner
 // sets it; the recorder (gen/record_door.cpp) replays the recorded inputs through the host's core

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The remote site's work per call on aarch64, in instructions (issue 7 item 1: the card's uplink
+# The remote site's work per call on aarch64, in instructions (the card's uplink
 # in a 1 ms frame). build/aarch64/bin/gcmsc-uplink-a64 (tools/wcet/uplink_a64.cpp: core's
 # RemoteSite with the card's libsodium MAC) under qemu-aarch64 with the instruction-count plugin
 # (tools/wcet/insn_plugin.c), twice. Deterministic: instructions, not cycles, never a clock.

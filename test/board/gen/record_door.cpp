@@ -1,5 +1,5 @@
 // gcmsc-fw-door-record: records the door task's Cartesian inputs from host_sim (gcmsc-sim's
-// runner: MuJoCo arm, door scene, direct sensor path, 1 ms) for the firmware's part 4, and the
+// runner: MuJoCo arm, door scene, direct sensor path, 1 ms) for the firmware's door stage, and the
 // host's outputs for them:
 //  - the first door_task::kCycles cycles of tasks/paper/door_open_auto.toml: every GcmscInputs
 //    (measured q, F/T wrench with its validity and age, hand controller) and the runner's
