@@ -11,13 +11,8 @@ set -u
 here=$(cd "$(dirname "$0")/../.." && pwd)
 cd "$here"
 B=${GCMSC_BUILD:-build}
-for v in NOHEAP_C_SYMS NOHEAP_EXC_SYMS NOHEAP_NEW_SYMS_A64 NOHEAP_NEW_SYMS_CM7; do
-  if [ -z "${!v:-}" ]; then
-    echo "FAIL $v is not set (mk/cross-rules.mk exports it: run through make, or eval \"\$(make -s noheap-env)\")"
-    echo "0 passed, 1 failed"
-    exit 1
-  fi
-done
+. "$here/test/lib/noheap.sh"
+need_lists NOHEAP_C_SYMS NOHEAP_EXC_SYMS NOHEAP_NEW_SYMS_A64 NOHEAP_NEW_SYMS_CM7
 wrap() { local s out=""; for s in "$@"; do out+=",--wrap=$s"; done; echo "-Wl${out}"; }
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 pass=0; fail=0

@@ -25,13 +25,8 @@ fail=0
 ok() { pass=$((pass + 1)); echo "ok   $1"; }
 bad() { fail=$((fail + 1)); echo "FAIL $1"; }
 
-for v in NOHEAP_C_SYMS NOHEAP_EXC_SYMS NOHEAP_CORE_SYMS NOHEAP_CORE_PATTERNS; do
-  if [ -z "${!v:-}" ]; then
-    bad "$v is not set (mk/cross-rules.mk exports it: run through make, or eval \"\$(make -s noheap-env)\")"
-    echo "$pass passed, $fail failed"
-    exit 1
-  fi
-done
+. "$(dirname "$0")/../../lib/noheap.sh"
+need_lists NOHEAP_C_SYMS NOHEAP_EXC_SYMS NOHEAP_CORE_SYMS NOHEAP_CORE_PATTERNS
 # shellcheck disable=SC2086
 forbidden="^($(echo $NOHEAP_C_SYMS $NOHEAP_EXC_SYMS $NOHEAP_CORE_SYMS | tr ' ' '|'))\$|$(echo $NOHEAP_CORE_PATTERNS | tr ' ' '|')"
 

@@ -19,11 +19,6 @@
 namespace {
 
 using namespace taskfile_test;  // NOLINT(google-build-using-namespace): the fixture's helpers
-using gcmsc::ParamField;
-using gcmsc::taskfile::loadFile;
-using gcmsc::taskfile::LoadResult;
-using gcmsc::taskfile::loadString;
-namespace units = gcmsc::taskfile::units;
 
 TEST(TaskFile, FullFileLoads) {
   LoadResult r = loadString(kFull, "t.toml");

@@ -10,11 +10,6 @@
 namespace {
 
 using namespace taskfile_test;  // NOLINT(google-build-using-namespace): the fixture's helpers
-using gcmsc::ParamField;
-using gcmsc::taskfile::loadFile;
-using gcmsc::taskfile::LoadResult;
-using gcmsc::taskfile::loadString;
-namespace units = gcmsc::taskfile::units;
 
 TEST(TaskFileUnits, Millimetre) {
   EXPECT_DOUBLE_EQ(units::mmToM(400.0), 0.4);
