@@ -6,7 +6,7 @@
 # `gcmsc-umi simulate --plant kinematic` (host x86-64 vs aarch64, same core).
 # The remote site's work per frame is bounded (core/uplink/remote_site.hpp); with the
 # instruction-count plugin (tools/wcet/insn_plugin.c, built by make test / make wcet) the card's
-# uplink work per frame (one datagram, then the tick; markers in board/linux/main.cpp) is
+# uplink work per frame (one datagram, then the tick; markers in board/linux/uplink_tasks.cpp) is
 # counted in aarch64 instructions and must stay within 150,000 (the 300 us uplink command budget
 # at 0.5 instructions/ns), whatever arrived when.
 # 100 ms frames (FRAME_US to change): qemu-user runs on the host's wall clock, and on the shared

@@ -8,7 +8,8 @@
 #include <cstdio>
 #include <sstream>
 
-#include "tools/umi/session.hpp"
+#include "host_sim/uplink/port_text.hpp"
+#include "tools/umi/station_options.hpp"
 
 namespace gcmsc::umi {
 namespace {
@@ -27,95 +28,6 @@ double wallNow() {
 
 }  // namespace
 
-std::string jsonEscape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      o += '\\';
-      o += c;
-    } else if (c == '\n') {
-      o += "\\n";
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char b[8];
-      std::snprintf(b, sizeof b, "\\u%04x", c);
-      o += b;
-    } else {
-      o += c;
-    }
-  }
-  return o;
-}
-
-std::string num(double v) {
-  if (!std::isfinite(v)) return "null";  // the log is JSON: no nan/inf literals
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
-
-bool SessionLog::open(const std::string& path) {
-  if (path.empty()) return true;
-  f_.open(path);
-  return static_cast<bool>(f_);
-}
-
-void SessionLog::record(double t, const char* event, const std::string& fields,
-                        const std::string& text) {
-  if (!f_) return;
-  f_ << "{\"t\":" << num(t) << ",\"event\":\"" << event << "\"";
-  if (!fields.empty()) f_ << "," << fields;
-  f_ << ",\"text\":\"" << jsonEscape(text) << "\"}\n";
-  f_.flush();
-}
-
-std::string statusJson(const StatusBlock& s) {
-  std::ostringstream o;
-  o << "\"segment\":\"" << toString(s.segment) << "\",\"result\":\"" << toString(s.result)
-    << "\",\"cycle\":" << s.cycle << ",\"time\":" << num(s.time)
-    << ",\"segment_time\":" << num(s.segment_time) << ",\"nearest_monitor\":\""
-    << toString(s.nearest_monitor) << "\",\"nearest_ratio\":" << num(s.nearest_ratio)
-    << ",\"trdel_p_mm\":[" << num(s.trDel.translation().x() * 1e3) << ","
-    << num(s.trDel.translation().y() * 1e3) << "," << num(s.trDel.translation().z() * 1e3)
-    << "],\"contact_force\":[";
-  for (int i = 0; i < 6; ++i) o << (i ? "," : "") << num(s.contact_force(i));
-  o << "],\"q\":[";
-  for (int i = 0; i < 6; ++i) o << (i ? "," : "") << num(s.q(i));
-  o << "]";
-  return o.str();
-}
-
-std::string statusReportJson(const StatusReport& r) {
-  std::ostringstream e;
-  e << "\"state\":\"" << toString(r.state) << "\",\"command_id\":" << r.command_id
-    << ",\"authority\":" << int(r.authority) << ",\"queue\":" << int(r.queue_depth)
-    << ",\"links_alive\":" << int(r.links_alive) << "," << statusJson(r.status);
-  return e.str();
-}
-
-std::string replyJson(const CommandReply& r) {
-  std::ostringstream e;
-  e << "\"command_id\":" << r.command_id << ",\"command\":\"" << toString(r.command)
-    << "\",\"code\":\"" << toString(r.code) << "\"";
-  if (r.code == ReplyCode::kInvalidParameters)
-    e << ",\"field\":\"" << toString(r.error.field) << "\",\"reason\":\""
-      << toString(r.error.reason) << "\"";
-  return e.str();
-}
-
-std::string resultJson(const ResultReport& r) {
-  std::ostringstream e;
-  e << "\"command_id\":" << r.command_id << ",\"kind\":\"" << toString(r.kind) << "\",\"code\":\""
-    << toString(r.result) << "\"," << statusJson(r.status);
-  return e.str();
-}
-
-std::string authorityJson(const AuthorityNotice& a) {
-  std::ostringstream e;
-  e << "\"holder\":" << int(a.holder) << ",\"why\":\"" << toString(a.event)
-    << "\",\"by\":" << int(a.by);
-  return e.str();
-}
-
 StationLink::StationLink() {
   port_.self = this;
 }
@@ -131,7 +43,7 @@ void StationLink::EmuPort::send(std::uint8_t dst, const std::uint8_t* d, std::si
 bool StationLink::open(const SendOptions& opt) {
   opt_ = &opt;
   std::string err;
-  if (!host::sodiumInit()) {
+  if (!sodiumInit()) {
     std::fprintf(stderr, "gcmsc-umi: libsodium cannot be initialised\n");
     return false;
   }
@@ -150,8 +62,8 @@ bool StationLink::open(const SendOptions& opt) {
     std::fprintf(stderr, "gcmsc-umi: link emulation: %s\n", e.c_str());
     return false;
   }
-  sock_ = std::make_unique<host::UdpSocket>();
-  if (!sock_->open(*bind, err)) {
+  sock_ = std::make_unique<UdpSocket>();
+  if (!host::openSocket(*sock_, *bind, err)) {
     std::fprintf(stderr, "gcmsc-umi: %s\n", err.c_str());
     return false;
   }
@@ -159,7 +71,7 @@ bool StationLink::open(const SendOptions& opt) {
     std::fprintf(stderr, "gcmsc-umi: cannot write session log %s\n", opt.log_file.c_str());
     return false;
   }
-  mac_ = std::make_unique<host::SodiumMac>(*key);
+  mac_ = std::make_unique<SodiumMac>(*key);
   // Retransmit above the emulated round trip; declare the link lost well above it.
   LinkConfig lc;
   const auto& e = opt.emu;
@@ -181,7 +93,7 @@ bool StationLink::open(const SendOptions& opt) {
   // waits for a link that is not coming back.
   reconnect_wait_ = opt.reconnect_wait >= 0 ? opt.reconnect_wait : link_timeout_ + lc.rto + rtt;
   st_ = std::make_unique<Station>(opt.station, *mac_, lc, first_packet);
-  direct_ = std::make_unique<host::UdpStationPort>(*sock_, *remote);
+  direct_ = std::make_unique<UdpStationPort>(*sock_, *remote);
   emulate_ = linkemu::impairs(e);
   linkemu::LinkEmuConfig upc = e, downc = e;
   downc.seed = e.seed + 7919;  // each direction its own random stream
@@ -208,7 +120,7 @@ void StationLink::exchange(double t, double wait_s, const std::function<void(con
   }
   std::uint8_t buf[kMaxFrame + 64];
   sockaddr_in from{};
-  const long n = sock_->recvFrom(buf, sizeof buf, from, wait_s);
+  const long n = sock_->receive(buf, sizeof buf, from, wait_s);
   auto handle = [&](const std::uint8_t* d, std::size_t len) {
     Message m;
     bool got = false;

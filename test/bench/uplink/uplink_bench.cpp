@@ -37,7 +37,7 @@
 #include "core/uplink/messages.hpp"
 #include "core/uplink/remote_site.hpp"
 #include "core/uplink/wire.hpp"
-#include "host_sim/uplink/sodium_mac.hpp"
+#include "drivers/uplink/sodium_mac.hpp"
 #include "host_sim/taskfile/taskfile.hpp"
 
 namespace {
@@ -45,16 +45,10 @@ namespace {
 using namespace gcmsc;
 using namespace gcmsc::uplink;
 
-host::Key key(std::uint8_t salt) {
-  host::Key k{};
+Key key(std::uint8_t salt) {
+  Key k{};
   for (std::size_t i = 0; i < k.size(); ++i) k[i] = static_cast<std::uint8_t>(i * 3 + salt);
   return k;
-}
-
-JointVec<6> homeQ() {  // host_sim/uplink/kinematic_plant.hpp KinematicPlant::homeQ
-  JointVec<6> q;
-  q << 0.0, 0.7853981633974483, -3.141592653589793, 0.0, 0.7853981633974483, 0.0;
-  return q;
 }
 
 // The quick sequence's first command: compliant_grasp with quick.toml's overrides.
@@ -75,11 +69,11 @@ PrimitiveCommand quickGrasp() {
 }
 
 struct Fixture {
-  host::SodiumMac mac1{key(1)}, mac2{key(2)};
+  SodiumMac mac1{key(1)}, mac2{key(2)};
   PrimitiveCommand cmd = quickGrasp();
   std::vector<std::uint8_t> payload = std::vector<std::uint8_t>(kPrimitiveCommandSize);
   Fixture() {
-    if (!host::sodiumInit()) std::exit(2);
+    if (!sodiumInit()) std::exit(2);
     const std::size_t n = encode(cmd, payload.data(), payload.size());
     if (n != kPrimitiveCommandSize) std::exit(3);
   }
@@ -176,7 +170,7 @@ BENCHMARK(BM_Validate);
 void BM_GcmscStart(benchmark::State& state) {
   Gcmsc prim(puma560::model());
   const GcmscParams p = fx().cmd.params;
-  const JointVec<6> q = homeQ();
+  const JointVec<6> q = puma560::homeQ();
   for (auto _ : state) {
     benchmark::DoNotOptimize(prim.start(p, q));
     prim.abort(GcmscResult::kAborted);
@@ -230,7 +224,7 @@ struct Remote {
   std::unique_ptr<RemoteSite> rs;
   double now = 0.0;
   Remote() {
-    host.setMeasuredJoints(homeQ());
+    host.setMeasuredJoints(puma560::homeQ());
     rs = std::make_unique<RemoteSite>(fx().mac1, fx().mac2, RemoteConfig{});
     const std::uint8_t grant[kSimpleCommandSize] = {9, 0, 0, 0, 0};
     const auto f = fx().frame(MsgType::kAuthorityRequest, 1, 1, grant, sizeof grant);

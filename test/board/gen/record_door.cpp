@@ -1,5 +1,5 @@
 // gcmsc-fw-door-record: records the door task's Cartesian inputs from host_sim (gcmsc-sim's
-// runner: MuJoCo arm, door scene, direct sensor path, 1 ms) for the firmware's part 4, and the
+// runner: MuJoCo arm, door scene, direct sensor path, 1 ms) for the firmware's door stage, and the
 // host's outputs for them:
 //  - the first door_task::kCycles cycles of tasks/paper/door_open_auto.toml: every GcmscInputs
 //    (measured q, F/T wrench with its validity and age, hand controller) and the runner's
@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
     qcmd.push_back(out.q_cmd);
     res.push_back(static_cast<int>(r));
   };
-  const sim::RunResult rr = sim::runTask(*lr.task, opt);
+  const sim::RunResult rr = sim::runTask(*sim::simTaskOf(lr), opt);
   if (static_cast<int>(ins.size()) < n) {
     std::fprintf(stderr, "gcmsc-fw-door-record: only %zu cycles recorded (%s %s)\n", ins.size(),
                  rr.result.c_str(), rr.error.c_str());

@@ -1,5 +1,6 @@
-// Task files: conversion of every unit (one test each), every kind of error with file, line and
-// key, validate() failures mapped back to the file, and every file under tasks/paper/.
+// Task files: the full file loads, transforms in both rotation forms, every kind of error with
+// file, line and key, validate() failures mapped back to the file, operator scripts (units:
+// units_test.cpp; the paper's files: paper_tasks_test.cpp).
 #include <gtest/gtest.h>
 
 #include <dirent.h>
@@ -13,154 +14,17 @@
 #include "core/gcmsc/gcmsc.hpp"
 #include "host_sim/taskfile/taskfile.hpp"
 #include "host_sim/taskfile/units.hpp"
+#include "test/host_sim/taskfile/taskfile_fixture.hpp"
 
 namespace {
 
-using gcmsc::ParamField;
-using gcmsc::taskfile::loadFile;
-using gcmsc::taskfile::LoadResult;
-using gcmsc::taskfile::loadString;
-namespace units = gcmsc::taskfile::units;
-
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
-
-// A valid file that turns every source and monitor on, so every key is exercised.
-const std::string kFull = R"([task]
-name = "full"
-env = "free"
-notes = "every key"
-gripper = "none"
-
-[system]
-cartesianPeriod = 0.010
-maxSensorAge = 0.004
-trBase = { translation_mm = [0, 0, 0], rpy_deg = [0, 0, 0] }
-
-[fusion]
-trajectory = true
-force = true
-dither = true
-teleop = true
-jointSensor = true
-springs = true
-
-[trajectory]
-trNom = { translation_mm = [10, 20, 30], rpy_deg = [0, 0, 90] }
-trTnDest = { relative = true, translation_mm = [0, 0, 50], rpy_deg = [0, 0, 0] }
-timeVelSel = "time"
-timeVelVal = 2.0
-accTime = 0.5
-
-[sensor.force]
-massProp = { mass_kg = 4.87, com_mm = [-90.3, -4.5, 336.6] }
-trForce = { translation_mm = [0, 0, 400], rpy_deg = [0, 0, 0] }
-deadZone = [1, 2, 3, 100, 200, 300]
-selVectFc = [1, 1, 1, 1, 1, 1]
-forceSetpoints = [0, 0, 15, 0, 0, 6000]
-forceGains = [0.02, 0.02, 0.02, 0.00001, 0.00001, 0.00003]
-maxForceVel = [30, 30, 30, 5, 5, 5]
-
-[sensor.dither]
-trDither = { translation_mm = [0, 0, 0], axis = [0, 0, 1], angle_deg = 0 }
-ditherMag = [1, 0, 0, 2, 0, 0]
-ditherPeriod = [0.5, 1, 1, 2, 1, 1]
-ditherWave = "sine"
-
-[sensor.teleop]
-teleMode = "camera"
-trTeleop = { translation_mm = [0, 0, 290], rpy_deg = [0, 0, 0] }
-trCamera = { translation_mm = [-1000, 0, 800], rpy_deg = [-90, 0, -90] }
-selVectTp = [1, 1, 0, 0, 0, 1]
-teleGains = [1, 1, 1, 1, 1, 0.5]
-maxTelVel = [30, 30, 30, 10, 10, 10]
-forceReflection = true
-reflectGains = [0.5, 0.5, 0.5, 0.1, 0.1, 0.1]
-maxReflectTorque = [500, 500, 500, 100, 100, 100]
-
-[sensor.joint]
-jointSensorGain = [1, 1, 1, 1, 2, 1]
-jointSensorZone = [10, 10, 10, 10, 10, 10]
-maxJointSensorVel = [5, 5, 5, 5, 5, 5]
-singularities = false
-
-[sensor.springs]
-selVectSp = [1, 1, 1, 1, 1, 1]
-springGains = [0.007, 0.007, 0.007, 0.015]
-maxSpringVel = [10, 10, 10, 5]
-
-[monitor]
-posThreshold = 160
-orientThreshold = 90
-forceThreshold = 100
-torqueThreshold = 10000
-jSafetyLimit = [1, 1, 1, 1, 2, 1]
-select = ["endTransErr", "endAngErr", "endTransVel", "endAngVel", "endForceErr", "endTorqueErr", "endForceVel", "endTorqueVel"]
-testTime = 1.0
-endTransErr = 2
-endAngErr = 0.1
-endTransVel = 1
-endAngVel = 0.1
-endForceErr = 2
-endTorqueErr = 500
-endForceVel = 3
-endTorqueVel = 400
-endTime = 20
-
-[operator]
-segments = [
-  { t0_s = 1.0, t1_s = 3.0, joint = 6, delta_deg = 30.0 },
-  { t0_s = 2.0, t1_s = 4.0, joint = 1, delta_deg = -10.0 },
-]
-stop_s = 25
-)";
-
-/// Replaces the whole line that starts with `key` (the first one from `after`) by `line`.
-std::string setLine(std::string text, const std::string& key, const std::string& line,
-                    const std::string& after = "") {
-  size_t from = after.empty() ? 0 : text.find(after);
-  EXPECT_NE(from, std::string::npos) << after;
-  size_t p = text.find("\n" + key, from);
-  EXPECT_NE(p, std::string::npos) << key;
-  size_t e = text.find('\n', p + 1);
-  return text.substr(0, p + 1) + line + text.substr(e);
-}
-std::string dropLine(const std::string& text, const std::string& key,
-                     const std::string& after = "") {
-  std::string t = setLine(text, key, "", after);
-  return t;
-}
-/// 1-based line of the first occurrence of s in text.
-int lineOf(const std::string& text, const std::string& s) {
-  size_t p = text.find(s);
-  EXPECT_NE(p, std::string::npos) << s;
-  int line = 1;
-  for (size_t i = 0; i < p; ++i) line += text[i] == '\n';
-  return line;
-}
-
-const gcmsc::GcmscParams& params(const LoadResult& r) {
-  EXPECT_TRUE(r.ok()) << r.errorText();
-  static gcmsc::GcmscParams empty;
-  return r.ok() ? r.task->params : empty;
-}
-
-/// Expects exactly one error, on `key` at `line`, whose message contains `what`.
-void expectOneError(const LoadResult& r, const std::string& key, int line,
-                    const std::string& what) {
-  EXPECT_FALSE(r.ok());
-  ASSERT_EQ(r.errors.size(), 1u) << r.errorText();
-  EXPECT_EQ(r.errors[0].file, "t.toml");
-  EXPECT_EQ(r.errors[0].key, key) << r.errorText();
-  EXPECT_EQ(r.errors[0].line, line) << r.errorText();
-  EXPECT_NE(r.errors[0].message.find(what), std::string::npos) << r.errorText();
-}
+using namespace taskfile_test;  // NOLINT(google-build-using-namespace): the fixture's helpers
 
 TEST(TaskFile, FullFileLoads) {
   LoadResult r = loadString(kFull, "t.toml");
   ASSERT_TRUE(r.ok()) << r.errorText();
   EXPECT_EQ(r.task->name, "full");
-  EXPECT_EQ(r.task->env, "free");
+  EXPECT_EQ(r.scene->env, "free");
   EXPECT_EQ(r.task->notes, "every key");
   EXPECT_TRUE(r.task->params.fusion.dither);
   EXPECT_EQ(r.task->params.dither.ditherWave, gcmsc::DitherWave::kSine);
@@ -179,10 +43,10 @@ TEST(TaskFileScene, NumbersAreKeptWithTheirPlace) {
   LoadResult r =
       loadString(kFull + "\n[scene]\ndoor_open_deg = 30.0\ncard_travel_mm = -2\n", "t.toml");
   ASSERT_TRUE(r.ok()) << r.errorText();
-  ASSERT_EQ(r.task->scene.size(), 2u);
-  EXPECT_DOUBLE_EQ(r.task->scene.at("door_open_deg").value, 30.0);
-  EXPECT_DOUBLE_EQ(r.task->scene.at("card_travel_mm").value, -2.0);
-  EXPECT_GT(r.task->scene.at("card_travel_mm").line, r.task->scene.at("door_open_deg").line);
+  ASSERT_EQ(r.scene->values.size(), 2u);
+  EXPECT_DOUBLE_EQ(r.scene->values.at("door_open_deg").value, 30.0);
+  EXPECT_DOUBLE_EQ(r.scene->values.at("card_travel_mm").value, -2.0);
+  EXPECT_GT(r.scene->values.at("card_travel_mm").line, r.scene->values.at("door_open_deg").line);
 }
 
 TEST(TaskFileScene, ANonNumberIsAnErrorAtItsKey) {
@@ -193,158 +57,6 @@ TEST(TaskFileScene, ANonNumberIsAnErrorAtItsKey) {
 }
 
 // ---- one test per unit: the value lands in SI in the right field -------------------------
-
-TEST(TaskFileUnits, Millimetre) {
-  EXPECT_DOUBLE_EQ(units::mmToM(400.0), 0.4);
-  const auto& p = params(loadString(kFull, "t.toml"));
-  EXPECT_DOUBLE_EQ(p.monitor.posThreshold, 0.160);
-  EXPECT_DOUBLE_EQ(p.monitor.endTransErr, 0.002);
-  EXPECT_DOUBLE_EQ(p.force.trForce.translation().z(), 0.4);
-  EXPECT_DOUBLE_EQ(p.force.massProp.com.x(), -0.0903);
-  EXPECT_DOUBLE_EQ(p.force.massProp.com.z(), 0.3366);
-  EXPECT_DOUBLE_EQ(p.dither.ditherMag(0), 0.001);
-  EXPECT_DOUBLE_EQ(p.trajectory.trNom.translation().y(), 0.020);
-}
-
-TEST(TaskFileUnits, Degree) {
-  EXPECT_DOUBLE_EQ(units::degToRad(180.0), kPi);
-  const auto& p = params(loadString(kFull, "t.toml"));
-  EXPECT_DOUBLE_EQ(p.monitor.orientThreshold, kPi / 2);
-  EXPECT_DOUBLE_EQ(p.monitor.endAngErr, 0.1 * kDeg);
-  EXPECT_DOUBLE_EQ(p.monitor.jSafetyLimit(4), 2 * kDeg);
-  EXPECT_DOUBLE_EQ(p.dither.ditherMag(3), 2 * kDeg);
-  EXPECT_DOUBLE_EQ(p.jointSensor.jointSensorZone(0), 10 * kDeg);
-  // trNom: rpy (0, 0, 90) deg is Rot(z, 90 deg): x -> y.
-  gcmsc::Vec3 x = p.trajectory.trNom.linear() * gcmsc::Vec3::UnitX();
-  EXPECT_NEAR(x.y(), 1.0, 1e-15);
-  EXPECT_NEAR(x.x(), 0.0, 1e-15);
-}
-
-TEST(TaskFileUnits, Newton) {
-  EXPECT_DOUBLE_EQ(units::newtonToNewton(15.0), 15.0);
-  const auto& p = params(loadString(kFull, "t.toml"));
-  EXPECT_DOUBLE_EQ(p.force.forceSetpoints(2), 15.0);
-  EXPECT_DOUBLE_EQ(p.force.deadZone(2), 3.0);
-  EXPECT_DOUBLE_EQ(p.monitor.forceThreshold, 100.0);
-  EXPECT_DOUBLE_EQ(p.monitor.endForceErr, 2.0);
-}
-
-TEST(TaskFileUnits, NewtonMillimetre) {
-  EXPECT_DOUBLE_EQ(units::nmmToNm(6000.0), 6.0);
-  const auto& p = params(loadString(kFull, "t.toml"));
-  EXPECT_DOUBLE_EQ(p.force.forceSetpoints(5), 6.0);
-  EXPECT_DOUBLE_EQ(p.force.deadZone(3), 0.1);
-  EXPECT_DOUBLE_EQ(p.monitor.torqueThreshold, 10.0);
-  EXPECT_DOUBLE_EQ(p.monitor.endTorqueErr, 0.5);
-  EXPECT_DOUBLE_EQ(p.teleop.maxReflectTorque(0), 0.5);
-}
-
-TEST(TaskFileUnits, MillimetrePerNewton) {
-  // The paper's ORU gain 0.02 mm/N per sample = 2e-5 m/N per (paper) sample.
-  EXPECT_DOUBLE_EQ(units::mmPerNToMPerN(0.02), 2e-5);
-  const auto& p = params(loadString(kFull, "t.toml"));
-  EXPECT_DOUBLE_EQ(p.force.forceGains(0), 2e-5);
-  EXPECT_DOUBLE_EQ(p.force.forceGains(2), 2e-5);
-}
-
-TEST(TaskFileUnits, DegreePerNewtonMillimetre) {
-  // 0.00001 deg/(N mm) = 0.00001 * pi/180 rad per 0.001 N m = 1.745e-4 rad/(N m), the value
-  // params.hpp quotes.
-  EXPECT_NEAR(units::degPerNmmToRadPerNm(0.00001), 1.7453292519943e-4, 1e-16);
-  const auto& p = params(loadString(kFull, "t.toml"));
-  EXPECT_NEAR(p.force.forceGains(3), 1.7453292519943e-4, 1e-16);
-  EXPECT_NEAR(p.force.forceGains(5), 3 * 1.7453292519943e-4, 1e-16);
-}
-
-TEST(TaskFileUnits, MillimetrePerSecond) {
-  EXPECT_DOUBLE_EQ(units::mmPerSToMPerS(30.0), 0.03);
-  const auto& p = params(loadString(kFull, "t.toml"));
-  EXPECT_DOUBLE_EQ(p.force.maxForceVel(0), 0.03);
-  EXPECT_DOUBLE_EQ(p.teleop.maxTelVel(1), 0.03);
-  EXPECT_DOUBLE_EQ(p.springs.maxSpringVel(2), 0.01);
-  EXPECT_DOUBLE_EQ(p.monitor.endTransVel, 0.001);
-}
-
-TEST(TaskFileUnits, DegreePerSecond) {
-  EXPECT_DOUBLE_EQ(units::degPerSToRadPerS(180.0), kPi);
-  const auto& p = params(loadString(kFull, "t.toml"));
-  EXPECT_DOUBLE_EQ(p.force.maxForceVel(3), 5 * kDeg);
-  EXPECT_DOUBLE_EQ(p.teleop.maxTelVel(5), 10 * kDeg);
-  EXPECT_DOUBLE_EQ(p.springs.maxSpringVel(3), 5 * kDeg);
-  EXPECT_DOUBLE_EQ(p.monitor.endAngVel, 0.1 * kDeg);
-  EXPECT_DOUBLE_EQ(p.jointSensor.maxJointSensorVel(0), 5 * kDeg);
-}
-
-TEST(TaskFileUnits, MillimetrePerMillimetre) {
-  EXPECT_DOUBLE_EQ(units::mmPerMmToMPerM(0.007), 0.007);
-  const auto& p = params(loadString(kFull, "t.toml"));
-  for (int i = 0; i < 3; ++i) EXPECT_DOUBLE_EQ(p.springs.springGains(i), 0.007);
-}
-
-TEST(TaskFileUnits, DegreePerDegree) {
-  EXPECT_DOUBLE_EQ(units::degPerDegToRadPerRad(0.015), 0.015);
-  const auto& p = params(loadString(kFull, "t.toml"));
-  EXPECT_DOUBLE_EQ(p.springs.springGains(3), 0.015);
-}
-
-TEST(TaskFileUnits, Second) {
-  EXPECT_DOUBLE_EQ(units::secondToSecond(2.5), 2.5);
-  LoadResult r = loadString(kFull, "t.toml");
-  const auto& p = params(r);
-  EXPECT_DOUBLE_EQ(p.system.cartesianPeriod, 0.010);
-  EXPECT_DOUBLE_EQ(p.system.maxSensorAge, 0.004);
-  EXPECT_DOUBLE_EQ(p.trajectory.timeVelVal, 2.0);
-  EXPECT_DOUBLE_EQ(p.trajectory.accTime, 0.5);
-  EXPECT_DOUBLE_EQ(p.monitor.testTime, 1.0);  // seconds in task files (see tasks/README.md)
-  EXPECT_DOUBLE_EQ(p.monitor.endTime, 20.0);
-  EXPECT_DOUBLE_EQ(p.dither.ditherPeriod(0), 0.5);
-  ASSERT_TRUE(r.ok());
-  EXPECT_DOUBLE_EQ(r.task->operator_script.segments[0].t0, 1.0);
-  EXPECT_DOUBLE_EQ(r.task->operator_script.segments[0].t1, 3.0);
-  EXPECT_DOUBLE_EQ(*r.task->operator_script.stop_time, 25.0);
-}
-
-TEST(TaskFileUnits, NewtonPerSecond) {
-  EXPECT_DOUBLE_EQ(units::newtonPerSToNewtonPerS(3.0), 3.0);
-  const auto& p = params(loadString(kFull, "t.toml"));
-  EXPECT_DOUBLE_EQ(p.monitor.endForceVel, 3.0);
-}
-
-TEST(TaskFileUnits, NewtonMillimetrePerSecond) {
-  EXPECT_DOUBLE_EQ(units::nmmPerSToNmPerS(400.0), 0.4);
-  const auto& p = params(loadString(kFull, "t.toml"));
-  EXPECT_DOUBLE_EQ(p.monitor.endTorqueVel, 0.4);
-}
-
-TEST(TaskFileUnits, DegreeSquared) {
-  EXPECT_DOUBLE_EQ(units::degSqToRadSq(1.0), kDeg * kDeg);
-  const auto& p = params(loadString(kFull, "t.toml"));
-  EXPECT_DOUBLE_EQ(p.jointSensor.jointSensorGain(4), 2 * kDeg * kDeg);
-}
-
-TEST(TaskFileUnits, Kilogram) {
-  EXPECT_DOUBLE_EQ(units::kgToKg(4.87), 4.87);
-  const auto& p = params(loadString(kFull, "t.toml"));
-  EXPECT_DOUBLE_EQ(p.force.massProp.mass, 4.87);
-}
-
-TEST(TaskFileUnits, Unitless) {
-  EXPECT_DOUBLE_EQ(units::unitless(0.5), 0.5);
-  const auto& p = params(loadString(kFull, "t.toml"));
-  EXPECT_DOUBLE_EQ(p.teleop.teleGains(5), 0.5);
-  EXPECT_DOUBLE_EQ(p.teleop.reflectGains(3), 0.1);
-}
-
-TEST(TaskFileUnits, VelocityModeTimeVelVal) {
-  std::string t = setLine(kFull, "timeVelSel", "timeVelSel = \"velocity\"");
-  t = setLine(t, "timeVelVal", "timeVelVal = 25.0\ntimeVelAngVal = 6.0");
-  const auto& p = params(loadString(t, "t.toml"));
-  EXPECT_EQ(p.trajectory.timeVelSel, gcmsc::TimeVelSel::kVelocity);
-  EXPECT_DOUBLE_EQ(p.trajectory.timeVelVal, 0.025);  // mm/s -> m/s
-  EXPECT_DOUBLE_EQ(p.trajectory.timeVelAngVal, 6 * kDeg);
-}
-
-// ---- transforms --------------------------------------------------------------------------
 
 TEST(TaskFileTransform, RpyIsRzRyRx) {
   // rpy (90, 0, 90): R = Rz(90) Ry(0) Rx(90). Rx(90) takes y -> z; Rz(90) leaves z: y -> z.
@@ -613,7 +325,7 @@ TEST(TaskFileValidate, EveryFieldHasAKey) {
 TEST(TaskFileOperator, OffsetsAreLinearAndAdd) {
   LoadResult r = loadString(kFull, "t.toml");
   ASSERT_TRUE(r.ok()) << r.errorText();
-  const auto& o = r.task->operator_script;
+  const auto& o = r.scene->operator_script;
   ASSERT_EQ(o.segments.size(), 2u);
   EXPECT_EQ(o.segments[0].joint, 5);  // file joint 6 -> index 5
   EXPECT_DOUBLE_EQ(o.segments[0].delta, 30 * kDeg);
@@ -623,111 +335,6 @@ TEST(TaskFileOperator, OffsetsAreLinearAndAdd) {
   EXPECT_NEAR(o.offsetAt(10.0)(5), 30 * kDeg, 1e-15);
   EXPECT_NEAR(o.offsetAt(10.0)(0), -10 * kDeg, 1e-15);
   EXPECT_DOUBLE_EQ(o.offsetAt(10.0)(2), 0.0);
-}
-
-// ---- every paper task file loads and validates -------------------------------------------
-
-std::vector<std::string> paperFiles() {
-  std::vector<std::string> out;
-  std::string dir = std::string(GCMSC_SOURCE_DIR) + "/tasks/paper";
-  DIR* d = opendir(dir.c_str());
-  EXPECT_NE(d, nullptr) << dir;
-  if (!d) return out;
-  while (dirent* e = readdir(d)) {
-    std::string n = e->d_name;
-    if (n.size() > 5 && n.substr(n.size() - 5) == ".toml") out.push_back(dir + "/" + n);
-  }
-  closedir(d);
-  return out;
-}
-
-TEST(PaperTasks, EveryFileLoadsAndValidates) {
-  std::vector<std::string> files = paperFiles();
-  EXPECT_EQ(files.size(), 16u);  // the sixteen parameter sets of Sec. VIII
-  std::set<std::string> names;
-  for (const auto& f : files) {
-    LoadResult r = loadFile(f);
-    EXPECT_TRUE(r.ok()) << r.errorText();
-    if (!r.ok()) continue;
-    EXPECT_TRUE(gcmsc::validate(r.task->params).ok()) << f;
-    // The file is named after the task.
-    std::string base = f.substr(f.find_last_of('/') + 1);
-    EXPECT_EQ(base, r.task->name + ".toml");
-    EXPECT_TRUE(names.insert(r.task->name).second) << r.task->name;
-  }
-}
-
-TEST(PaperTasks, EveryTaskStartsAndStepsAtAComfortablePosture) {
-  // start() checks more than validate() (reachability of the destination from the current
-  // joints); every paper task must start from an ordinary PUMA posture.
-  gcmsc::JointVec<6> q;
-  q << 0.1, -0.6, 0.4, 0.2, 0.7, 0.1;
-  for (const auto& f : paperFiles()) {
-    LoadResult r = loadFile(f);
-    ASSERT_TRUE(r.ok()) << r.errorText();
-    auto prim = std::make_unique<gcmsc::Gcmsc>(gcmsc::puma560::model());
-    gcmsc::ValidationError e = prim->start(r.task->params, q);
-    EXPECT_TRUE(e.ok()) << f << ": " << gcmsc::toString(e.field) << " "
-                        << gcmsc::toString(e.reason);
-    gcmsc::GcmscInputs in;
-    in.q = q;
-    in.wrench_valid = true;
-    in.hand_valid = true;
-    in.hand << 0.0, 0.785398, 0.0, 0.0, 0.785398, 0.0;
-    gcmsc::GcmscOutputs out;
-    EXPECT_EQ(prim->step(in, out), gcmsc::GcmscResult::kRunning) << f;
-  }
-}
-
-TEST(PaperTasks, ThePapersNumbers) {
-  std::string dir = std::string(GCMSC_SOURCE_DIR) + "/tasks/paper/";
-  LoadResult oru = loadFile(dir + "oru_removal.toml");
-  ASSERT_TRUE(oru.ok()) << oru.errorText();
-  const auto& p = oru.task->params;
-  EXPECT_DOUBLE_EQ(p.force.massProp.mass, 4.87);
-  EXPECT_DOUBLE_EQ(p.force.massProp.com.y(), -0.0045);
-  EXPECT_DOUBLE_EQ(p.force.trForce.translation().z(), 0.4);
-  EXPECT_DOUBLE_EQ(p.force.forceSetpoints(2), 15.0);
-  EXPECT_DOUBLE_EQ(p.force.maxForceVel(2), 0.030);
-  EXPECT_DOUBLE_EQ(p.monitor.posThreshold, 0.160);
-  EXPECT_TRUE(p.monitor.posMonitor);
-  // Free motion under the 15 N error runs exactly at the 30 mm/s cap: 0.02 mm/N * 15 N per
-  // 10 ms; that is why the paper's force never reaches its setpoint.
-  EXPECT_NEAR(p.force.forceGains(2) * 15.0 / 0.010, p.force.maxForceVel(2), 1e-15);
-
-  LoadResult bolt = loadFile(dir + "bolt_unscrew.toml");
-  ASSERT_TRUE(bolt.ok()) << bolt.errorText();
-  EXPECT_DOUBLE_EQ(bolt.task->params.force.forceSetpoints(5), 6.0);
-  EXPECT_DOUBLE_EQ(bolt.task->params.monitor.orientThreshold, kPi / 2);
-
-  LoadResult door = loadFile(dir + "door_open_auto.toml");
-  ASSERT_TRUE(door.ok()) << door.errorText();
-  const auto& d = door.task->params;
-  EXPECT_EQ(d.monitor.select, gcmsc::select_bit::kEndAngErr);
-  EXPECT_DOUBLE_EQ(d.monitor.endAngErr, 0.1 * kDeg);
-  // NOM's Z is the hinge axis, and FORCE (at the knob) is trNom^-1 * Trans(0, 0, 200 mm).
-  gcmsc::Transform knob = d.trajectory.trNom * d.force.trForce;
-  EXPECT_NEAR((knob.translation() - gcmsc::Vec3(0, 0, 0.2)).norm(), 0.0, 1e-12);
-  EXPECT_TRUE(knob.linear().isApprox(gcmsc::Mat3::Identity(), 1e-12));
-  Eigen::AngleAxisd dest(d.trajectory.trTnDest.linear());
-  EXPECT_NEAR(dest.angle(), 30 * kDeg, 1e-12);
-
-  LoadResult nos = loadFile(dir + "door_open_auto_nosprings.toml");
-  ASSERT_TRUE(nos.ok()) << nos.errorText();
-  EXPECT_EQ(nos.task->params.springs.springGains, gcmsc::Vec4::Zero());
-  EXPECT_TRUE(nos.task->params.fusion.springs);
-
-  LoadResult close = loadFile(dir + "door_close.toml");
-  ASSERT_TRUE(close.ok()) << close.errorText();
-  EXPECT_EQ(close.task->params.monitor.select,
-            gcmsc::select_bit::kEndTransVel | gcmsc::select_bit::kEndAngVel);
-  EXPECT_DOUBLE_EQ(close.task->params.monitor.endTransVel, 0.001);
-
-  LoadResult dome = loadFile(dir + "dome_cleaning.toml");
-  ASSERT_TRUE(dome.ok()) << dome.errorText();
-  const auto& sel = dome.task->params.teleop.selVectTp;
-  EXPECT_TRUE(sel[0] && sel[1] && !sel[2] && !sel[3] && !sel[4] && sel[5]);
-  EXPECT_DOUBLE_EQ(dome.task->params.teleop.trTeleop.translation().z(), 0.290);
 }
 
 }  // namespace
