@@ -90,24 +90,22 @@ if [ -f "$fw" ] && bash mk/check_noheap.sh --nm arm-none-eabi-nm "$fw" \
 else
   bad "cortex-m7: the firmware ELF $fw is missing or holds a forbidden symbol"
 fi
-# (test/board/emu is gcmsc-can-emu and test/board/station the vcan test's uplink station:
-# test equipment with mains of their own, not card code)
-a64objs=$(find "$B/aarch64/obj/core" "$B/aarch64/obj/board" -name '*.o' -not -path '*/test/board/emu/*' \
-  -not -path '*/test/board/station/*' 2>/dev/null | sort)
-if [ -n "$a64objs" ]; then
+# Every project object the card links (its own objects, and whole archives of every library
+# but core, whose objects enter as the link needs them): the relocatable link the build makes
+# for its own check (board/linux/module.mk), checked here again.
+a64rel=$B/aarch64/noheap/board-objs.o
+if [ -f "$a64rel" ]; then
   # shellcheck disable=SC2086
-  aarch64-linux-gnu-ld -r -o "$tmp/a64_all.o" $a64objs
-  # shellcheck disable=SC2086
-  if bash mk/check_noheap.sh --nm aarch64-linux-gnu-nm "$tmp/a64_all.o" \
+  if bash mk/check_noheap.sh --nm aarch64-linux-gnu-nm "$a64rel" \
      $NOHEAP_C_SYMS $NOHEAP_EXC_SYMS $NOHEAP_NEW_SYMS_A64 >/dev/null; then
-    ok "aarch64: core and board objects ($(echo $a64objs | wc -w)) reference none of the symbols"
+    ok "aarch64: the card's objects reference none of the symbols"
   else
-    bad "aarch64: core/board objects reference a forbidden symbol"
-    bash mk/check_noheap.sh --nm aarch64-linux-gnu-nm "$tmp/a64_all.o" \
+    bad "aarch64: the card's objects reference a forbidden symbol"
+    bash mk/check_noheap.sh --nm aarch64-linux-gnu-nm "$a64rel" \
       $NOHEAP_C_SYMS $NOHEAP_EXC_SYMS $NOHEAP_NEW_SYMS_A64
   fi
 else
-  bad "aarch64: no cross objects under $B/aarch64/obj (run make cross)"
+  bad "aarch64: no $a64rel (run make cross)"
 fi
 echo "$pass passed, $fail failed"
 [ "$fail" = 0 ]
