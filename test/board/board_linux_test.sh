@@ -59,6 +59,14 @@ grep -q '^RC 0' <<<"$res" && ok "UDP run exits 0" || bad "UDP run rc"
 n=$(grep -oE '^TELEMETRY [0-9]+' <<<"$res" | awk '{print $2}')
 [ "${n:-0}" -ge 3 ] && ok "telemetry lines received ($n)" || bad "telemetry lines: ${n:-0}"
 final=$(grep '^FINAL' <<<"$res")
+# The start took: a telemetry line reported state=running, or (the run cut short by a deadline
+# miss before a telemetry period passed) the primitive had stepped when it stopped.
+if grep -q '^RUNNING_SEEN True' <<<"$res" ||
+   grep -qE 'state=fault cause=deadline_missed primitive=deadline_missed step=[1-9]' <<<"$final"; then
+  ok "the card reached running after start"
+else
+  bad "the card never reported running: $(grep '^RUNNING_SEEN' <<<"$res"), $final"
+fi
 if grep -q "commands=2 " <<<"$final" && grep -q "amps=0" <<<"$final" && {
      { grep -q "state=idle cause=stop_requested primitive=operator_stop step=[1-9]" <<<"$final"; } ||
      { grep -q "state=fault cause=deadline_missed primitive=deadline_missed" <<<"$final"; }; }; then

@@ -75,10 +75,12 @@ printf '#include <cstdlib>\nvoid* volatile g;\nint main(){ g = std::malloc(8); r
 arm-none-eabi-g++ $CM7_ARCH -O2 -fno-exceptions -c "$tmp/m.cpp" -o "$tmp/m.o"
 # shellcheck disable=SC2086
 if arm-none-eabi-g++ $CM7_ARCH -nostartfiles --specs=nano.specs -T board/firmware/mps2_an500.ld \
-   $(wrap $NOHEAP_C_SYMS $NOHEAP_EXC_SYMS $NOHEAP_NEW_SYMS_CM7) -o "$tmp/m.elf" "$tmp/m.o" >/dev/null 2>&1; then
+   $(wrap $NOHEAP_C_SYMS $NOHEAP_EXC_SYMS $NOHEAP_NEW_SYMS_CM7) -o "$tmp/m.elf" "$tmp/m.o" >"$tmp/link4.log" 2>&1; then
   bad "cortex-m7: wrapped link of a planted malloc succeeded"
+elif grep -qE "undefined reference to \`__wrap_(_)?malloc(_r)?'" "$tmp/link4.log"; then
+  ok "cortex-m7: wrapped link fails on a planted malloc ($(grep -oE "__wrap_[A-Za-z_0-9]*" "$tmp/link4.log" | sort -u | tr '\n' ' '))"
 else
-  ok "cortex-m7: wrapped link fails on a planted malloc"
+  bad "cortex-m7: link of a planted malloc failed for another reason"; cat "$tmp/link4.log"
 fi
 
 # The real images.
