@@ -13,6 +13,7 @@
 #   make firmware      the Cortex-M7 self-test image
 #   make wcet          instruction counts and stack per executive task
 #   make fuzz          the libFuzzer targets, FUZZ_TIME seconds each
+#   make mutation      plant one-line bugs in a copy of the tree; the unit suites must catch each
 #   make format-check  clang-format dry run over the tree
 #   make clean
 # Builds in parallel on every core unless -j is given (make -j1 builds serially).
