@@ -4,9 +4,9 @@
 // with the host's outputs for the same inputs: each cycle's q_cmd (within kQTolerance) and result
 // code from host_sim's own Gcmsc, and each cycle's joint servo torques (core's JointServo on the
 // recorded angles, the firmware's gains and order) within kTauTolerance of the host build of
-// core's (gen/record_door.cpp). The servo comparison used to give NaN on target: arm-none-eabi-g++
-// 12.2 deleted dynamics_detail::linkFrames at -O2 (see mk/toolchain-cortexm7.mk, -fno-ivopts), so
-// servoGainsForBandwidth's inertiaMatrix read unwritten memory and the gains were inf/garbage.
+// core's (test/board/gen/record_door.cpp). The torque comparison guards against a known miscompile:
+// arm-none-eabi-g++ 12.2 at -O2 without -fno-ivopts deletes dynamics_detail::linkFrames, so
+// servoGainsForBandwidth's inertiaMatrix reads unwritten memory (mk/toolchain-cortexm7.mk).
 // Run by an executive (servo, cartesian) on the SysTick tick.
 #include <cmath>
 
