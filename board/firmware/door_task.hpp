@@ -1,5 +1,5 @@
-// The door task's parameter set for the firmware's recorded-input self-test (the door stage), written
-// out in SI from tasks/paper/door_open_auto.toml (the firmware has no TOML parser), at the
+// The door task's parameter set for the firmware's recorded-input self-test (the door stage),
+// written out in SI from tasks/paper/door_open_auto.toml (the firmware has no TOML parser), at the
 // product's 1 ms Cartesian period. trSensor comes from host_sim's plant, as gcmsc-sim's runner
 // sets it; the recorder (gen/record_door.cpp) replays the recorded inputs through the host's core
 // with this set and fails the build unless it reproduces host_sim's outputs exactly, so a wrong

@@ -4,16 +4,18 @@
 //   5 the CAN part failed (the CAN stage, can_selftest.cpp: drivers through the loopback CAN port),
 //   6 the door part failed (the door stage, door_selftest.cpp: recorded host_sim door inputs).
 // Kinematics stage: core's forward kinematics and Jacobian against values the host build computed.
-// Executive stage: the cyclic executive on the SysTick tick for kFrames 1 ms frames with the servo task
+// Executive stage: the cyclic executive on the SysTick tick for kFrames 1 ms frames with the servo
+// task
 //   (core's JointServo, gravity compensation), the Cartesian task (Gcmsc::step on the
 //   all-sources scenario of scenario.hpp, each step's q_cmd and result compared with the host's),
 //   command, telemetry and housekeeping; then an orderly safe stop. Per-task maxima are
 //   printed: under -icount shift=0 the "ns" are instructions (resolution 40), not cycles.
-// Command line (qemu -append): "perturb" corrupts one expected value, to show the kinematics stage can fail;
-// "miss" makes the Cartesian stand-in overrun its deadline once, to show the executive stage can fail;
-// "canmute" silences one amplifier emulator, to show the CAN stage (through the loopback) can fail;
-// "doorgain" changes one force gain by 1 %, "doortau" moves one expected servo torque by 1e-5 N m,
-// to show the door stage (recorded door inputs: q_cmd and servo torques) can fail.
+// Command line (qemu -append): "perturb" corrupts one expected value, to show the kinematics stage
+// can fail; "miss" makes the Cartesian stand-in overrun its deadline once, to show the executive
+// stage can fail; "canmute" silences one amplifier emulator, to show the CAN stage (through the
+// loopback) can fail; "doorgain" changes one force gain by 1 %, "doortau" moves one expected servo
+// torque by 1e-5 N m, to show the door stage (recorded door inputs: q_cmd and servo torques) can
+// fail.
 #include <cstring>
 
 #include "executive/executive.hpp"
@@ -243,9 +245,9 @@ int executiveVerdict(bool stop_sent) {
   return 0;
 }
 
-// Executive stage: the executive on the SysTick tick with the scenario, then its safe stop. The start and
-// the frame loop stay in this one function: the instructions between a tick and the first task
-// set the phase of the SysTick counts the self-test prints.
+// Executive stage: the executive on the SysTick tick with the scenario, then its safe stop. The
+// start and the frame loop stay in this one function: the instructions between a tick and the first
+// task set the phase of the SysTick counts the self-test prints.
 int runExecutive(bool miss) {
   g_cart_ctx.miss_once = miss;
   setFirmwareEmergencyStop(emergencyOff, &g_arm);

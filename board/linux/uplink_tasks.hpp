@@ -1,5 +1,6 @@
 // gcmsc-board --uplink PORT --key1 FILE [--key2 FILE] (without --can): the remote site of the
-// uplink (docs/uplink.md) over the Linux uplink port (drivers/uplink: UDP socket, libsodium MAC): core's RemoteSite, the same code as in gcmsc-sim
+// uplink (docs/uplink.md) over the Linux uplink port (drivers/uplink: UDP socket, libsodium MAC):
+// core's RemoteSite, the same code as in gcmsc-sim
 // --remote, serves the stations' authenticated commands in the command task; the primitives
 // they start run on the perfect plant with a zero, valid wrench and a still hand controller from
 // the kinematic plant's home posture (puma560::homeQ(), as host_sim/uplink/kinematic_plant.hpp),

@@ -39,7 +39,6 @@ double nowS() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-
 constexpr int kCommands = 2;
 
 PrimitiveCommand command(int k) {
