@@ -2,7 +2,7 @@
 // set, stepped once per Cartesian cycle, ending with exactly one result code.
 //
 // Interface stability: the executive, host_sim, gcmsc-replay and the uplink code against this
-// header. Changes are additive only (new result codes are appended, result.hpp).
+// header. Changes are additive only (further result codes are appended, result.hpp).
 //
 // Use:
 //   static gcmsc::Gcmsc prim{gcmsc::puma560::model()};
