@@ -33,7 +33,7 @@ struct LinkConfig {
 
 #define GCMSC_SEND_STATUSES(X)                                                                  \
   X(kOk, "ok")                                                                                  \
-  /* kWindow messages unacknowledged: send again later, nothing was sent */                      \
+  /* kWindow messages unacknowledged: send again later, nothing was sent */                     \
   X(kWindowFull, "window_full")                                                                 \
   X(kTooLarge, "too_large") /* payload longer than kMaxPayload (a programmer error upstream) */ \
   X(kNotReliable, "not_reliable") /* sendReliable with an unreliable type, or the reverse */
