@@ -15,6 +15,9 @@ namespace gcmsc::sim {
 namespace {
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
+// The widest door the arm reaches with its knob grasped (IK at this start pose holds within the
+// joint limits; a few degrees more leave the knob out of reach).
+constexpr double kMaxOpenDeg = 50.0;
 
 class DoorEnv : public TaskEnv {
  public:
@@ -142,8 +145,8 @@ std::unique_ptr<TaskEnv> makeDoorSceneEnv(const EnvOptions& o, std::string* erro
   DoorSpec d;
   const auto it = o.scene.find("door_open_deg");
   if (it != o.scene.end()) {
-    if (!(it->second >= 0.0 && it->second <= 60.0)) {
-      if (error) *error = "scene.door_open_deg: must be within 0 .. 60 deg";
+    if (!(it->second >= 0.0 && it->second <= kMaxOpenDeg)) {
+      if (error) *error = "scene.door_open_deg: must be within 0 .. 50 deg (the arm's reach)";
       return nullptr;
     }
     d.initial_open_deg = it->second;

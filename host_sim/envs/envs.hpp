@@ -29,10 +29,10 @@ struct DoorSpec {
   double com_radius_m = 0.30;  ///< COM distance from the hinge axis
   /// Hinge axis tilt from vertical, hinge dry friction and viscous damping (a damped hinge):
   /// chosen so that the paper's door outcomes hold together with its gains (why:
-  /// host_sim/envs/door.md): a small load at rest (weight 0.53 N m at 30 deg, friction
+  /// host_sim/envs/door.md): a small load at rest (weight at most 0.39 N m, friction
   /// 0.05 N m), because springs and force control leave trDel's angle proportional to it; a large
   /// load while opening (2.6 N m of damping at 3 deg/s), so that without springs the door lags.
-  double tilt_deg = 4.0;
+  double tilt_deg = 2.5;
   double friction_nm = 0.05;
   double damping_nms = 50.0;
   double open_limit_deg = 100.0;

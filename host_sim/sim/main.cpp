@@ -1,9 +1,13 @@
 // gcmsc-sim TASK.toml [--out DIR] [--cartesian-period-ms N] [--direct] [--can-log FILE]
+//     [--set SECTION.KEY=VALUE]...
 // Runs one task of the paper in simulation (MuJoCo PUMA 560 + task environment) and prints the
 // result. By default the sensors and amplifiers are reached over the simulated CAN buses
 // (host_sim/can); --direct bypasses them; --can-log writes every frame in candump log format.
+// --set replaces one task-file value (a TOML value, checked like the file's own: a variant of a
+// task without a copy of its file).
 // Exit status: 0 the task ran (whatever its result code), 2 bad arguments or an invalid
-// task file (nothing simulated), 3 the simulation diverged (log kept), 4 it could not start.
+// task file, its [scene] values and --set values included (nothing simulated), 3 the simulation
+// diverged (log kept), 4 it could not start.
 //
 // gcmsc-sim SCENE.toml --remote --key1 FILE [--key2 FILE] [--listen HOST:PORT] [--speed K]
 //     [--status-period S] [--link-timeout S] [--rto S] [--delay S] [--jitter S] [--loss P]
@@ -16,6 +20,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "host_sim/sim/remote.hpp"
 #include "host_sim/sim/runner.hpp"
@@ -28,6 +33,7 @@ constexpr int kContinue = -1;  // parseArgs: go on and run
 
 struct Args {
   std::string path, out, can_log, world_file;
+  std::vector<std::string> overrides;  ///< --set SECTION.KEY=VALUE, in order
   bool direct = false, remote = false;
   double period_ms = 0.0;
   gcmsc::sim::RemoteOptions ro;
@@ -104,7 +110,22 @@ void printHelp() {
       "                 [--speed K] [--status-period S] [--link-timeout S] [--rto S]\n"
       "                 [--delay S] [--jitter S] [--loss P] [--seed N] [--exit-after S]\n"
       "                 [--direct] [--out DIR]\n"
-      "       gcmsc-sim --remote --world WORLD.toml --key1 FILE [the same options]\n");
+      "       gcmsc-sim --remote --world WORLD.toml --key1 FILE [the same options]\n"
+      "\n"
+      "Runs one task file (tasks/README.md) on the simulated PUMA 560 in its scene and prints\n"
+      "its result.json.\n"
+      "  --out DIR                 write log.csv and result.json to DIR\n"
+      "  --cartesian-period-ms N   Cartesian loop period, whole ms 1..100 (default: the file's)\n"
+      "  --direct                  sensors and amplifiers without the simulated CAN buses\n"
+      "  --can-log FILE            every CAN frame in candump log format (CAN path only)\n"
+      "  --set SECTION.KEY=VALUE   replace (or add) one task-file value before it is read;\n"
+      "                            VALUE is TOML as the file writes it, e.g.\n"
+      "                            --set monitor.posThreshold=120 --set scene.door_open_deg=10\n"
+      "                            --set 'sensor.force.forceSetpoints=[0,0,-20,0,0,0]';\n"
+      "                            checked like the file (an invalid value exits 2); repeatable\n"
+      "  --remote                  a remote site over UDP (docs/uplink.md) with its options\n"
+      "Exit status: 0 ran (any result code), 2 bad arguments or an invalid task file, [scene]\n"
+      "and --set values included (nothing simulated), 3 diverged, 4 could not start.\n");
 }
 
 /// The command line into g: kContinue, or the exit code (help printed, or a bad argument).
@@ -130,6 +151,8 @@ int parseArgs(int argc, char** argv, Args& g) {
       g.direct = true;
     } else if (a == "--can-log" && i + 1 < argc) {
       g.can_log = argv[++i];
+    } else if (a == "--set" && i + 1 < argc) {
+      g.overrides.push_back(argv[++i]);
     } else if (a == "-h" || a == "--help") {
       printHelp();
       return 0;
@@ -217,7 +240,16 @@ int main(int argc, char** argv) {
                  "[--direct] [--can-log FILE]\n");
     return 2;
   }
-  const auto loaded = gcmsc::taskfile::loadFile(g.path);
+  const auto loaded = gcmsc::taskfile::loadFile(g.path, g.overrides);
+  std::string scene_error;
+  bool bad_scene_value = false;
+  if (loaded.ok() &&
+      !gcmsc::sim::makeSceneOf(*gcmsc::sim::simTaskOf(loaded), &scene_error, &bad_scene_value) &&
+      bad_scene_value) {
+    std::fprintf(stderr, "%s\n", scene_error.c_str());
+    std::fprintf(stderr, "gcmsc-sim: invalid scene, nothing simulated\n");
+    return 2;
+  }
   if (!loaded.ok()) {
     std::fprintf(stderr, "%s", loaded.errorText().c_str());
     std::fprintf(stderr, "gcmsc-sim: invalid task file, nothing simulated\n");

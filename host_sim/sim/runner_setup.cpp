@@ -34,20 +34,8 @@ bool SimRunner::Impl::setup() {
 // The scene (around a carried-over arm if RunOptions::start_q) and the MuJoCo plant.
 bool SimRunner::Impl::buildScene() {
   std::string err;
-  env = makeEnv(scene.env, envOptionsOf(task, scene), &err);
-  if (!env) {
-    // A [scene] key the scene rejects is named with its place in the file.
-    const std::string pre = "scene.";
-    if (err.compare(0, pre.size(), pre) == 0) {
-      const std::string key = err.substr(pre.size(), err.find(':') - pre.size());
-      const auto it = scene.values.find(key);
-      if (it != scene.values.end()) {
-        err = scene.file + ":" + std::to_string(it->second.line) + ":" +
-              std::to_string(it->second.column) + ": " + err;
-      }
-    }
-    return fail(err, "env_unavailable");
-  }
+  env = makeSceneOf(SimTask{task, scene}, &err);
+  if (!env) return fail(err, "env_unavailable");
   if (opt.start_q) {
     if (!env->placeableAtArm()) {
       return fail(std::string("scene '") + env->name() +

@@ -130,7 +130,7 @@ class WorldLoader : public taskfile::TomlFileErrors {
       const taskfile::Scene& scene = p.scene->scene;
       p.gripper = scene.gripper;
       std::string err;
-      const auto env = makeEnv(scene.env, envOptionsOf(p.scene->task, scene), &err);
+      const auto env = makeSceneOf(*p.scene, &err);
       if (!env) {
         error(*sc, label + ": scene '" + scene.env + "': " + err);
         return false;

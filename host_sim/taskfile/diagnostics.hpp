@@ -13,7 +13,9 @@ struct Error {
   int column = 0;
   std::string key;  ///< dotted path, e.g. "sensor.force.forceGains[3]"; empty for syntax errors
   std::string message;
-  /// "file:line:column: key: message" (the form compilers use, so editors can jump to it).
+  /// "file:line:column: key: message" (the form compilers use, so editors can jump to it);
+  /// "file: key: message" when the place is unknown (line 0), file then being the path or the
+  /// "--set section.key" override the value came from.
   std::string toString() const;
 };
 

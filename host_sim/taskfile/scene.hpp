@@ -38,6 +38,7 @@ struct SceneValue {
   double value = 0.0;
   int line = 0;
   int column = 0;
+  std::string file;  ///< where the value was given when not the task file (a --set override)
 };
 
 struct Scene {

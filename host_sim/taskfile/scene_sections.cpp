@@ -25,8 +25,9 @@ using namespace units;
 void Loader::readScene(Section& s) {
   for (const std::string& k : s.keys()) {
     if (auto v = s.number(k, Need::kRequired, anyFinite("scene unit"))) {
-      const auto w = s.where(k);
-      scene.values[k] = SceneValue{*v, w.first, w.second};
+      const std::string from = s.fileOf(k);
+      const auto w = from == file ? s.where(k) : std::pair<int, int>{0, 0};
+      scene.values[k] = SceneValue{*v, w.first, w.second, from == file ? "" : from};
     }
   }
   s.finish();

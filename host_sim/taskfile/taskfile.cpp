@@ -1,5 +1,6 @@
 #include "host_sim/taskfile/taskfile.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -84,7 +85,7 @@ LoadResult finishLoad(Loader& l) {
       std::string shown = key;
       if (v.index >= 0) shown += "[" + std::to_string(v.index) + "]";
       auto p = l.map.find(shown);
-      l.errors.push_back({l.file, p.first, p.second, shown,
+      l.errors.push_back({l.map.fileOf(shown), p.first, p.second, shown,
                           std::string("rejected by validate(): ") + toString(v.reason) + " (" +
                               toString(v.field) + ")"});
     }
@@ -99,9 +100,45 @@ LoadResult finishLoad(Loader& l) {
   return r;
 }
 
+/// One --set override "dotted.key=value" written into root: the value is read as TOML (a
+/// number, array, inline table or string) whose source is named "--set dotted.key", so the
+/// loader's errors about it name the override. False with an error when it is malformed or its
+/// path runs through a value that is not a table.
+bool applyOverride(toml::table& root, const std::string& o, Errors& errors) {
+  const auto eq = o.find('=');
+  const std::string key = o.substr(0, std::min(eq, o.size()));
+  const std::string src = "--set " + key;
+  auto bad = [&](const std::string& why) {
+    errors.push_back({src, 0, 0, key, why});
+    return false;
+  };
+  if (eq == std::string::npos || key.empty() || key.front() == '.' || key.back() == '.' ||
+      key.find("..") != std::string::npos) {
+    return bad("expected --set section.key=value");
+  }
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + o.substr(eq + 1), std::string_view(src));
+  } catch (const toml::parse_error& e) {
+    return bad("not a TOML value: " + std::string(e.description()));
+  }
+  toml::table* t = &root;
+  std::size_t at = 0;
+  for (std::size_t dot; (dot = key.find('.', at)) != std::string::npos; at = dot + 1) {
+    const std::string part = key.substr(at, dot - at);
+    toml::node* n = t->get(part);
+    if (!n) n = &t->insert(part, toml::table{}).first->second;
+    t = n->as_table();
+    if (!t) return bad("'" + key.substr(0, dot) + "' is a value, not a section");
+  }
+  t->insert_or_assign(key.substr(at), std::move(*parsed.get("v")));
+  return true;
+}
+
 }  // namespace
 
-LoadResult loadString(std::string_view text, const std::string& file) {
+LoadResult loadString(std::string_view text, const std::string& file,
+                      const std::vector<std::string>& overrides) {
   Loader l;
   l.file = file;
   l.map.file = file;
@@ -115,11 +152,17 @@ LoadResult loadString(std::string_view text, const std::string& file) {
                         std::string("TOML syntax error: ") + std::string(e.description())});
     return r;
   }
+  for (const auto& o : overrides) (void)applyOverride(root, o, l.errors);
+  if (!l.errors.empty()) {
+    LoadResult r;
+    r.errors = std::move(l.errors);
+    return r;
+  }
   l.run(root);
   return finishLoad(l);
 }
 
-LoadResult loadFile(const std::string& path) {
+LoadResult loadFile(const std::string& path, const std::vector<std::string>& overrides) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     LoadResult r;
@@ -128,7 +171,7 @@ LoadResult loadFile(const std::string& path) {
   }
   std::ostringstream ss;
   ss << in.rdbuf();
-  return loadString(ss.str(), path);
+  return loadString(ss.str(), path, overrides);
 }
 
 }  // namespace gcmsc::taskfile

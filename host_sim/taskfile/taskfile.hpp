@@ -12,6 +12,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "core/gcmsc/params.hpp"
 #include "host_sim/taskfile/diagnostics.hpp"
@@ -36,10 +37,14 @@ struct LoadResult {
   std::string errorText() const;
 };
 
-/// Parses, converts and validates a task file.
-LoadResult loadFile(const std::string& path);
+/// Parses, converts and validates a task file. Each of `overrides` ("section.key=value", the
+/// value in TOML as the file would write it, e.g. "monitor.posThreshold=120" or
+/// "scene.door_open_deg=10") replaces or adds that key before the file is read, and is checked
+/// like the file's own values; an error in one names "--set section.key" as its place.
+LoadResult loadFile(const std::string& path, const std::vector<std::string>& overrides = {});
 /// Same, from text; `file` is only used in error messages.
-LoadResult loadString(std::string_view text, const std::string& file);
+LoadResult loadString(std::string_view text, const std::string& file,
+                      const std::vector<std::string>& overrides = {});
 
 /// The dotted task-file key for a parameter that gcmsc::validate() names (e.g.
 /// kForceGains -> "sensor.force.forceGains").

@@ -8,7 +8,9 @@ namespace gcmsc::taskfile {
 
 std::string Error::toString() const {
   std::ostringstream s;
-  s << file << ':' << line << ':' << column << ": ";
+  s << file;
+  if (line > 0) s << ':' << line << ':' << column;
+  s << ": ";
   if (!key.empty()) s << key << ": ";
   s << message;
   return s.str();
@@ -45,6 +47,12 @@ const char* typeName(const toml::node* n) {
     default:
       return "nothing";
   }
+}
+
+/// The source name of n when it is not `file` (a value given by a --set override), else "".
+std::string originOf(const toml::node* n, const std::string& file) {
+  if (!n || !n->source().path || *n->source().path == file) return "";
+  return *n->source().path;
 }
 
 std::pair<int, int> pos(const toml::node* n) {
@@ -89,6 +97,18 @@ std::pair<int, int> SourceMap::find(const std::string& key) const {
   return {0, 0};
 }
 
+std::string SourceMap::fileOf(const std::string& key) const {
+  std::string k = key;
+  while (!k.empty()) {
+    const auto it = origin.find(k);
+    if (it != origin.end()) return it->second;
+    const auto cut = k.find_last_of(".[");
+    if (cut == std::string::npos) break;
+    k.resize(cut);
+  }
+  return file;
+}
+
 Section::Section(const toml::table* t, std::string path, std::string file, Errors& errors,
                  SourceMap& map, std::pair<int, int> where)
     : table_(t),
@@ -110,6 +130,10 @@ std::string Section::dotted(std::string_view key) const {
   return path_ + "." + std::string(key);
 }
 
+std::string Section::fileOf(std::string_view key) const {
+  return map_->fileOf(dotted(key));
+}
+
 std::pair<int, int> Section::where(std::string_view key) const {
   auto p = map_->find(dotted(key));
   return p.first > 0 ? p : where_;
@@ -117,13 +141,17 @@ std::pair<int, int> Section::where(std::string_view key) const {
 
 void Section::error(std::string_view key, const std::string& message) {
   auto p = where(key);
-  errors_->push_back({file_, p.first, p.second, dotted(key), message});
+  const std::string from = fileOf(key);
+  if (from != file_) p = {0, 0};
+  errors_->push_back({from, p.first, p.second, dotted(key), message});
 }
 
 void Section::errorAt(const toml::node* n, const std::string& key, const std::string& message) {
   auto p = n ? pos(n) : where_;
   if (p.first == 0) p = where_;
-  errors_->push_back({file_, p.first, p.second, key, message});
+  const std::string from = originOf(n, file_);
+  if (!from.empty()) p = {0, 0};  // the override's own text has no place in the file
+  errors_->push_back({from.empty() ? file_ : from, p.first, p.second, key, message});
 }
 
 const toml::node* Section::get(std::string_view key, Need need) {
@@ -137,7 +165,9 @@ const toml::node* Section::get(std::string_view key, Need need) {
     }
     return nullptr;
   }
-  map_->where[dotted(key)] = pos(n);
+  const std::string from = originOf(n, file_);
+  map_->where[dotted(key)] = from.empty() ? pos(n) : std::pair<int, int>{0, 0};
+  if (!from.empty()) map_->origin[dotted(key)] = from;
   return n;
 }
 
@@ -413,7 +443,10 @@ void Section::finish() {
       const auto& b = k.source().begin;
       std::pair<int, int> p{static_cast<int>(b.line), static_cast<int>(b.column)};
       if (p.first == 0) p = pos(&v);
-      errors_->push_back({file_, p.first, p.second, dotted(k.str()), "unknown key"});
+      const std::string from = originOf(&v, file_);
+      if (!from.empty()) p = {0, 0};
+      errors_->push_back(
+          {from.empty() ? file_ : from, p.first, p.second, dotted(k.str()), "unknown key"});
     }
   }
 }

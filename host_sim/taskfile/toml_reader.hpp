@@ -41,7 +41,11 @@ enum class Need { kRequired, kOptional };
 struct SourceMap {
   std::string file;
   std::map<std::string, std::pair<int, int>> where;  ///< dotted key -> (line, column)
+  /// dotted key -> where its value came from, for values not from `file` (a --set override)
+  std::map<std::string, std::string> origin;
   std::pair<int, int> find(const std::string& key) const;
+  /// The source of key (or of the longest recorded prefix of it): origin's entry, else file.
+  std::string fileOf(const std::string& key) const;
 };
 
 /// The rotation+translation of a transform key in file units, before conversion.
@@ -98,6 +102,8 @@ class Section {
   /// Records an error at key (or at the table when key is empty).
   void error(std::string_view key, const std::string& message);
   std::pair<int, int> where(std::string_view key) const;
+  /// The source key's value came from: the task file, or the name of a --set override.
+  std::string fileOf(std::string_view key) const;
 
  private:
   const toml::node* get(std::string_view key, Need need);
