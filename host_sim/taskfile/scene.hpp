@@ -7,6 +7,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/eigen.hpp"
@@ -35,9 +36,11 @@ struct OperatorScript {
 /// door_open_deg), with where it stands in the file so that host_sim can report a key its
 /// scene does not know as file:line:column.
 struct SceneValue {
-  double value = 0.0;
-  int line = 0;
-  int column = 0;
+  SceneValue(double v = 0.0, int l = 0, int c = 0, std::string f = {})
+      : value(v), line(l), column(c), file(std::move(f)) {}
+  double value;
+  int line;  ///< 0 for a --set override
+  int column;
   std::string file;  ///< where the value was given when not the task file (a --set override)
 };
 

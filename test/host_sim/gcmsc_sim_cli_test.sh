@@ -20,6 +20,36 @@ check "nothing simulated" '[ ! -e "$tmp/out" ]'
 check "fractional period refused" '[ $rc = 2 ] && grep -q "cartesian-period-ms" "$tmp/e"'
 "$bin" "$tmp/missing.toml" >/dev/null 2>&1; rc=$?
 check "missing file exits 2" '[ $rc = 2 ]'
+# A [scene] value out of range is an invalid task file too: exit 2, file:line:col and the key.
+sed 's/^door_open_deg = .*/door_open_deg = 500/' tasks/paper/door_close.toml >"$tmp/scene.toml"
+line=$(grep -n '^door_open_deg' "$tmp/scene.toml" | cut -d: -f1)
+"$bin" "$tmp/scene.toml" --out "$tmp/sc" >/dev/null 2>"$tmp/e"; rc=$?
+check "bad [scene] value exits 2" '[ $rc = 2 ]'
+check "bad [scene] value named with its place" \
+  'grep -q "^$tmp/scene.toml:$line:17: scene.door_open_deg: must be within 0 .. 50" "$tmp/e"'
+check "bad [scene] value: nothing simulated" '[ ! -e "$tmp/sc" ]'
+# --set: checked like the file (exit 2, the override named), and it changes the run.
+"$bin" tasks/paper/door_close.toml --set scene.door_open_deg=500 --out "$tmp/s1" >/dev/null 2>"$tmp/e"; rc=$?
+check "--set bad [scene] value exits 2, named" \
+  '[ $rc = 2 ] && grep -q "^--set scene.door_open_deg: scene.door_open_deg: must be within" "$tmp/e" && [ ! -e "$tmp/s1" ]'
+"$bin" tasks/paper/door_close.toml --set monitor.posThreshold=-3 >/dev/null 2>"$tmp/e"; rc=$?
+check "--set out-of-range value exits 2, named" \
+  '[ $rc = 2 ] && grep -q "^--set monitor.posThreshold: monitor.posThreshold: value -3 out of range" "$tmp/e"'
+"$bin" tasks/paper/door_close.toml --set monitor.posThreshlod=3 >/dev/null 2>"$tmp/e"; rc=$?
+check "--set unknown key exits 2" '[ $rc = 2 ] && grep -q "monitor.posThreshlod: unknown key" "$tmp/e"'
+"$bin" tasks/paper/door_close.toml --set monitor.posThreshold >/dev/null 2>"$tmp/e"; rc=$?
+check "--set without =value exits 2" '[ $rc = 2 ] && grep -q "expected --set section.key=value" "$tmp/e"'
+"$bin" tasks/paper/door_close.toml --set 'sensor.force.forceGains=[0.015, 0.015' >/dev/null 2>"$tmp/e"; rc=$?
+check "--set malformed TOML exits 2" '[ $rc = 2 ] && grep -q "not a TOML value" "$tmp/e"'
+"$bin" tasks/paper/door_close.toml --set task.name.x=1 >/dev/null 2>"$tmp/e"; rc=$?
+check "--set through a value exits 2" '[ $rc = 2 ] && grep -q "is a value, not a section" "$tmp/e"'
+"$bin" tasks/paper/door_close.toml --direct --out "$tmp/s2" --set scene.door_open_deg=12 \
+  --set 'trajectory.trTnDest={ relative = true, translation_mm = [0, 0, 0], rpy_deg = [0, 0, -14] }' \
+  >/dev/null 2>&1; rc=$?
+check "--set values are used" \
+  '[ $rc = 0 ] && grep -qE "\"env_start\": 1[12]\.9|\"env_start\": 12\.0" "$tmp/s2/result.json"'
+"$bin" --help >"$tmp/h"; rc=$?
+check "--help documents --set" '[ $rc = 0 ] && grep -q -- "--set SECTION.KEY=VALUE" "$tmp/h"'
 echo "$pass passed, $fail failed"
 [ $fail = 0 ]
 # --- CAN path: the default path, --direct, --can-log in candump format

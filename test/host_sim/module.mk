@@ -9,3 +9,10 @@ $(call host_obj,$(HOSTSIM_TEST_SRCS)): FLAGS_test += -DGCMSC_SOURCE_DIR=\"$(CURD
 $(eval $(call host_program,$(HOSTSIM_TEST_BIN),$(HOSTSIM_TEST_SRCS),simrun uplink_host,$(GTEST_LIBS)))
 $(HOSTSIM_TEST_BIN): | $(CANREPLAY_BIN)
 TEST_BINS += $(HOSTSIM_TEST_BIN)
+
+# `make variants`: the whole variant suite (test/host_sim/variants/variants.py: every paper task
+# with nearby values of its defining parameters, 10 ms and 1 ms, on all cores); make test runs
+# its subset (variants_test.sh).
+.PHONY: variants
+variants: $(SIM_BIN)
+	@python3 test/host_sim/variants/variants.py --bin $(SIM_BIN) -j $$(nproc)
