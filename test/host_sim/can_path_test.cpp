@@ -39,10 +39,10 @@ TEST(CanPath, DoorOpenAutoEndsLikeTheDirectPath) {
   EXPECT_EQ(c.code, d.code);
   EXPECT_TRUE(c.can_fault.empty()) << c.can_fault;
   // Same schedule: the CAN path runs one bus cycle per servo tick plus the enable sequence.
-  // The stop comes when trDel's angle falls below endAngErr (0.1 deg); it approaches it slowly
-  // (about 0.095 deg at rest, the door's weight moment through the springs), so the CAN path's
-  // one-period torque delay moves the crossing: 1,420 against 1,440 cycles with the door of
-  // host_sim/envs/door.md. 50 cycles (0.5 s of 14 s) bounds that.
+  // The stop comes when trDel's angle falls below endAngErr (0.1 deg) on its way down to about
+  // 0.06 deg at rest (the door's weight moment through the springs, host_sim/envs/door.md);
+  // the CAN path's one-period torque delay can move that crossing by a sample or two of the
+  // 200 ms monitor. 50 cycles (0.5 s of 12 s) bounds that.
   EXPECT_NEAR(static_cast<double>(c.cycles), static_cast<double>(d.cycles), 50.0);
   EXPECT_GE(c.can_cycles, static_cast<std::uint32_t>(std::lround(c.sim_s / 0.001)));
   // Tolerance. Quantization on the wire (drivers/devices/protocol.hpp): encoder 2 pi / 2^20

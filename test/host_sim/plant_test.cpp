@@ -194,9 +194,14 @@ TEST(ServoOnPlant, StepWithoutResetGivesNoTorque) {
 }
 
 TEST(DoorScene, WeightClosesTheDoorWhenReleased) {
-  // Drop the grasp: the door, opened to 20 deg by hand, falls back onto its closed stop (its
-  // damped hinge lets it close at about 0.8 deg/s: 35 s of simulated time).
-  auto env = makeDoorEnv();
+  // Drop the grasp: the door, opened to 20 deg by hand, falls back onto its closed stop. Its
+  // damped hinge sets the speed: (weight moment m g r sin(tilt) cos(angle) - dry friction) /
+  // damping, about 0.36 deg/s at 20 deg, so it takes about a minute.
+  const DoorSpec d;
+  const double weight_nm = d.mass_kg * 9.81 * d.com_radius_m * std::sin(d.tilt_deg * kDeg);
+  const double rate_deg_s =
+      (weight_nm * std::cos(20.0 * kDeg) - d.friction_nm) / d.damping_nms / kDeg;
+  auto env = makeDoorEnv(d);
   std::string err;
   auto plant = ArmPlant::create(puma560::model(), *env, defaultPlantSpec(), &err);
   ASSERT_NE(plant, nullptr) << err;
@@ -208,13 +213,13 @@ TEST(DoorScene, WeightClosesTheDoorWhenReleased) {
                     servoGainsForBandwidth(puma560::model(), env->startJoints(), 10, 0.8), 0.001);
   servo.reset(plant->measuredJoints());
   double min_env = 1e9;
-  for (int k = 0; k < 35000; ++k) {
+  for (int k = 0; k < 80000; ++k) {
     JointVec<6> tau;
     (void)servo.step(plant->measuredJoints(), tau);
     ASSERT_EQ(plant->tick(tau), SimFault::kNone);
     min_env = std::min(min_env, plant->env());
-    if (k == 5000) {
-      EXPECT_LT(plant->env(), 17.0);  // already closing after 5 s
+    if (k == 5000) {  // closing at the damped hinge's rate after 5 s
+      EXPECT_NEAR(plant->env(), 20.0 - 5.0 * rate_deg_s, 0.3);
     }
   }
   EXPECT_NEAR(plant->env(), 0.0, 1.0);  // resting on the seal of the closed stop
