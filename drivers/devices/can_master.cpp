@@ -112,6 +112,16 @@ void CanMaster::dispatch(int bus_index, const Frame& f, std::int64_t now_ns) noe
     return;
   }
   const Message& m = *mp;
+  if (m.sender[0] == 'G') {  // the gripper's TPDO, EMCY and heartbeat
+    if (protocol::busOf(m) != bus_index) {
+      ++rx_.wrong_bus;
+      return;
+    }
+    bool accepted = false;
+    count(dispatchGripper(f, m, now_ns, accepted));
+    if (accepted) ++rx_.accepted;
+    return;
+  }
   const int node = nodeIndexOf(m);
   if (node < 0 || m.kind == Kind::kAmpRpdo || m.kind == Kind::kHandRpdo) {
     ++rx_.unknown_id;  // SYNC, RPDOs, master heartbeat: the master sends these, never consumes them
@@ -194,6 +204,8 @@ void CanMaster::dispatch(int bus_index, const Frame& f, std::int64_t now_ns) noe
     case Kind::kSync:
     case Kind::kAmpRpdo:
     case Kind::kHandRpdo:
+    case Kind::kGripperTpdo:  // dispatchGripper
+    case Kind::kGripperRpdo:
       break;
   }
   count(st);
@@ -215,6 +227,46 @@ void CanMaster::sendCommands(const AmplifierCommand (&amps)[protocol::kJoints],
   h.sync_counter = sync_counter_;
   if (encodeHandCommand(h, f) != EncodeStatus::kOk ||
       buses_[protocol::kHandControllerBus]->send(f) != SendStatus::kOk) {
+    ++rx_.tx_failures;
+  }
+}
+
+DecodeStatus CanMaster::dispatchGripper(const Frame& f, const Message& m, std::int64_t now_ns,
+                                        bool& accepted) noexcept {
+  DecodeStatus st = DecodeStatus::kWrongId;
+  if (m.kind == Kind::kGripperTpdo) {
+    GripperStatus s;
+    st = decodeGripper(f, s);
+    if (st == DecodeStatus::kOk && acceptCounter(s.sync_counter, grip_.counter)) {
+      grip_.status = s;
+      accepted = true;
+    }
+  } else if (m.kind == Kind::kEmcy) {
+    Emcy e;
+    st = decodeEmcy(f, m, e);
+    if (st == DecodeStatus::kOk) {
+      grip_.emcy = e.error_code;
+      accepted = true;
+    }
+  } else if (m.kind == Kind::kHeartbeat) {
+    std::uint8_t state = 0;
+    st = decodeHeartbeat(f, m, state);
+    if (st == DecodeStatus::kOk) {
+      grip_.last_heartbeat_ns = now_ns;
+      grip_.nmt_state = state;
+      grip_.heard = true;
+      accepted = true;
+    }
+  }
+  return st;
+}
+
+void CanMaster::sendGripper(const GripperCommand& c) noexcept {
+  GripperCommand g = c;
+  g.sync_counter = sync_counter_;
+  Frame f;
+  if (encodeGripperCommand(g, f) != EncodeStatus::kOk ||
+      buses_[protocol::kGripperBus]->send(f) != SendStatus::kOk) {
     ++rx_.tx_failures;
   }
 }

@@ -27,6 +27,17 @@ inline constexpr int kNodeCount = 14;  ///< 6 encoders, 6 amplifiers, force sens
 inline constexpr int kForceNodeIndex = 12;
 inline constexpr int kHandNodeIndex = 13;
 
+/// What the master last received from the gripper (drivers/devices/gripper.hpp supervises it:
+/// the gripper is an optional tool, so its faults are not the arm's FaultSet).
+struct GripperRx {
+  GripperStatus status;
+  std::uint8_t counter = 0;  ///< SYNC counter of the last accepted TPDO (0 = none yet)
+  std::uint16_t emcy = 0;    ///< last EMCY error code (0 = none or reset)
+  std::int64_t last_heartbeat_ns = 0;
+  std::uint8_t nmt_state = protocol::kNmtBootUp;
+  bool heard = false;  ///< any heartbeat received yet
+};
+
 /// Frames received and what became of them (STYLE.md rule 9). Only increase.
 struct RxCounters {
   std::uint32_t accepted = 0;
@@ -111,12 +122,15 @@ class CanMaster {
   /// Commands whose values are out of the protocol's range are not sent (counted as tx_failures).
   void sendCommands(const AmplifierCommand (&amps)[protocol::kJoints],
                     const HandCommand& hand) noexcept;
+  /// Sends the gripper RPDO for the current cycle (tagged with its SYNC counter).
+  void sendGripper(const GripperCommand& c) noexcept;
 
   [[nodiscard]] std::uint8_t syncCounter() const noexcept { return sync_counter_; }
   [[nodiscard]] const EncoderSample& encoder(int j) const noexcept;
   [[nodiscard]] const AmplifierStatus& amplifier(int j) const noexcept;
   [[nodiscard]] const ForceSample& force() const noexcept { return force_; }
   [[nodiscard]] const HandSample& hand() const noexcept { return hand_; }
+  [[nodiscard]] const GripperRx& gripper() const noexcept { return grip_; }
   [[nodiscard]] const RxCounters& counters() const noexcept { return rx_; }
   [[nodiscard]] Bus& bus(int b) const noexcept;
 
@@ -124,6 +138,8 @@ class CanMaster {
   friend class CanSupervisor;
   void dispatch(int bus_index, const Frame& f, std::int64_t now_ns) noexcept;
   void count(DecodeStatus st) noexcept;
+  [[nodiscard]] DecodeStatus dispatchGripper(const Frame& f, const protocol::Message& m,
+                                             std::int64_t now_ns, bool& accepted) noexcept;
   [[nodiscard]] bool acceptCounter(std::uint8_t counter, std::uint8_t& last_counter) noexcept;
 
   Bus* buses_[protocol::kBusCount];
@@ -134,6 +150,7 @@ class CanMaster {
   AmplifierStatus amp_[protocol::kJoints];
   ForceSample force_;
   HandSample hand_;
+  GripperRx grip_;
   // SYNC counter of the last accepted PDO of each device (0 = none yet).
   std::uint8_t enc_counter_[protocol::kJoints] = {};
   std::uint8_t amp_counter_[protocol::kJoints] = {};

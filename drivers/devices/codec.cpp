@@ -282,6 +282,38 @@ DecodeStatus decodeHandCommand(const Frame& f, HandCommand& out) noexcept {
   return DecodeStatus::kOk;
 }
 
+DecodeStatus decodeGripper(const Frame& f, GripperStatus& out) noexcept {
+  const Message& m = messageById(protocol::kGripperTpdoId);
+  std::uint64_t raw[kMaxSignals];
+  const DecodeStatus st = validateInto(f, m, raw);
+  if (st != DecodeStatus::kOk) return st;
+  GripperStatus s;
+  s.width_m = phys(m, raw, 0);
+  s.finger_force_n = phys(m, raw, 1);
+  s.state = static_cast<std::uint8_t>(at(m, raw, 2));
+  s.error = at(m, raw, 3) != 0u;
+  s.sync_counter = static_cast<std::uint8_t>(at(m, raw, 4));
+  s.t_ns = f.timestamp_ns;
+  out = s;
+  return DecodeStatus::kOk;
+}
+
+DecodeStatus decodeGripperCommand(const Frame& f, GripperCommand& out) noexcept {
+  const Message& m = messageById(protocol::kGripperRpdoId);
+  std::uint64_t raw[kMaxSignals];
+  const DecodeStatus st = validateInto(f, m, raw);
+  if (st != DecodeStatus::kOk) return st;
+  GripperCommand c;
+  c.mode = static_cast<std::uint8_t>(at(m, raw, 0));
+  c.fault_reset = at(m, raw, 1) != 0u;
+  c.target_width_m = phys(m, raw, 2);
+  c.force_limit_n = phys(m, raw, 3);
+  c.speed_m_s = phys(m, raw, 4);
+  c.sync_counter = static_cast<std::uint8_t>(at(m, raw, 5));
+  out = c;
+  return DecodeStatus::kOk;
+}
+
 EncodeStatus encodeSync(std::uint8_t counter, Frame& f) noexcept {
   const double v[1] = {static_cast<double>(counter)};
   return encodeAll(messageById(protocol::kSyncId), v, f);
@@ -345,6 +377,22 @@ EncodeStatus encodeHandCommand(const HandCommand& c, Frame& f) noexcept {
   v[6] = c.enable ? 1.0 : 0.0;
   v[7] = static_cast<double>(c.sync_counter);
   return encodeAll(messageById(protocol::kHandRpdoId), v, f);
+}
+
+EncodeStatus encodeGripper(const GripperStatus& s, Frame& f) noexcept {
+  const double v[5] = {s.width_m, s.finger_force_n, static_cast<double>(s.state),
+                       s.error ? 1.0 : 0.0, static_cast<double>(s.sync_counter)};
+  return encodeAll(messageById(protocol::kGripperTpdoId), v, f);
+}
+
+EncodeStatus encodeGripperCommand(const GripperCommand& c, Frame& f) noexcept {
+  const double v[6] = {static_cast<double>(c.mode),
+                       c.fault_reset ? 1.0 : 0.0,
+                       c.target_width_m,
+                       c.force_limit_n,
+                       c.speed_m_s,
+                       static_cast<double>(c.sync_counter)};
+  return encodeAll(messageById(protocol::kGripperRpdoId), v, f);
 }
 
 }  // namespace gcmsc::can

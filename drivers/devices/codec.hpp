@@ -82,6 +82,24 @@ struct HandCommand {
   bool enable = false;
   std::uint8_t sync_counter = 1;
 };
+/// The gripper's TPDO: finger opening, grip force, its state (protocol::kGripState*).
+struct GripperStatus {
+  double width_m = 0;         ///< distance between the finger faces [m]
+  double finger_force_n = 0;  ///< grip force the fingers exert [N] (> 0 squeezing)
+  std::uint8_t state = protocol::kGripStateDisabled;
+  bool error = false;  ///< the device flags a fault (state kGripStateFault)
+  std::uint8_t sync_counter = 0;
+  std::int64_t t_ns = 0;
+};
+/// The gripper's RPDO: what the fingers do from the next SYNC on.
+struct GripperCommand {
+  std::uint8_t mode = protocol::kGripModeDisable;  ///< protocol::kGripMode*
+  bool fault_reset = false;                        ///< rising edge leaves the fault state
+  double target_width_m = 0;                       ///< position mode's width [m]
+  double force_limit_n = 0;                        ///< grasp force; position mode's force cap [N]
+  double speed_m_s = 0;                            ///< finger closing/opening speed [m/s]
+  std::uint8_t sync_counter = 1;
+};
 struct Emcy {
   std::uint16_t error_code = 0;  ///< CiA 301/402 error code, 0 = error reset
   std::uint8_t error_register = 0;
@@ -104,6 +122,9 @@ struct Emcy {
 [[nodiscard]] DecodeStatus decodeForce(const Frame& f, ForceRaw& out) noexcept;
 [[nodiscard]] DecodeStatus decodeHand(const Frame& f, HandSample& out) noexcept;
 [[nodiscard]] DecodeStatus decodeHandCommand(const Frame& f, HandCommand& out) noexcept;
+/// A set Error flag is carried in the sample, not rejected: the driver reports it as a fault.
+[[nodiscard]] DecodeStatus decodeGripper(const Frame& f, GripperStatus& out) noexcept;
+[[nodiscard]] DecodeStatus decodeGripperCommand(const Frame& f, GripperCommand& out) noexcept;
 
 // Encoders: write a complete frame; kOutOfRange leaves f unchanged.
 [[nodiscard]] EncodeStatus encodeSync(std::uint8_t counter, Frame& f) noexcept;
@@ -118,6 +139,8 @@ struct Emcy {
 [[nodiscard]] EncodeStatus encodeForce(const ForceRaw& s, Frame& f) noexcept;
 [[nodiscard]] EncodeStatus encodeHand(const HandSample& s, Frame& f) noexcept;
 [[nodiscard]] EncodeStatus encodeHandCommand(const HandCommand& c, Frame& f) noexcept;
+[[nodiscard]] EncodeStatus encodeGripper(const GripperStatus& s, Frame& f) noexcept;
+[[nodiscard]] EncodeStatus encodeGripperCommand(const GripperCommand& c, Frame& f) noexcept;
 
 /// CiA 402: the controlword that moves a drive with this statusword one step towards
 /// "operation enabled" (switch on disabled -> ready -> switched on -> enabled). A drive in fault

@@ -23,6 +23,7 @@ inline constexpr std::uint8_t kEncoderNodeBase = 0x10;    // joint j (0-based) -
 inline constexpr std::uint8_t kAmplifierNodeBase = 0x20;  // joint j -> 0x21 + j
 inline constexpr std::uint8_t kForceSensorNode = 0x30;
 inline constexpr std::uint8_t kHandControllerNode = 0x40;
+inline constexpr std::uint8_t kGripperNode = 0x50;
 
 inline constexpr std::uint32_t kFnEmcy = 0x080;  // EMCY = 0x080 + node (SYNC is 0x080 itself)
 inline constexpr std::uint32_t kFnTpdo1 = 0x180;
@@ -48,6 +49,8 @@ inline constexpr std::uint32_t kSyncId = 0x080;
 inline constexpr std::uint32_t kForceTpdoId = kFnTpdo1 + kForceSensorNode;
 inline constexpr std::uint32_t kHandTpdoId = kFnTpdo1 + kHandControllerNode;
 inline constexpr std::uint32_t kHandRpdoId = kFnRpdo1 + kHandControllerNode;
+inline constexpr std::uint32_t kGripperTpdoId = kFnTpdo1 + kGripperNode;
+inline constexpr std::uint32_t kGripperRpdoId = kFnRpdo1 + kGripperNode;
 [[nodiscard]] constexpr std::uint32_t emcyId(std::uint32_t node) {
   return kFnEmcy + node;
 }
@@ -80,6 +83,24 @@ inline constexpr std::uint8_t kNmtStopped = 0x04;
 inline constexpr std::uint8_t kNmtOperational = 0x05;
 inline constexpr std::uint8_t kNmtPreOperational = 0x7F;
 
+// ---- The servoed parallel gripper (paper Sec. VII): modes of its RPDO, states of its TPDO
+inline constexpr std::uint8_t kGripModeDisable = 0;  ///< drive off, fingers free
+inline constexpr std::uint8_t kGripModePosition =
+    1;                                             ///< move to TargetWidth at Speed, force capped
+inline constexpr std::uint8_t kGripModeGrasp = 2;  ///< close at Speed until ForceLimit is reached
+inline constexpr std::uint8_t kGripModeHold = 3;   ///< stop where the fingers are, keep the force
+inline constexpr std::uint8_t kGripStateDisabled = 0;
+inline constexpr std::uint8_t kGripStateAtWidth = 1;  ///< position mode, at the target width
+inline constexpr std::uint8_t kGripStateMoving = 2;   ///< fingers moving
+inline constexpr std::uint8_t kGripStateHolding = 3;  ///< stopped on an object at the force limit
+inline constexpr std::uint8_t kGripStateClosedEmpty =
+    4;                                                ///< fully closed, nothing between the fingers
+inline constexpr std::uint8_t kGripStateStopped = 5;  ///< hold mode: stopped where it was
+inline constexpr std::uint8_t kGripStateFault = 6;    ///< drive fault (its EMCY gives the code)
+inline constexpr double kGripperMaxWidthM = 0.1;      ///< finger opening range 0..100 mm
+inline constexpr double kGripperMaxForceN = 200.0;    ///< grip force range
+inline constexpr double kGripperMaxSpeedMS = 0.1;     ///< finger speed range [m/s]
+
 // ---- Signal and message descriptions
 struct Signal {
   const char* name;
@@ -101,6 +122,8 @@ enum class Kind : std::uint8_t {
   kForceTpdo,
   kHandTpdo,
   kHandRpdo,
+  kGripperTpdo,
+  kGripperRpdo,
   kEmcy,
   kHeartbeat
 };
@@ -191,6 +214,22 @@ inline constexpr Signal kHandRpdoSignals[] = {
     {"SyncCounter", 104, 8, false, 1.0, 0.0, 1.0, 240.0, ""},
 };
 
+inline constexpr Signal kGripperTpdoSignals[] = {
+    {"Width", 0, 16, false, 0.00001, 0.0, 0.0, kGripperMaxWidthM, "m"},
+    {"FingerForce", 16, 16, true, 0.01, 0.0, -327.68, 327.67, "N"},
+    {"State", 32, 4, false, 1.0, 0.0, 0.0, 6.0, ""},
+    {"Error", 36, 1, false, 1.0, 0.0, 0.0, 1.0, ""},
+    {"SyncCounter", 56, 8, false, 1.0, 0.0, 1.0, 240.0, ""},
+};
+inline constexpr Signal kGripperRpdoSignals[] = {
+    {"Mode", 0, 4, false, 1.0, 0.0, 0.0, 3.0, ""},
+    {"FaultReset", 4, 1, false, 1.0, 0.0, 0.0, 1.0, ""},
+    {"TargetWidth", 8, 16, false, 0.00001, 0.0, 0.0, kGripperMaxWidthM, "m"},
+    {"ForceLimit", 24, 16, false, 0.01, 0.0, 0.0, kGripperMaxForceN, "N"},
+    {"Speed", 40, 16, false, 0.00001, 0.0, 0.0, kGripperMaxSpeedMS, "m/s"},
+    {"SyncCounter", 56, 8, false, 1.0, 0.0, 1.0, 240.0, ""},
+};
+
 template <std::size_t N>
 constexpr std::uint8_t count(const Signal (&)[N]) {
   return static_cast<std::uint8_t>(N);
@@ -222,6 +261,8 @@ inline constexpr Message kMessages[] = {
     {"FTS_TPDO1", kForceTpdoId, 16, true, Kind::kForceTpdo, kCyclePeriodUs, 0, "FTS", GCMSC_CAN_SIGS(kForceSignals), -1},
     {"HC_TPDO1", kHandTpdoId, 16, true, Kind::kHandTpdo, kCyclePeriodUs, 0, "HC", GCMSC_CAN_SIGS(kHandTpdoSignals), -1},
     {"HC_RPDO1", kHandRpdoId, 16, true, Kind::kHandRpdo, kCyclePeriodUs, 0, "Master", GCMSC_CAN_SIGS(kHandRpdoSignals), -1},
+    {"GRIP_TPDO1", kGripperTpdoId, 8, true, Kind::kGripperTpdo, kCyclePeriodUs, 0, "GRIP", GCMSC_CAN_SIGS(kGripperTpdoSignals), -1},
+    {"GRIP_RPDO1", kGripperRpdoId, 8, true, Kind::kGripperRpdo, kCyclePeriodUs, 0, "Master", GCMSC_CAN_SIGS(kGripperRpdoSignals), -1},
     {"ENC1_EMCY", emcyId(encoderNode(0)), 8, true, Kind::kEmcy, 0, kEmcyInhibitUs, "ENC1", GCMSC_CAN_SIGS(kEmcySignals), 0},
     {"ENC2_EMCY", emcyId(encoderNode(1)), 8, true, Kind::kEmcy, 0, kEmcyInhibitUs, "ENC2", GCMSC_CAN_SIGS(kEmcySignals), 1},
     {"ENC3_EMCY", emcyId(encoderNode(2)), 8, true, Kind::kEmcy, 0, kEmcyInhibitUs, "ENC3", GCMSC_CAN_SIGS(kEmcySignals), 2},
@@ -236,6 +277,7 @@ inline constexpr Message kMessages[] = {
     {"AMP6_EMCY", emcyId(amplifierNode(5)), 8, true, Kind::kEmcy, 0, kEmcyInhibitUs, "AMP6", GCMSC_CAN_SIGS(kEmcySignals), 5},
     {"FTS_EMCY", emcyId(kForceSensorNode), 8, true, Kind::kEmcy, 0, kEmcyInhibitUs, "FTS", GCMSC_CAN_SIGS(kEmcySignals), -1},
     {"HC_EMCY", emcyId(kHandControllerNode), 8, true, Kind::kEmcy, 0, kEmcyInhibitUs, "HC", GCMSC_CAN_SIGS(kEmcySignals), -1},
+    {"GRIP_EMCY", emcyId(kGripperNode), 8, true, Kind::kEmcy, 0, kEmcyInhibitUs, "GRIP", GCMSC_CAN_SIGS(kEmcySignals), -1},
     {"ENC1_HB", heartbeatId(encoderNode(0)), 1, false, Kind::kHeartbeat, kHeartbeatPeriodUs, 0, "ENC1", GCMSC_CAN_SIGS(kHeartbeatSignals), 0},
     {"ENC2_HB", heartbeatId(encoderNode(1)), 1, false, Kind::kHeartbeat, kHeartbeatPeriodUs, 0, "ENC2", GCMSC_CAN_SIGS(kHeartbeatSignals), 1},
     {"ENC3_HB", heartbeatId(encoderNode(2)), 1, false, Kind::kHeartbeat, kHeartbeatPeriodUs, 0, "ENC3", GCMSC_CAN_SIGS(kHeartbeatSignals), 2},
@@ -250,6 +292,7 @@ inline constexpr Message kMessages[] = {
     {"AMP6_HB", heartbeatId(amplifierNode(5)), 1, false, Kind::kHeartbeat, kHeartbeatPeriodUs, 0, "AMP6", GCMSC_CAN_SIGS(kHeartbeatSignals), 5},
     {"FTS_HB", heartbeatId(kForceSensorNode), 1, false, Kind::kHeartbeat, kHeartbeatPeriodUs, 0, "FTS", GCMSC_CAN_SIGS(kHeartbeatSignals), -1},
     {"HC_HB", heartbeatId(kHandControllerNode), 1, false, Kind::kHeartbeat, kHeartbeatPeriodUs, 0, "HC", GCMSC_CAN_SIGS(kHeartbeatSignals), -1},
+    {"GRIP_HB", heartbeatId(kGripperNode), 1, false, Kind::kHeartbeat, kHeartbeatPeriodUs, 0, "GRIP", GCMSC_CAN_SIGS(kHeartbeatSignals), -1},
 };
 // clang-format on
 #undef GCMSC_CAN_SIGS
@@ -272,6 +315,8 @@ inline constexpr std::uint8_t kEncoderBus[kJoints] = {0, 0, 0, 1, 1, 1};
 inline constexpr std::uint8_t kAmplifierBus[kJoints] = {0, 0, 0, 1, 1, 1};
 inline constexpr std::uint8_t kForceSensorBus = 2;
 inline constexpr std::uint8_t kHandControllerBus = 2;
+/// The gripper sits at the wrist beside the F/T sensor: on their bus.
+inline constexpr std::uint8_t kGripperBus = 2;
 
 /// Which bus a message of the chosen layout travels on; -1 for SYNC and the master heartbeat
 /// (they travel on every bus).
@@ -282,6 +327,7 @@ inline constexpr std::uint8_t kHandControllerBus = 2;
       m.id == heartbeatId(kForceSensorNode))
     return kForceSensorBus;
   if (m.sender[0] == 'H' || m.id == kHandRpdoId) return kHandControllerBus;
+  if (m.sender[0] == 'G' || m.id == kGripperRpdoId) return kGripperBus;
   return -1;
 }
 
