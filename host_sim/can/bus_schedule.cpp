@@ -11,10 +11,10 @@ constexpr can::timing::Bitrates kClassicalRates{1000000, 1000000};
 
 bool isCyclicTpdo(Kind k) {
   return k == Kind::kEncoderTpdo || k == Kind::kAmpTpdo || k == Kind::kForceTpdo ||
-         k == Kind::kHandTpdo;
+         k == Kind::kHandTpdo || k == Kind::kGripperTpdo;
 }
 bool isRpdo(Kind k) {
-  return k == Kind::kAmpRpdo || k == Kind::kHandRpdo;
+  return k == Kind::kAmpRpdo || k == Kind::kHandRpdo || k == Kind::kGripperRpdo;
 }
 }  // namespace
 

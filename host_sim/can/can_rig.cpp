@@ -48,7 +48,9 @@ CanRig::CanRig(const can::ForceCalibration& cal) noexcept
                     &buses_[p::kHandControllerBus].port(kHandPort)},
       devices_(enc_ports_, amp_ports_, buses_[p::kForceSensorBus].port(kForcePort),
                buses_[p::kHandControllerBus].port(kHandPort), cal),
-      master_(master_ports_, cal, 0) {
+      gripper_emu_(buses_[p::kGripperBus].port(kGripperPort), kGripperStartWidthM),
+      master_(master_ports_, cal, 0),
+      gripper_(master_, 0) {
   static_assert(p::kBusCount == 3, "the rig wires the three-bus layout");
   setDeviceFilters(true);
 }
@@ -70,6 +72,8 @@ void CanRig::setDeviceFilters(bool on) noexcept {
   const std::uint32_t hc_ids[2] = {p::kSyncId, p::kHandRpdoId};
   (void)buses_[p::kForceSensorBus].port(kForcePort).setAcceptance(fts_ids, n1);
   (void)buses_[p::kHandControllerBus].port(kHandPort).setAcceptance(hc_ids, n2);
+  const std::uint32_t grip_ids[2] = {p::kSyncId, p::kGripperRpdoId};
+  (void)buses_[p::kGripperBus].port(kGripperPort).setAcceptance(grip_ids, n2);
 }
 
 SimBus& CanRig::bus(int b) noexcept {
@@ -90,8 +94,11 @@ void CanRig::runTo(std::int64_t t_ns) noexcept {
     // steps in between would find every RX queue empty and no heartbeat due.
     bool rx_pending = !skip_idle_;
     for (const SimPort* port : device_ports_) rx_pending = rx_pending || port->rxPending() > 0;
+    SimPort& grip_port = buses_[p::kGripperBus].port(kGripperPort);
+    rx_pending = rx_pending || grip_port.rxPending() > 0;
     if (!rx_pending) {
       std::int64_t wake = devices_.heartbeatDueNs();
+      if (gripper_emu_.heartbeatDueNs() < wake) wake = gripper_emu_.heartbeatDueNs();
       for (const auto& b : buses_) {
         const std::int64_t t = b.nextEventNs();
         if (t < wake) wake = t;
@@ -110,6 +117,7 @@ void CanRig::runTo(std::int64_t t_ns) noexcept {
     now_ = next;
     if (!skip_idle_) {
       devices_.step(now_, plant_);
+      gripper_emu_.step(now_, gripper_plant_);
     } else {
       // Only the nodes with a frame waiting or a heartbeat due: the others' steps do nothing
       // (same order among those stepped as in DeviceEmulators::step).
@@ -117,6 +125,8 @@ void CanRig::runTo(std::int64_t t_ns) noexcept {
         if (device_ports_[i]->rxPending() > 0 || devices_.heartbeatDueNs(i) <= now_)
           devices_.stepNode(i, now_, plant_);
       }
+      if (grip_port.rxPending() > 0 || gripper_emu_.heartbeatDueNs() <= now_)
+        gripper_emu_.step(now_, gripper_plant_);
     }
   }
 }
@@ -130,11 +140,13 @@ void CanRig::beginCycle(std::int64_t t_ns, const CanPlantState& plant) noexcept 
   runTo(t_ns + kSensorWindowNs);
   master_.poll(now_);
   faults_ = supervisor_.check(master_, now_);
+  gripper_faults_ = gripper_.check(now_);
 }
 
 void CanRig::endCycle(const can::AmplifierCommand (&amps)[6],
                       const can::HandCommand& hand) noexcept {
   master_.sendCommands(amps, hand);
+  gripper_.send();
   runTo(cycle_start_ + kPeriodNs);
 }
 

@@ -20,7 +20,9 @@
 #include <cstdint>
 
 #include "drivers/devices/can_master.hpp"
+#include "drivers/devices/gripper.hpp"
 #include "drivers/emu/devices.hpp"
+#include "drivers/emu/gripper.hpp"
 #include "host_sim/can/sim_bus.hpp"
 
 namespace gcmsc::hostsim {
@@ -37,8 +39,16 @@ class CanRig {
 
   /// SYNC at t_ns, run the buses and devices to t_ns + kSensorWindowNs, poll, supervise.
   void beginCycle(std::int64_t t_ns, const CanPlantState& plant) noexcept;
-  /// Send the commands of this cycle and run to the end of the cycle.
+  /// Send the commands of this cycle (and the gripper driver's command) and run to the end of
+  /// the cycle.
   void endCycle(const can::AmplifierCommand (&amps)[6], const can::HandCommand& hand) noexcept;
+  /// The gripper on bus 2 (port kGripperPort): its driver (command, status, faults), its
+  /// emulator, and what lies between its fingers. Without a command it stays disabled.
+  [[nodiscard]] can::GripperDriver& gripper() noexcept { return gripper_; }
+  [[nodiscard]] GripperEmu& gripperEmu() noexcept { return gripper_emu_; }
+  void setGripperPlant(const GripperPlant& g) noexcept { gripper_plant_ = g; }
+  /// The gripper driver's faults of this cycle (after beginCycle).
+  [[nodiscard]] std::uint32_t gripperFaults() const noexcept { return gripper_faults_; }
 
   [[nodiscard]] const can::CanMaster& master() const noexcept { return master_; }
   [[nodiscard]] const can::FaultSet& faults() const noexcept { return faults_; }
@@ -63,7 +73,11 @@ class CanRig {
   SimPort*
       device_ports_[DeviceEmulators::kNodes];  ///< every device's port (RX pending => step next)
   DeviceEmulators devices_;
+  GripperEmu gripper_emu_;
+  GripperPlant gripper_plant_;
   can::CanMaster master_;
+  can::GripperDriver gripper_;
+  std::uint32_t gripper_faults_ = 0;
   can::CanSupervisor supervisor_;
   can::FaultSet faults_;
   CanPlantState plant_;
@@ -78,5 +92,8 @@ class CanRig {
 [[nodiscard]] int amplifierPortOf(int joint) noexcept;
 inline constexpr int kForcePort = 1;
 inline constexpr int kHandPort = 2;
+inline constexpr int kGripperPort = 3;
+/// The gripper's opening when the rig starts [m].
+inline constexpr double kGripperStartWidthM = 0.07;
 
 }  // namespace gcmsc::hostsim

@@ -20,7 +20,10 @@ TEST(Schedule, ChosenLayoutIsAtMost70PercentAndMeetsTheBudget) {
   // Hand arithmetic for can0: SYNC (classical, 1 B) 65 us + 6 x 56.6 us TPDO + 3 x 52.6 us RPDO.
   EXPECT_EQ(lf.bus[0].cyclic_ns_per_cycle, 65000 + 6 * 56600 + 3 * 52600);
   EXPECT_EQ(lf.bus[0].frames_per_cycle, 10);
-  EXPECT_EQ(lf.bus[2].cyclic_ns_per_cycle, 65000 + 3 * 72600);
+  // can2: SYNC + F/T, HC TPDOs and HC RPDO (16 B FD, 72.6 us) + gripper TPDO and RPDO (8 B).
+  EXPECT_EQ(lf.bus[2].cyclic_ns_per_cycle, 65000 + 3 * 72600 + 2 * 56600);
+  EXPECT_EQ(lf.bus[2].frames_per_cycle, 6);
+  EXPECT_EQ(lf.bus[2].nodes, 3);
 }
 
 TEST(Schedule, RejectedAlternativesReallyDoNotFit) {
@@ -41,7 +44,8 @@ struct PhaseSink : FrameSink {
     const p::Message* m = p::findMessage(f.id);
     if (m == nullptr) return;
     const std::int64_t rel = f.timestamp_ns % CanRig::kPeriodNs;
-    if (m->kind == p::Kind::kAmpRpdo || m->kind == p::Kind::kHandRpdo) {
+    if (m->kind == p::Kind::kAmpRpdo || m->kind == p::Kind::kHandRpdo ||
+        m->kind == p::Kind::kGripperRpdo) {
       if (rel > command_end[bus]) command_end[bus] = rel;
     } else if (m->period_us == p::kCyclePeriodUs) {
       if (rel > sensor_end[bus]) sensor_end[bus] = rel;
