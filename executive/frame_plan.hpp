@@ -64,8 +64,9 @@ inline constexpr ArmPlan kUplink{
 
 /// gcmsc-board --can: SYNC at the frame start, the servo after a 450 us sensor window (the
 /// devices answer within it; host_sim's CanRig polls at 600 us), the Cartesian cycle right after
-/// it. The servo task's budget holds its socket calls (drain three buses, seven RPDOs) on an
-/// emulated Cortex-A53 including the kernel's CAN stack.
+/// it. The servo task's budget holds its socket calls (drain three buses, eight RPDOs: six
+/// amplifiers, the hand controller, the gripper) and the gripper command's step on an emulated
+/// Cortex-A53 including the kernel's CAN stack.
 struct CanArmPlan {
   TaskTiming sync, servo, cartesian, command, telemetry, housekeeping;
 };

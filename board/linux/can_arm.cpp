@@ -7,7 +7,9 @@ namespace gcmsc::board {
 namespace p = can::protocol;
 
 CanArm::CanArm() noexcept
-    : ports_{&buses_[0], &buses_[1], &buses_[2]}, master_(ports_, cardForceCalibration(), 0) {}
+    : ports_{&buses_[0], &buses_[1], &buses_[2]},
+      master_(ports_, cardForceCalibration(), 0),
+      gripper_(master_, 0) {}
 
 bool CanArm::open(const char* const (&ifnames)[p::kBusCount]) noexcept {
   for (int b = 0; b < p::kBusCount; ++b) {
@@ -38,6 +40,10 @@ const can::FaultSet& CanArm::sense(std::int64_t t_ns) noexcept {
     ++counters_.fault_cycles;
   }
   if (allEnabled()) ++counters_.enabled_cycles;
+  grip_faults_ = gripper_.check(t_ns);
+  (void)grip_cmd_.step(gripper_.status(), grip_faults_,
+                       static_cast<double>(p::kCyclePeriodUs) * 1e-6);
+  gripper_.command(grip_cmd_.output());
   return faults_;
 }
 
@@ -66,6 +72,7 @@ void CanArm::command(const JointVec<6>& tau, bool enable) noexcept {
   }
   can::HandCommand hand;  // no force reflection on the card's tasks yet: disabled, zero torques
   master_.sendCommands(amps, hand);
+  gripper_.send();
 }
 
 bool CanArm::allEnabled() const noexcept {

@@ -5,8 +5,12 @@
 //
 //   sync(t)            task "sync" at the frame start: SYNC k on every bus
 //   sense(t, faults)   task "servo" after the sensor window: drain, decode, supervise cycle k
-//   command(tau, on)   the same task: amplifier RPDOs (enable sequence or shutdown) and the
-//                      hand-controller RPDO, applied by the devices at SYNC k+1
+//   command(tau, on)   the same task: amplifier RPDOs (enable sequence or shutdown), the
+//                      hand-controller RPDO and the gripper RPDO, applied by the devices at
+//                      SYNC k+1
+//
+// The gripper command (executive/gripper_command.hpp) is stepped in sense() on the gripper's
+// status and faults of the cycle; its output is the gripper RPDO command() sends.
 //
 // Time given to the drivers is the protocol time of the SYNC schedule (frame number x 1 ms), not
 // the wall clock: on the card they are the same; when the frame is stretched (--frame-us under
@@ -18,6 +22,8 @@
 
 #include "core/arm/arm_model.hpp"
 #include "drivers/devices/can_master.hpp"
+#include "drivers/devices/gripper.hpp"
+#include "executive/gripper_command.hpp"
 #include "drivers/socketcan/socketcan_bus.hpp"
 
 namespace gcmsc::board {
@@ -63,6 +69,13 @@ class CanArm {
   /// True when no amplifier reports a fault and every one is disabled (safe-start check).
   [[nodiscard]] bool allDisabledNoFault() const noexcept;
 
+  /// Starts a gripper command (checked whole first; a bad request changes nothing).
+  [[nodiscard]] GripperRequestError startGripper(const GripperRequest& r) noexcept {
+    return grip_cmd_.start(r);
+  }
+  [[nodiscard]] const GripperCommand& gripperCommand() const noexcept { return grip_cmd_; }
+  [[nodiscard]] std::uint32_t gripperFaults() const noexcept { return grip_faults_; }
+
   [[nodiscard]] const can::CanMaster& master() const noexcept { return master_; }
   [[nodiscard]] const can::FaultSet& faults() const noexcept { return faults_; }
   [[nodiscard]] const CanArmCounters& counters() const noexcept { return counters_; }
@@ -78,6 +91,9 @@ class CanArm {
   can::CanMaster master_;
   can::CanSupervisor supervisor_;
   can::FaultSet faults_;
+  can::GripperDriver gripper_;
+  GripperCommand grip_cmd_;
+  std::uint32_t grip_faults_ = 0;
   CanArmCounters counters_;
   bool open_ = false;
 };

@@ -16,6 +16,10 @@ GripperEmu::GripperEmu(can::Bus& port, double width_m) noexcept
     : NodeEmu(port, p::kGripperNode),
       width_m_(std::fmax(0.0, std::fmin(p::kGripperMaxWidthM, width_m))) {}
 
+void GripperEmu::place(double width_m) noexcept {
+  width_m_ = std::fmax(0.0, std::fmin(p::kGripperMaxWidthM, width_m));
+}
+
 void GripperEmu::injectFault(std::uint16_t error_code) noexcept {
   state_ = p::kGripStateFault;
   force_n_ = 0;

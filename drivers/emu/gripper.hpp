@@ -35,6 +35,8 @@ class GripperEmu : public NodeEmu {
   void step(std::int64_t now_ns, const GripperPlant& plant) noexcept;
   /// Enters the fault state and sends an EMCY with this error code (e.g. 0x2310 overcurrent).
   void injectFault(std::uint16_t error_code) noexcept;
+  /// Puts the fingers at this opening (a simulated plant's start state) [m].
+  void place(double width_m) noexcept;
   [[nodiscard]] double width() const noexcept { return width_m_; }
   [[nodiscard]] double force() const noexcept { return force_n_; }
   [[nodiscard]] std::uint8_t state() const noexcept { return state_; }

@@ -4,8 +4,9 @@
 // The gripper of the common tool gets a palm pad and two fingers (ToolSpec::payload_xml): MuJoCo
 // bodies on slide joints along SENSOR y, coupled by a joint equality (one rack: both fingers move
 // the same amount, as a single-motor parallel gripper does), driven by a force-limited position
-// servo whose target ramps closed or open from start() (the [task] gripper action). The lug is a
-// fixed block in front of the gripper; palm, fingers and lug are MuJoCo contact geoms, so the
+// servo whose target ramps closed or open from start() (the [task] gripper action; on the CAN
+// path the gripper device drives it instead: driveFingers, its opening and grip force). The lug is
+// a fixed block in front of the gripper; palm, fingers and lug are MuJoCo contact geoms, so the
 // contact forces of a misaligned lug reach the wrist sensor through the fingers and the grasp
 // compliance. [scene] keys set the misalignment and the start state.
 //
@@ -170,6 +171,28 @@ class LugEnv : public TaskEnv {
   }
 
   void setGripper(const std::string& action) override { action_ = action; }
+  bool hasFingers() const override { return true; }
+  std::string gripperAction() const override { return action_; }
+  double fingerWidth() const override {
+    const double q = spec_.closed ? contactTravel() + spec_.squeeze_m : 0.0;
+    return 2.0 * (spec_.open_half_m - q);
+  }
+  void fingerLimits(double* open_m, double* force_n, double* speed_m_s) const override {
+    *open_m = 2.0 * spec_.open_half_m;
+    *force_n = spec_.force_max_n;
+    *speed_m_s = 2.0 * spec_.speed_m_s;  // both fingers move: the opening changes twice as fast
+  }
+  bool fingerObject(double* width_m) const override {
+    *width_m = 2.0 * spec_.half_width_m;  // the lug is always between the fingers
+    return true;
+  }
+  void driveFingers(double width_m, double force_n, bool enabled) override {
+    device_ = true;
+    device_on_ = enabled;
+    // The device's opening as each finger's travel, pressed in by force / kp where it grips:
+    // the finger servo then pushes with the device's grip force.
+    device_target_ = spec_.open_half_m - 0.5 * width_m + force_n / spec_.kp_n_m;
+  }
 
   void start(MujocoSim& sim) override {
     t0_ = sim.time();
@@ -180,7 +203,14 @@ class LugEnv : public TaskEnv {
 
   void applyForces(MujocoSim& sim) override {
     double f = 0.0;
-    if (driving_) {
+    if (device_) {
+      if (device_on_) {
+        const double q = sim.qpos()[adr_[0]];
+        const double v = sim.qvel()[dof_[0]];
+        f = std::clamp(spec_.kp_n_m * (device_target_ - q) - spec_.kd_ns_m * v, -spec_.force_max_n,
+                       spec_.force_max_n);
+      }
+    } else if (driving_) {
       const double ramp = spec_.speed_m_s * (sim.time() - t0_);
       if (action_ == "close") target_ = std::min(spec_.travel_max_m, q0_ + ramp);
       if (action_ == "open") target_ = std::max(0.0, q0_ - ramp);
@@ -206,6 +236,9 @@ class LugEnv : public TaskEnv {
   double held_[2] = {0.0, 0.0};
   double t0_ = 0.0, q0_ = 0.0, target_ = 0.0;
   bool driving_ = false;
+  bool device_ = false;     ///< the CAN gripper drives the fingers (driveFingers)
+  bool device_on_ = false;  ///< its drive is on
+  double device_target_ = 0.0;
 };
 
 }  // namespace

@@ -34,6 +34,34 @@ class TaskEnv {
   /// factory's EnvOptions::gripper until then). A world description (host_sim/sim/world.hpp)
   /// sets it per primitive; scenes without a gripper drive ignore it.
   virtual void setGripper(const std::string& action) { (void)action; }
+
+  /// The CAN gripper device (drivers/emu/gripper.hpp) drives this scene's fingers: false for a
+  /// scene without a finger drive (the gripper then closes or opens on nothing).
+  [[nodiscard]] virtual bool hasFingers() const { return false; }
+  /// The gripper action of the next primitive ("none", "close", "open"): what the runner
+  /// commands the gripper device to do at its start.
+  [[nodiscard]] virtual std::string gripperAction() const { return "none"; }
+  /// The fingers' opening at the scene's start [m] (the device starts there).
+  [[nodiscard]] virtual double fingerWidth() const { return 0.0; }
+  /// The fully open width of the fingers [m], the drive's force limit [N], its speed [m/s].
+  virtual void fingerLimits(double* open_m, double* force_n, double* speed_m_s) const {
+    *open_m = 0.0;
+    *force_n = 0.0;
+    *speed_m_s = 0.0;
+  }
+  /// What lies between the fingers: its width along the finger axis [m]; false: nothing.
+  [[nodiscard]] virtual bool fingerObject(double* width_m) const {
+    (void)width_m;
+    return false;
+  }
+  /// The gripper device's state of this servo cycle: its opening [m], the grip force it applies
+  /// [N], and whether its drive is on. The scene's finger servo follows it from then on (its own
+  /// close/open ramp is the --direct path's, which has no CAN gripper).
+  virtual void driveFingers(double width_m, double force_n, bool enabled) {
+    (void)width_m;
+    (void)force_n;
+    (void)enabled;
+  }
   /// False if the scene keeps world-fixed geometry in its run-time force laws, so that it
   /// cannot be built around an arm carried over from another scene (SimRunner
   /// RunOptions::start_q places the scene's world bodies relative to the arm's T6 there).

@@ -24,6 +24,16 @@ class AnchoredEnv final : public TaskEnv {
   void hold(MujocoSim& sim) override { in_->hold(sim); }
   void start(MujocoSim& sim) override { in_->start(sim); }
   void setGripper(const std::string& action) override { in_->setGripper(action); }
+  bool hasFingers() const override { return in_->hasFingers(); }
+  std::string gripperAction() const override { return in_->gripperAction(); }
+  double fingerWidth() const override { return in_->fingerWidth(); }
+  void fingerLimits(double* open_m, double* force_n, double* speed_m_s) const override {
+    in_->fingerLimits(open_m, force_n, speed_m_s);
+  }
+  bool fingerObject(double* width_m) const override { return in_->fingerObject(width_m); }
+  void driveFingers(double width_m, double force_n, bool enabled) override {
+    in_->driveFingers(width_m, force_n, enabled);
+  }
   bool placeableAtArm() const override { return in_->placeableAtArm(); }
   double settleSeconds() const override { return in_->settleSeconds(); }
   void applyForces(MujocoSim& sim) override { in_->applyForces(sim); }

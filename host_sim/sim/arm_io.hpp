@@ -51,6 +51,8 @@ class ArmIo {
   [[nodiscard]] virtual std::uint32_t busCycles() const = 0;
   /// Closes the candump log; the frames written to it.
   virtual unsigned long closeLog() = 0;
+  /// The CAN rig (its gripper device); nullptr on the direct path.
+  [[nodiscard]] virtual hostsim::CanRig* rig() { return nullptr; }
 };
 
 /// The direct path on plant.

@@ -86,6 +86,7 @@ class CanArmIo final : public ArmIo {
 
   const can::FaultSet& busFaults() const override { return rig_.faults(); }
   std::uint32_t busCycles() const override { return cycles_; }
+  hostsim::CanRig* rig() override { return &rig_; }
 
   unsigned long closeLog() override {
     rig_.setSink(nullptr);

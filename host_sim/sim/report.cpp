@@ -60,7 +60,16 @@ std::string resultJson(const std::string& task_name, const std::string& env, con
       toString(s.nearest_monitor), s.nearest_ratio, static_cast<unsigned>(s.conditions_met),
       s.window_full ? "true" : "false", r.cycles, r.sim_s, r.wall_s,
       r.wall_s > 0 ? r.sim_s / r.wall_s : 0.0);
-  return b;
+  std::string json = b;
+  if (!r.gripper_result.empty()) {  // a gripper command ran: its result before the closing brace
+    char g[160];
+    std::snprintf(g, sizeof g,
+                  ",\n  \"gripper\": \"%s\",\n  \"gripper_width_mm\": %.3f,\n"
+                  "  \"gripper_force_n\": %.3f",
+                  r.gripper_result.c_str(), r.gripper_width_mm, r.gripper_force_n);
+    json.insert(json.size() - 3, g);
+  }
+  return json;
 }
 
 void writeResult(const std::string& dir, const std::string& json) {

@@ -7,6 +7,7 @@
 #include "core/arm/kinematics.hpp"
 #include "core/geometry/geometry.hpp"
 #include "executive/primitive_stop.hpp"
+#include "host_sim/can/can_rig.hpp"
 #include "host_sim/sim/runner_impl.hpp"
 
 namespace gcmsc::sim {
@@ -53,6 +54,7 @@ ValidationError SimRunner::Impl::start(const GcmscParams& p_in) {
   biased = true;
   rr.started = true;
   env->start(plant->sim());
+  startGripper();
   period = params.system.cartesianPeriod;
   ticks_per_cycle = std::max(1, static_cast<int>(std::lround(period / kServoPeriod)));
   stats.begin(rr, period);
@@ -167,9 +169,42 @@ void SimRunner::Impl::actuate(const Sample& smp) {
   JointVec<6> tau;
   (void)servo->step(smp.q, tau);
   const JointVec<6> applied = io->command(tau);
+  gripperTick();
   if (opt.on_tick) opt.on_tick(*plant, plant->time());
   fault = plant->tick(applied);
   ++tick;
+}
+
+// The scene's gripper action as a gripper command on the CAN gripper (close: grasp at the finger
+// drive's force; open: to the fully open width), from the primitive's start.
+void SimRunner::Impl::startGripper() {
+  if (!grip_fitted) return;
+  const std::string action = env->gripperAction();
+  if (action != "close" && action != "open") return;
+  board::GripperRequest r;
+  double open_m = 0.0;
+  env->fingerLimits(&open_m, &r.force_limit_n, &r.speed_m_s);
+  r.op = action == "close" ? board::GripperOp::kClose : board::GripperOp::kOpen;
+  r.width_m = action == "open" ? open_m : 0.0;
+  r.timeout_s = 30.0;
+  grip.abort();         // a command still running from the last primitive ends here
+  (void)grip.start(r);  // the scene's limits are within the device's ranges
+}
+
+// One servo cycle of the gripper: what is between the fingers, the command's step on the
+// device's status and faults, its RPDO for the next cycle, the fingers following the device.
+void SimRunner::Impl::gripperTick() {
+  if (!grip_fitted) return;
+  hostsim::CanRig& r = *io->rig();
+  hostsim::GripperPlant gp;
+  gp.object = env->fingerObject(&gp.object_width_m);
+  r.setGripperPlant(gp);
+  (void)grip.step(r.gripper().status(), r.gripperFaults(), kServoPeriod);
+  r.gripper().command(grip.output());
+  const hostsim::GripperEmu& e = r.gripperEmu();
+  const bool on =
+      e.state() != can::protocol::kGripStateDisabled && e.state() != can::protocol::kGripStateFault;
+  env->driveFingers(e.width(), e.force(), on);
 }
 
 RunResult SimRunner::Impl::finish() {
@@ -182,6 +217,12 @@ RunResult SimRunner::Impl::finish() {
   rr.t_end_s = rr.status.time;
   rr.trdel_p_mm = rr.status.trDel.translation().norm() * 1000.0;
   rr.trdel_angle_deg = equivalentAxisAngle(rr.status.trDel.linear()).angle * kRadToDeg;
+  if (grip.result() != board::GripperResult::kNone) {
+    rr.gripper_result = board::toString(grip.result());
+    const bool ended = !grip.running();
+    rr.gripper_width_mm = 1000.0 * (ended ? grip.finalWidth() : io->rig()->gripperEmu().width());
+    rr.gripper_force_n = ended ? grip.finalForce() : io->rig()->gripperEmu().force();
+  }
   if (fault != SimFault::kNone) {
     rr.result = "sim_diverged";
     rr.error = std::string(simFaultName(fault)) + ": " + plant->lastMessage();

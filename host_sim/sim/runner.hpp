@@ -84,6 +84,9 @@ struct RunResult {
   std::string exec_state = "init";   ///< the executive's state at the end (idle, running, ...)
   std::string stop_cause = "none";   ///< the executive's latched stop cause (bus_off, ...)
   std::uint64_t stop_frame = 0;      ///< executive frames run when the primitive ended (0: none)
+  std::string gripper_result;        ///< the last gripper command's result ("": none ran)
+  double gripper_width_mm = 0.0;     ///< its final opening
+  double gripper_force_n = 0.0;      ///< its final grip force
 };
 
 /// The simulated arm of gcmsc-sim, stepped one servo period (1 ms) at a time: the scene, the

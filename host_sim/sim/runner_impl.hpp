@@ -13,6 +13,7 @@
 #include "core/servo/joint_servo.hpp"
 #include "executive/driver_faults.hpp"
 #include "executive/executive.hpp"
+#include "executive/gripper_command.hpp"
 #include "host_sim/sim/arm_io.hpp"
 #include "host_sim/sim/run_stats.hpp"
 #include "host_sim/sim/runner.hpp"
@@ -61,6 +62,10 @@ struct SimRunner::Impl {
   double next_progress = 0.0;
   std::uint64_t tick = 0;
   bool timed_out = false;
+  /// The gripper command of the scene's gripper action (CAN path, a scene with fingers): the
+  /// executive's GripperCommand on the rig's gripper device, which drives the fingers.
+  board::GripperCommand grip;
+  bool grip_fitted = false;
   bool cycle = false;  ///< the last tick() ran a Cartesian cycle
   /// The tick in which a primitive ended stopped after its sensing (runTask ends there); the
   /// next step() or start() completes it (servo, bus cycle, plant step) with this sample.
@@ -122,6 +127,8 @@ struct SimRunner::Impl {
   ValidationError start(const GcmscParams& p);
   void step();
   void actuate(const Sample& smp);
+  void startGripper();
+  void gripperTick();
   void completePending() {
     if (!pending) return;
     pending = false;

@@ -7,6 +7,7 @@
 #include "host_sim/envs/envs.hpp"
 #include "host_sim/sim/anchored_env.hpp"
 #include "executive/frame_plan.hpp"
+#include "host_sim/can/can_rig.hpp"
 #include "host_sim/sim/runner_impl.hpp"
 
 namespace gcmsc::sim {
@@ -95,6 +96,9 @@ bool SimRunner::Impl::connectArm() {
     (void)io->command(JointVec<6>::Zero());
   }
   if (!ready) return failOnCanFault("CAN: the devices did not become ready (", ")");
+  // A scene with fingers: the CAN gripper drives them, starting at the scene's opening.
+  grip_fitted = env->hasFingers() && io->rig() != nullptr;
+  if (grip_fitted) io->rig()->gripperEmu().place(env->fingerWidth());
   return true;
 }
 
