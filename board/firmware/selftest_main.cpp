@@ -2,7 +2,8 @@
 // and tools/wcet. Reports over semihosting; the exit code is the verdict:
 //   0 pass, 1 kinematics differ from the host's, 2 executive misbehaved, 3 assert, 4 fault,
 //   5 the CAN part failed (the CAN stage, can_selftest.cpp: drivers through the loopback CAN port),
-//   6 the door part failed (the door stage, door_selftest.cpp: recorded host_sim door inputs).
+//   6 the door part failed (the door stage, door_selftest.cpp: recorded host_sim door inputs),
+//   7 the gripper part failed (gripper_selftest.cpp: the gripper command through the loopback).
 // Kinematics stage: core's forward kinematics and Jacobian against values the host build computed.
 // Executive stage: the cyclic executive on the SysTick tick for kFrames 1 ms frames with the servo
 // task
@@ -15,7 +16,7 @@
 // stage can fail; "canmute" silences one amplifier emulator, to show the CAN stage (through the
 // loopback) can fail; "doorgain" changes one force gain by 1 %, "doortau" moves one expected servo
 // torque by 1e-5 N m, to show the door stage (recorded door inputs: q_cmd and servo torques) can
-// fail.
+// fail; "gripfault" leaves out the gripper stage's injected fault, to show that stage can fail.
 #include <cstring>
 
 #include "executive/executive.hpp"
@@ -23,6 +24,7 @@
 #include "executive/primitive_stop.hpp"
 #include "executive/safety_latch.hpp"
 #include "board/firmware/can_selftest.hpp"
+#include "board/firmware/gripper_selftest.hpp"
 #include "board/firmware/door_selftest.hpp"
 #include "board/firmware/emergency.hpp"
 #include "executive/scenario.hpp"
@@ -312,6 +314,8 @@ int main() {
   if (can_rc != 0) return can_rc;
   const int door_rc = runDoorSelfTest(has(cmdline, "doorgain"), has(cmdline, "doortau"));
   if (door_rc != 0) return door_rc;
+  const int grip_rc = runGripperSelfTest(has(cmdline, "gripfault"));
+  if (grip_rc != 0) return grip_rc;
   semihost::write("self-test: PASS\n");
   return 0;
 }

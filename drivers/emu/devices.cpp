@@ -44,6 +44,14 @@ void NodeEmu::send(const Frame& f) noexcept {
   (void)port_->send(f);  // a full queue is what a real node would see too; nothing to do
 }
 
+void NodeEmu::sendEmcy(std::uint16_t code) noexcept {
+  can::Emcy e;
+  e.error_code = code;
+  e.error_register = code != 0 ? 0x01 : 0x00;
+  Frame out;
+  if (can::encodeEmcy(node_, e, out) == can::EncodeStatus::kOk) send(out);
+}
+
 // ---------------------------------------------------------------- EncoderEmu
 EncoderEmu::EncoderEmu(can::Bus& port, int joint) noexcept
     : NodeEmu(port, p::encoderNode(joint)), joint_(joint) {}
@@ -154,11 +162,7 @@ void AmplifierEmu::step(std::int64_t now_ns, const CanPlantState&) noexcept {
       applied_nm_ = 0;
     }
     if (emcy_pending_) {
-      can::Emcy e;
-      e.error_code = pending_emcy_;
-      e.error_register = pending_emcy_ != 0 ? 0x01 : 0x00;
-      Frame out;
-      if (can::encodeEmcy(node_, e, out) == can::EncodeStatus::kOk) send(out);
+      sendEmcy(pending_emcy_);
       emcy_pending_ = false;
     }
     can::AmplifierStatus s;

@@ -56,6 +56,8 @@ class NodeEmu {
   void heartbeat(std::int64_t now_ns) noexcept;
   [[nodiscard]] std::uint8_t pdoCounter(std::uint8_t sync) const noexcept;
   void send(const can::Frame& f) noexcept;
+  /// An EMCY with this error code (error register 1, or 0 for the 0x0000 error reset).
+  void sendEmcy(std::uint16_t code) noexcept;
   can::Bus* port_;
   std::uint32_t node_;
   std::int64_t next_hb_ns_ = 0;

@@ -90,11 +90,7 @@ void GripperEmu::step(std::int64_t now_ns, const GripperPlant& plant) noexcept {
     ++syncs_;
     servo(plant);
     if (emcy_pending_) {
-      can::Emcy e;
-      e.error_code = pending_emcy_;
-      e.error_register = pending_emcy_ != 0 ? 0x01 : 0x00;
-      Frame out;
-      if (can::encodeEmcy(node_, e, out) == can::EncodeStatus::kOk) send(out);
+      sendEmcy(pending_emcy_);
       emcy_pending_ = false;
     }
     can::GripperStatus s;

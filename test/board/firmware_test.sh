@@ -18,6 +18,10 @@
 #                    of the host build of core's
 #   "doorgain"    -> 6 (one force gain 1 % off: the comparison can fail)
 #   "doortau"     -> 6 (one expected servo torque moved by 1e-5 N m: the torque check can fail)
+#   plain run, gripper -> "gripper: ok": the gripper command on its driver through the loopback,
+#                    the gripper emulator at the far end: closed_on_object at 30 mm and 20 N, and
+#                    an injected EMCY 0x2310 ends a close with gripper_fault and a hold
+#   "gripfault"   -> 7 (no fault injected: the fault check can fail)
 # Prints "N passed, N failed".
 set -u
 elf=${GCMSC_BUILD:-build}/cortex-m7/bin/gcmsc-fw-selftest.elf
@@ -35,11 +39,12 @@ check() {  # name, expected rc, grep pattern, qemu -append text[, second pattern
 }
 if [ ! -f "$elf" ]; then echo "no $elf (run make firmware)"; echo "0 passed, 1 failed"; exit 1; fi
 file "$elf" | grep -q 'ARM, EABI5' || { echo "$elf is not an ARM ELF"; echo "0 passed, 1 failed"; exit 1; }
-check selftest 0 'self-test: PASS' "" 'door: ok'
+check selftest 0 'self-test: PASS' "" 'gripper: ok'
 check perturbed-expectation 1 'kinematics: FAIL' "perturb"
 check planted-deadline-miss 2 'deadline missed by task 1' "miss" 'primitive: deadline_missed after 50 '
 check planted-can-mute 5 'can: FAIL' "canmute" 'amplifiers enabled at frame 0,'
 check planted-door-gain 6 'door: FAIL' "doorgain"
 check planted-door-torque 6 'door: FAIL' "doortau" 'servo torques differ from cycle 150'
+check planted-gripper-no-fault 7 'gripper: FAIL' "gripfault" 'closed_on_object at 30.00 mm'
 echo "$pass passed, $fail failed"
 [ "$fail" = 0 ]

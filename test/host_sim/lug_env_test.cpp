@@ -9,6 +9,7 @@
 #include "host_sim/envs/envs.hpp"
 #include "host_sim/sim/runner.hpp"
 #include "host_sim/taskfile/taskfile.hpp"
+#include "host_sim/can/can_rig.hpp"
 #include "test/host_sim/paper_task.hpp"
 
 namespace gcmsc::sim {
@@ -122,3 +123,44 @@ TEST(LugScene, RejectsBadSceneValues) {
 
 }  // namespace
 }  // namespace gcmsc::sim
+
+// The grasp's gripper action goes through the CAN gripper device: the executive's gripper
+// command closes it on the 30 mm lug at the finger drive's 20 N; the direct path has no CAN
+// gripper (the scene's own ramp) and reports none.
+TEST(LugCanGripper, TheGraspClosesTheCanGripperOnTheLugAndTheUngraspOpensIt) {
+  const RunResult g = runPaper("compliant_grasp", 0.010);
+  ASSERT_TRUE(g.started) << g.error;
+  EXPECT_EQ(g.result, "end_conditions_met");
+  EXPECT_EQ(g.gripper_result, "closed_on_object");
+  EXPECT_NEAR(g.gripper_width_mm, 30.0, 0.01);
+  EXPECT_NEAR(g.gripper_force_n, 20.0, 0.01);
+  const RunResult u = runPaper("compliant_ungrasp", 0.010);
+  ASSERT_TRUE(u.started) << u.error;
+  EXPECT_EQ(u.gripper_result, "reached_width");
+  EXPECT_NEAR(u.gripper_width_mm, 70.0, 0.2);
+  RunOptions o;
+  o.direct = true;
+  const RunResult d = runTask(paperTask("compliant_grasp"), o);
+  EXPECT_EQ(d.result, "end_conditions_met");
+  EXPECT_EQ(d.gripper_result, "");
+}
+
+// A gripper fault mid-close (EMCY 0x2310, the drive switches off) ends the gripper command with
+// gripper_fault and a hold; it is the gripper's fault, not the arm's: no arm CAN fault is reported.
+TEST(LugCanGripper, AGripperFaultEndsTheGripperCommandNotTheArmsBusHealth) {
+  RunOptions o;
+  bool injected = false;
+  o.on_can_tick = [&](hostsim::CanRig& rig, double t) {
+    if (t >= 1.5 && !injected) {
+      injected = true;
+      rig.gripperEmu().injectFault(0x2310);
+    }
+  };
+  const RunResult r = runTask(paperTask("compliant_grasp"), o);
+  ASSERT_TRUE(r.started) << r.error;
+  EXPECT_TRUE(injected);
+  EXPECT_EQ(r.gripper_result, "gripper_fault");
+  EXPECT_GT(r.gripper_width_mm, 31.0);  // stopped before the lug
+  EXPECT_EQ(r.gripper_force_n, 0.0);
+  EXPECT_EQ(r.can_fault, "");
+}
