@@ -1,6 +1,7 @@
 // The whole simulated CAN side of host_sim in one object: the three buses of the layout, the
-// controller's CanMaster and CanSupervisor on port 0 of each bus, and the fourteen device
-// emulators on their own ports. gcmsc-sim (host_sim/plant) drives it once per servo cycle:
+// controller's CanMaster and CanSupervisor on port 0 of each bus, the fourteen device
+// emulators on their own ports, and the gripper's emulator and driver (bus 2, kGripperPort).
+// gcmsc-sim (host_sim/plant) drives it once per servo cycle:
 //
 //   rig.beginCycle(t, plant_state);          // SYNC, devices sample and answer, master polls
 //   const auto& m = rig.master();            // encoder, amplifier, F/T, HC samples for cycle k

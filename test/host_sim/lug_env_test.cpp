@@ -121,9 +121,6 @@ TEST(LugScene, RejectsBadSceneValues) {
   EXPECT_NE(makeEnv("grapple_lug", o, &err), nullptr) << err;
 }
 
-}  // namespace
-}  // namespace gcmsc::sim
-
 // The grasp's gripper action goes through the CAN gripper device: the executive's gripper
 // command closes it on the 30 mm lug at the finger drive's 20 N; the direct path has no CAN
 // gripper (the scene's own ramp) and reports none.
@@ -164,3 +161,5 @@ TEST(LugCanGripper, AGripperFaultEndsTheGripperCommandNotTheArmsBusHealth) {
   EXPECT_EQ(r.gripper_force_n, 0.0);
   EXPECT_EQ(r.can_fault, "");
 }
+}  // namespace
+}  // namespace gcmsc::sim
