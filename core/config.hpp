@@ -20,6 +20,10 @@ inline constexpr double kMonitorSamplePeriodS = 0.200;
 /// Longest termination-condition window (testTime) the static ring buffer holds.
 inline constexpr std::size_t kMaxMonitorWindowSamples = 64;  // 12.8 s at 200 ms
 
+/// Most obstacles the virtual force field holds (FieldParams::obstacles). Six keeps an
+/// obstacle's index a valid ValidationError element index on the uplink (0..5).
+inline constexpr std::size_t kMaxFieldObstacles = 6;
+
 static_assert(kArmJoints <= kMaxArmJoints, "arm larger than the configured maximum");
 
 }  // namespace gcmsc::config

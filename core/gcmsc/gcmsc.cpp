@@ -13,6 +13,7 @@
 #include "core/arm/puma560_ik.hpp"
 #include "core/gcmsc/dither.hpp"
 #include "core/gcmsc/force_control.hpp"
+#include "core/gcmsc/force_field.hpp"
 #include "core/gcmsc/hand_controller.hpp"
 #include "core/gcmsc/joint_sensor.hpp"
 #include "core/gcmsc/springs.hpp"
@@ -113,6 +114,9 @@ void Gcmsc::armState(const JointArg<6>& q_now, const StartPoses& poses) {
   for (int i = 0; i < 4; ++i) spring_rate(i) = -std::log(1.0 - p.springs.springGains(i)) / tp;
   s.spring_frac = springFractions(spring_rate, s.dt);
   s.joint_rate = p.jointSensor.jointSensorGain / tp;
+  s.field_rate = p.field.fieldGain / tp;
+  s.field_frames.world_from_base = p.system.trBase;
+  s.field_frames.nom0_from_base = (poses.trTnInit * p.trajectory.trNom).inverse(Eigen::Isometry);
   s.trTool_inv = poses.trTool_inv;
   s.trTnInit = poses.trTnInit;
   s.trTnDestAbs = poses.dest;
@@ -163,6 +167,7 @@ struct Gcmsc::Cycle {
   Mat3 r_world_tn;             ///< TN orientation w.r.t. WORLD
   ForceControlOut fc;
   JointSensorOut js;
+  FieldOut field;
   Jacobian<6> j_hc;  ///< hand-controller Jacobian (teleoperation only)
   Transform grip = Transform::Identity();
   Mat3 r_world_teleop;
@@ -272,6 +277,7 @@ void Gcmsc::fuseSources(const GcmscInputs& in, Cycle& c) {
                 c.tn.linear(), p.trajectory.trNom, dt, p.fusion.jointSensor, c.js);
     if (p.fusion.jointSensor) d_sum -= c.js.d_nom;
   }
+  if (p.fusion.field || p.field.fieldMonitor) fieldMotion(c, d_sum);
   c.del = s.trDel;
   if (!d_sum.isZero(0.0)) premultiply(d_sum, c.del);
   if (p.fusion.springs) applySprings(p.springs, s.spring_frac, dt, c.del);  // eq. 8
@@ -299,6 +305,18 @@ void Gcmsc::teleopMotion(const GcmscInputs& in, Cycle& c, Vec6& d_sum) {
   s.hand_prev_valid = true;
 }
 
+// Virtual force field: the tool's distances to the obstacles at the measured pose and (when the
+// field is on) its push, entered with a minus sign like the joint sensor's.
+void Gcmsc::fieldMotion(Cycle& c, Vec6& d_sum) {
+  GcmscState& s = state_;
+  const GcmscParams& p = params_;
+  forceField(p.field, s.field_frames, c.tn, p.trajectory.trNom, s.field_rate, s.dt, p.fusion.field,
+             c.field);
+  if (p.fusion.field) d_sum -= c.field.d_nom;
+  status_.obstacle_distance = c.field.nearest;
+  status_.field_vel = c.field.dx_base / s.dt;
+}
+
 // Threshold monitors on the updated trDel and this cycle's contact wrench; trDel is kept.
 // False when one fired (this cycle's setpoint is not sent: the arm holds the last one).
 bool Gcmsc::applyThresholdMonitors(Cycle& c) {
@@ -307,7 +325,8 @@ bool Gcmsc::applyThresholdMonitors(Cycle& c) {
   // The equivalent angle costs a quaternion and an atan2: only when something uses it.
   c.at_sample = status_.segment == GcmscSegment::kEnding && c.seg_t >= s.next_sample - kTimeEps;
   c.monitored = monitoredValues(c.del, c.fc.contact_force, p.monitor.orientMonitor || c.at_sample);
-  const MonitorVerdict v = thresholdMonitors(p.monitor, c.monitored, c.js.nearest);
+  MonitorVerdict v = thresholdMonitors(p.monitor, c.monitored, c.js.nearest);
+  fieldMonitor(p.field, c.field, v);
   status_.nearest_monitor = v.nearest;
   status_.nearest_ratio = v.nearest_ratio;
   s.trDel = c.del;

@@ -71,6 +71,10 @@ struct GcmscStatus {
   /// Termination conditions currently satisfied (select_bit), valid once the window is full.
   std::uint8_t conditions_met = 0;
   bool window_full = false;
+  /// Virtual force field (when on or monitored): the tool's nearest distance to an obstacle
+  /// [m] (1e6 when none is computed) and the field's push this cycle, in BASE [m/s].
+  double obstacle_distance = 1e6;
+  Vec3 field_vel = Vec3::Zero();
 };
 
 struct GcmscState;  // defined in gcmsc_state.hpp (internal)
@@ -122,6 +126,7 @@ class Gcmsc {
   void measure(const GcmscInputs& in, Cycle& c, GcmscOutputs& out);
   void fuseSources(const GcmscInputs& in, Cycle& c);
   void teleopMotion(const GcmscInputs& in, Cycle& c, Vec6& d_sum);
+  void fieldMotion(Cycle& c, Vec6& d_sum);
   [[nodiscard]] bool applyThresholdMonitors(Cycle& c);
   [[nodiscard]] bool commandJoints(const Cycle& c, GcmscOutputs& out);
   void stepSegment(const Cycle& c);

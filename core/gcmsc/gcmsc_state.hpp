@@ -5,6 +5,7 @@
 
 #include "core/arm/arm_model.hpp"
 #include "core/eigen.hpp"
+#include "core/gcmsc/force_field.hpp"
 #include "core/gcmsc/kinematics_cache.hpp"
 #include "core/gcmsc/monitors.hpp"
 #include "core/gcmsc/params.hpp"
@@ -18,6 +19,8 @@ struct GcmscState {
   Vec6 force_rate = Vec6::Zero();   ///< forceGains / 0.01 s
   Vec4 spring_frac = Vec4::Zero();  ///< per-cycle fraction 1 - exp(-rate dt)
   Vec6 joint_rate = Vec6::Zero();   ///< jointSensorGain / 0.01 s
+  double field_rate = 0.0;          ///< fieldGain / 0.01 s [m^2/s]
+  FieldFrames field_frames;         ///< obstacle frames from BASE
   Transform trTool_inv = Transform::Identity();
   Transform trTnInit = Transform::Identity();
   Transform trTnDestAbs = Transform::Identity();

@@ -57,6 +57,17 @@ GCMSC_ENUM_NAMES(DitherWave, GCMSC_DITHER_WAVES)
 enum class TeleMode : std::uint8_t { GCMSC_TELE_MODES(GCMSC_ENUMERATOR) };
 GCMSC_ENUM_NAMES(TeleMode, GCMSC_TELE_MODES)
 
+/// Obstacle shapes of the virtual force field: a ball, a box (axis-aligned in its frame), a
+/// half-space (everything behind a plane).
+#define GCMSC_OBSTACLE_SHAPES(X) X(kSphere, "sphere") X(kBox, "box") X(kPlane, "plane")
+enum class ObstacleShape : std::uint8_t { GCMSC_OBSTACLE_SHAPES(GCMSC_ENUMERATOR) };
+GCMSC_ENUM_NAMES(ObstacleShape, GCMSC_OBSTACLE_SHAPES)
+/// The frame an obstacle is declared in: WORLD, or NOM as it stands at start() (trTnInit trNom,
+/// fixed for the motion: obstacles placed relative to where the task begins).
+#define GCMSC_OBSTACLE_FRAMES(X) X(kWorld, "world") X(kNom, "nom")
+enum class ObstacleFrame : std::uint8_t { GCMSC_OBSTACLE_FRAMES(GCMSC_ENUMERATOR) };
+GCMSC_ENUM_NAMES(ObstacleFrame, GCMSC_OBSTACLE_FRAMES)
+
 /// Termination-condition bits of MonitorParams::select, in the order the paper lists them (V).
 namespace select_bit {
 inline constexpr std::uint8_t kEndTransErr = 1u << 0;
@@ -103,6 +114,8 @@ struct FusionParams {
   bool teleop = false;
   bool jointSensor = false;
   bool springs = false;
+  bool field =
+      false;  ///< virtual force field around obstacles (FieldParams; not in the paper's tasks)
 };
 
 struct MassProp {
@@ -166,6 +179,31 @@ struct SpringParams {
   Vec4 maxSpringVel = Vec4::Zero();  ///< [m/s] x3, [rad/s]
 };
 
+/// One obstacle of the virtual force field (static: its pose and size do not change).
+struct Obstacle {
+  ObstacleShape shape = ObstacleShape::kSphere;
+  ObstacleFrame frame = ObstacleFrame::kWorld;
+  Vec3 center = Vec3::Zero();    ///< sphere or box centre, or a point of the plane, in frame [m]
+  double radius = 0.0;           ///< sphere [m], >= 0
+  Vec3 halfSize = Vec3::Zero();  ///< box half extents along the frame's axes [m], >= 0
+  Vec3 normal = Vec3::UnitZ();   ///< plane: towards the free side, in frame (any length > 0)
+};
+
+/// Virtual force field (paper Sec. I: "keep the robot away from joint limits and objects"; the
+/// joint sensor of IV.E is its model, force_field.hpp the law). The tool is the sphere of
+/// toolRadius about toolPoint (in TN); its distance to each obstacle's surface is rho.
+struct FieldParams {
+  std::uint8_t count = 0;  ///< obstacles in use, 0 .. config::kMaxFieldObstacles
+  std::array<Obstacle, config::kMaxFieldObstacles> obstacles{};
+  Vec3 toolPoint = Vec3::Zero();    ///< the tool sphere's centre in TN [m]
+  double toolRadius = 0.0;          ///< [m], >= 0
+  double fieldGain = 0.0;           ///< K [m^2 per paper-sample], >= 0
+  double maxFieldVel = 0.0;         ///< largest speed of the field's motion [m/s], >= 0
+  double influenceDistance = 0.05;  ///< rho0: the field acts where rho < rho0 [m], > 0
+  bool fieldMonitor = false;        ///< stop with kObstacleDistance when rho < safetyDistance
+  double safetyDistance = 0.01;     ///< [m], >= 0 and < influenceDistance
+};
+
 /// Monitors (V). Each threshold monitor has an enable flag; thresholds must be > 0.
 struct MonitorParams {
   bool posMonitor = false;
@@ -201,6 +239,7 @@ struct GcmscParams {
   JointSensorParams jointSensor;
   SpringParams springs;
   MonitorParams monitor;
+  FieldParams field;
 };
 
 /// The parameter (or start() argument) a ValidationError names: X(enumerator, stable name (the
@@ -271,7 +310,21 @@ struct GcmscParams {
   X(kEndForceVel, "endForceVel", "monitor.endForceVel")                        \
   X(kEndTorqueVel, "endTorqueVel", "monitor.endTorqueVel")                     \
   /* start() arguments */                                                      \
-  X(kInitialJoints, "initialJoints", "(initial joint angles)")
+  X(kInitialJoints, "initialJoints", "(initial joint angles)")                 \
+  /* virtual force field (index: the obstacle, or the vector element) */       \
+  X(kFieldCount, "field.count", "sensor.field.obstacle")                       \
+  X(kObstacleShape, "obstacle.shape", "sensor.field.obstacle")                 \
+  X(kObstacleFrame, "obstacle.frame", "sensor.field.obstacle")                 \
+  X(kObstacleCenter, "obstacle.center", "sensor.field.obstacle")               \
+  X(kObstacleRadius, "obstacle.radius", "sensor.field.obstacle")               \
+  X(kObstacleHalfSize, "obstacle.halfSize", "sensor.field.obstacle")           \
+  X(kObstacleNormal, "obstacle.normal", "sensor.field.obstacle")               \
+  X(kToolPoint, "toolPoint", "sensor.field.toolPoint")                         \
+  X(kToolRadius, "toolRadius", "sensor.field.toolRadius")                      \
+  X(kFieldGain, "fieldGain", "sensor.field.fieldGain")                         \
+  X(kMaxFieldVel, "maxFieldVel", "sensor.field.maxFieldVel")                   \
+  X(kInfluenceDistance, "influenceDistance", "sensor.field.influenceDistance") \
+  X(kSafetyDistance, "safetyDistance", "sensor.field.safetyDistance")
 enum class ParamField : std::uint8_t { GCMSC_PARAM_FIELDS(GCMSC_ENUMERATOR) };
 GCMSC_ENUM_NAMES(ParamField, GCMSC_PARAM_FIELDS)
 
@@ -296,7 +349,7 @@ GCMSC_ENUM_NAMES(ParamField, GCMSC_PARAM_FIELDS)
   X(kUnreachable, "unreachable")                                                               \
   /* start(): current joints outside the arm's limits */                                       \
   X(kOutsideJointLimits, "outside_joint_limits")                                               \
-  /* force control or teleoperation enabled with an empty selection */                         \
+  /* force control, teleoperation or the field enabled with nothing selected (no obstacle) */  \
   X(kNothingSelected, "nothing_selected")
 
 enum class ParamReason : std::uint8_t { GCMSC_PARAM_REASONS(GCMSC_ENUMERATOR) };

@@ -40,12 +40,14 @@ namespace gcmsc {
   X(kHeartbeatLost, "heartbeat_lost")                                                         \
   X(kBusOff, "bus_off") /* a CAN controller went bus-off */                                   \
   /* hand-controller samples missing (this cycle, or for 5 cycles) */                         \
-  X(kHandControllerLost, "hand_controller_lost")
+  X(kHandControllerLost, "hand_controller_lost")                                              \
+  /* the tool came nearer an obstacle than safetyDistance (virtual force field monitor) */    \
+  X(kObstacleDistance, "obstacle_distance")
 
 enum class GcmscResult : std::uint8_t { GCMSC_RESULTS(GCMSC_ENUMERATOR) };
 GCMSC_ENUM_NAMES(GcmscResult, GCMSC_RESULTS)
 /// The highest GcmscResult value (for range checks of decoded codes and loops over them).
-inline constexpr GcmscResult kLastGcmscResult = GcmscResult::kHandControllerLost;
+inline constexpr GcmscResult kLastGcmscResult = GcmscResult::kObstacleDistance;
 static_assert(static_cast<std::size_t>(kLastGcmscResult) + 1 == enumCount<GcmscResult>(),
               "kLastGcmscResult is the last result code");
 // toString(GcmscResult): "pos_threshold", "end_conditions_met", ...
@@ -60,13 +62,14 @@ enum class GcmscSegment : std::uint8_t { GCMSC_SEGMENTS(GCMSC_ENUMERATOR) };
 GCMSC_ENUM_NAMES(GcmscSegment, GCMSC_SEGMENTS)
 
 /// Threshold monitors, for "the monitor nearest to firing".
-#define GCMSC_MONITORS(X)                 \
-  X(kNone, "none")                        \
-  X(kPosThreshold, "pos_threshold")       \
-  X(kOrientThreshold, "orient_threshold") \
-  X(kForceThreshold, "force_threshold")   \
-  X(kTorqueThreshold, "torque_threshold") \
-  X(kJointSafetyLimit, "joint_safety_limit")
+#define GCMSC_MONITORS(X)                    \
+  X(kNone, "none")                           \
+  X(kPosThreshold, "pos_threshold")          \
+  X(kOrientThreshold, "orient_threshold")    \
+  X(kForceThreshold, "force_threshold")      \
+  X(kTorqueThreshold, "torque_threshold")    \
+  X(kJointSafetyLimit, "joint_safety_limit") \
+  X(kObstacleDistance, "obstacle_distance")
 
 enum class GcmscMonitor : std::uint8_t { GCMSC_MONITORS(GCMSC_ENUMERATOR) };
 GCMSC_ENUM_NAMES(GcmscMonitor, GCMSC_MONITORS)

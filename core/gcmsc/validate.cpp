@@ -224,15 +224,55 @@ ValidationError checkMonitor(const MonitorParams& m) {
   return okResult();
 }
 
+ValidationError checkObstacle(const Obstacle& o, int i) {
+  if (!enumDeclared(o.shape)) return fail(F::kObstacleShape, R::kBadEnum, i);
+  if (!enumDeclared(o.frame)) return fail(F::kObstacleFrame, R::kBadEnum, i);
+  for (int k = 0; k < 3; ++k) {
+    if (!finite(o.center(k))) return fail(F::kObstacleCenter, R::kNotFinite, i);
+    if (std::abs(o.center(k)) > 100.0) return fail(F::kObstacleCenter, R::kOutOfRange, i);
+  }
+  if (!finite(o.radius)) return fail(F::kObstacleRadius, R::kNotFinite, i);
+  if (o.radius < 0.0) return fail(F::kObstacleRadius, R::kNegative, i);
+  if (o.radius > 100.0) return fail(F::kObstacleRadius, R::kOutOfRange, i);
+  for (int k = 0; k < 3; ++k) {
+    if (!finite(o.halfSize(k))) return fail(F::kObstacleHalfSize, R::kNotFinite, i);
+    if (o.halfSize(k) < 0.0) return fail(F::kObstacleHalfSize, R::kNegative, i);
+    if (o.halfSize(k) > 100.0) return fail(F::kObstacleHalfSize, R::kOutOfRange, i);
+  }
+  if (!o.normal.allFinite()) return fail(F::kObstacleNormal, R::kNotFinite, i);
+  if (!(o.normal.norm() > 1e-9)) return fail(F::kObstacleNormal, R::kNotPositive, i);
+  return okResult();
+}
+
+// The field's sizes, then the obstacles in use; an enabled field needs an obstacle, a gain and a
+// rate, and the monitor's safety distance must lie inside the field.
+ValidationError checkField(const FieldParams& f, bool on) {
+  if (f.count > config::kMaxFieldObstacles) return fail(F::kFieldCount, R::kOutOfRange);
+  GCMSC_CHECK(checkVec<3>(F::kToolPoint, f.toolPoint, -10.0, 10.0));
+  GCMSC_CHECK(checkScalar(F::kToolRadius, f.toolRadius, 0.0, 10.0));
+  GCMSC_CHECK(checkScalar(F::kFieldGain, f.fieldGain, 0.0, 1e-4));  // 100 mm^2 per sample
+  GCMSC_CHECK(checkScalar(F::kMaxFieldVel, f.maxFieldVel, 0.0, 1.0));
+  GCMSC_CHECK(checkScalar(F::kInfluenceDistance, f.influenceDistance, 0.0, 10.0, true));
+  GCMSC_CHECK(checkScalar(F::kSafetyDistance, f.safetyDistance, 0.0, 10.0));
+  if (!(f.safetyDistance < f.influenceDistance)) return fail(F::kSafetyDistance, R::kOutOfRange);
+  for (std::size_t i = 0; i < f.count; ++i) {
+    GCMSC_CHECK(checkObstacle(f.obstacles[i], static_cast<int>(i)));
+  }
+  if ((on || f.fieldMonitor) && f.count == 0) return fail(F::kFieldCount, R::kNothingSelected);
+  if (on && f.fieldGain == 0.0) return fail(F::kFieldGain, R::kSelectedZeroGain);
+  if (on && f.maxFieldVel == 0.0) return fail(F::kMaxFieldVel, R::kSelectedZeroGain);
+  return okResult();
+}
+
 #undef GCMSC_CHECK
 
 }  // namespace
 
 ValidationError validate(const GcmscParams& p) {
-  const ValidationError checks[] = {checkSystem(p.system),   checkTrajectory(p.trajectory),
-                                    checkForce(p.force),     checkDither(p.dither),
-                                    checkTeleop(p.teleop),   checkJointSensor(p.jointSensor),
-                                    checkSprings(p.springs), checkMonitor(p.monitor)};
+  const ValidationError checks[] = {
+      checkSystem(p.system),   checkTrajectory(p.trajectory), checkForce(p.force),
+      checkDither(p.dither),   checkTeleop(p.teleop),         checkJointSensor(p.jointSensor),
+      checkSprings(p.springs), checkMonitor(p.monitor),       checkField(p.field, p.fusion.field)};
   for (const ValidationError& e : checks) {
     if (!e.ok()) return e;
   }

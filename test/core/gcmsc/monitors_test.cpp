@@ -287,7 +287,8 @@ TEST(Results, OperatorStopSensorFaultAbortAndCodes) {
                              GcmscResult::kAmplifierFault,
                              GcmscResult::kHeartbeatLost,
                              GcmscResult::kBusOff,
-                             GcmscResult::kHandControllerLost};
+                             GcmscResult::kHandControllerLost,
+                             GcmscResult::kObstacleDistance};
   static_assert(sizeof(all) / sizeof(all[0]) == static_cast<std::size_t>(kLastGcmscResult) + 1,
                 "every result code is listed");
   for (auto a : all) {

@@ -51,6 +51,48 @@ GcmscParams allSources() {
   return board::scenario::params();
 }
 
+// The worst path plus the virtual force field (not in the shared scenario: see
+// core/gcmsc/README.md) with every shape, field and monitor on.
+TEST(NoAlloc, StepWithTheForceFieldAllocatesNothing) {
+  GcmscParams p = allSources();
+  const Vec3 tn = forwardKinematics(puma560::model(), nominalQ()).translation();
+  p.fusion.field = true;
+  p.field.count = 3;
+  p.field.obstacles[0].center = tn + Vec3(0.03, 0.0, 0.0);
+  p.field.obstacles[0].radius = 0.01;
+  p.field.obstacles[1].shape = ObstacleShape::kBox;
+  p.field.obstacles[1].center = tn + Vec3(0.0, 0.05, 0.0);
+  p.field.obstacles[1].halfSize = Vec3(0.01, 0.01, 0.01);
+  p.field.obstacles[2].shape = ObstacleShape::kPlane;
+  p.field.obstacles[2].frame = ObstacleFrame::kNom;
+  p.field.obstacles[2].center = Vec3(0.0, 0.0, 0.04);
+  p.field.obstacles[2].normal = -Vec3::UnitZ();
+  p.field.fieldGain = 1e-6;
+  p.field.maxFieldVel = 0.02;
+  p.field.fieldMonitor = true;
+  p.field.safetyDistance = 0.001;
+  ASSERT_TRUE(validate(p).ok());
+  static Gcmsc g{puma560::model()};
+  ASSERT_TRUE(g.start(p, nominalQ()).ok());
+  GcmscInputs in = inputsAt(nominalQ());
+  in.hand = handControllerHome();
+  GcmscOutputs out;
+  const long before = g_allocs;
+  Eigen::internal::set_is_malloc_allowed(false);
+  int ran = 0;
+  for (int k = 0; k < 100; ++k) {
+    in.wrench(2) = 3.0 + 0.01 * k;
+    if (g.step(in, out) != GcmscResult::kRunning) break;
+    in.q = out.q_cmd;
+    ++ran;
+  }
+  Eigen::internal::set_is_malloc_allowed(true);
+  EXPECT_EQ(g_allocs - before, 0);
+  EXPECT_EQ(ran, 100);
+  EXPECT_LT(g.status().obstacle_distance, 0.05);  // the field was near an obstacle
+  EXPECT_GT(g.status().field_vel.norm(), 0.0);
+}
+
 TEST(NoAlloc, FullStepWithEverySourceAllocatesNothing) {
   const GcmscParams p = allSources();
   ASSERT_TRUE(validate(p).ok());

@@ -238,8 +238,8 @@ INSTANTIATE_TEST_SUITE_P(AllFields, ValidationTable, ::testing::ValuesIn(kCases)
                          });
 
 TEST(Validation, EveryFieldAndReasonHasADistinctName) {
-  for (int a = 0; a <= static_cast<int>(F::kInitialJoints); ++a) {
-    for (int b = a + 1; b <= static_cast<int>(F::kInitialJoints); ++b) {
+  for (int a = 0; a <= static_cast<int>(F::kSafetyDistance); ++a) {
+    for (int b = a + 1; b <= static_cast<int>(F::kSafetyDistance); ++b) {
       EXPECT_STRNE(toString(static_cast<F>(a)), toString(static_cast<F>(b)));
     }
   }
