@@ -6,8 +6,8 @@ SIM_BIN := $(HOST)/bin/gcmsc-sim
 $(eval $(call host_program,$(SIM_BIN),host_sim/sim/main.cpp host_sim/sim/remote.cpp,simrun uplink_host))
 HOST_BINS += $(SIM_BIN)
 
-# `make sim`: every task of tasks/paper/, figures (gnuplot) and $(O)/sim/REPORT.md.
+# `make sim`: every task of tasks/paper/ and tasks/field/, figures (gnuplot) and $(O)/sim/REPORT.md.
 SIM_OUT := $(O)/sim
 .PHONY: sim
 sim: deps-check $(SIM_BIN)
-	@bash tools/plot/make_sim.sh $(SIM_BIN) $(SIM_OUT) tasks/paper
+	@bash tools/plot/make_sim.sh $(SIM_BIN) $(SIM_OUT) tasks/paper tasks/field

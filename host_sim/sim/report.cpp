@@ -60,7 +60,17 @@ std::string resultJson(const std::string& task_name, const std::string& env, con
       toString(s.nearest_monitor), s.nearest_ratio, static_cast<unsigned>(s.conditions_met),
       s.window_full ? "true" : "false", r.cycles, r.sim_s, r.wall_s,
       r.wall_s > 0 ? r.sim_s / r.wall_s : 0.0);
-  return b;
+  std::string json = b;
+  if (r.field) {  // only for runs with the field, so that other results keep their layout
+    char f[256];
+    std::snprintf(f, sizeof f,
+                  ",\n  \"field\": {\n    \"obstacle_min_mm\": %.4f,\n    \"obstacle_final_mm\": "
+                  "%.4f,\n    \"max_field_vel_mm_s\": %.4f\n  }\n}\n",
+                  r.obstacle_min_mm, r.obstacle_final_mm, r.max_field_vel_mm_s);
+    json.erase(json.size() - 3);  // "\n}\n"
+    json += f;
+  }
+  return json;
 }
 
 void writeResult(const std::string& dir, const std::string& json) {
@@ -82,16 +92,18 @@ void CsvLog::close() {
   f_ = nullptr;
 }
 
-void CsvLog::beginPrimitive(const Transform& tr_nom, const Transform& tr_force) {
+void CsvLog::beginPrimitive(const Transform& tr_nom, const Transform& tr_force, bool field) {
   tr_nom_ = tr_nom;
   tr_force_ = tr_force;
   first_ = true;
   if (f_ && !header_) {
     header_ = true;
+    field_ = field;
     std::fprintf(f_,
                  "t,segment,cmd_x,cmd_y,cmd_z,cmd_rx,cmd_ry,cmd_rz,meas_x,meas_y,meas_z,meas_rx,"
                  "meas_ry,meas_rz,trdel_x,trdel_y,trdel_z,trdel_rx,trdel_ry,trdel_rz,fx,fy,fz,mx,"
-                 "my,mz,q1,q2,q3,q4,q5,q6,env,force_dx,force_dy,force_dz,nom_rot,force_rot\n");
+                 "my,mz,q1,q2,q3,q4,q5,q6,env,force_dx,force_dy,force_dz,nom_rot,force_rot%s\n",
+                 field_ ? ",obstacle_mm,field_vx,field_vy,field_vz,field_speed" : "");
   }
 }
 
@@ -117,9 +129,15 @@ void CsvLog::row(const CycleRow& r) {
       force0_.linear().transpose() * (force_meas.translation() - force0_.translation()) * 1000.0;
   const Mat3 rn = nom0_.linear().transpose() * nom_cmd.linear();
   const Mat3 rf = nom0_.linear().transpose() * (r.tn_meas * tr_nom_).linear();
-  std::fprintf(f_, ",%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", r.env, dp.x(), dp.y(), dp.z(),
+  std::fprintf(f_, ",%.4f,%.4f,%.4f,%.4f,%.4f,%.4f", r.env, dp.x(), dp.y(), dp.z(),
                std::atan2(rn(1, 0), rn(0, 0)) * kRadToDeg,
                std::atan2(rf(1, 0), rf(0, 0)) * kRadToDeg);
+  if (field_ && r.status) {
+    const Vec3 v = r.status->field_vel * 1000.0;
+    std::fprintf(f_, ",%.4f,%.4f,%.4f,%.4f,%.4f", r.status->obstacle_distance * 1000.0, v.x(),
+                 v.y(), v.z(), v.norm());
+  }
+  std::fputc('\n', f_);
 }
 
 }  // namespace gcmsc::sim

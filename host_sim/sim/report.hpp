@@ -25,13 +25,17 @@ void writeResult(const std::string& dir, const std::string& json);
 struct CycleRow {
   double t = 0.0;  ///< primitive time [s]
   const GcmscOutputs* out = nullptr;
-  Transform tn_meas;  ///< TN at the measured joints
-  JointVec<6> q;      ///< measured joints [rad]
-  double env = 0.0;   ///< the environment's coordinate
+  Transform tn_meas;                    ///< TN at the measured joints
+  JointVec<6> q;                        ///< measured joints [rad]
+  double env = 0.0;                     ///< the environment's coordinate
+  const GcmscStatus* status = nullptr;  ///< for the field's columns
 };
 
 /// log.csv: the header before the first primitive's first row, then one row per Cartesian
-/// cycle. The force_d* and *_rot columns are relative to the primitive's first cycle.
+/// cycle. The force_d* and *_rot columns are relative to the primitive's first cycle. With the
+/// virtual force field on or monitored in the first primitive, five more columns: obstacle_mm
+/// (the tool's nearest distance to an obstacle), field_vx, field_vy, field_vz (the field's push
+/// in BASE, mm/s) and field_speed (its magnitude).
 class CsvLog {
  public:
   CsvLog() = default;
@@ -43,7 +47,8 @@ class CsvLog {
   void open(const std::string& dir);
   void close();
   /// A primitive with these frames starts: its first row sets the reference frames.
-  void beginPrimitive(const Transform& tr_nom, const Transform& tr_force);
+  /// field: the primitive runs or monitors the virtual force field.
+  void beginPrimitive(const Transform& tr_nom, const Transform& tr_force, bool field = false);
   /// Records a cycle (the reference frames also when no file is open).
   void row(const CycleRow& r);
 
@@ -51,6 +56,7 @@ class CsvLog {
   std::FILE* f_ = nullptr;
   bool header_ = false;
   bool first_ = true;
+  bool field_ = false;  ///< the header has the field's columns
   Transform tr_nom_ = Transform::Identity(), tr_force_ = Transform::Identity();
   Transform force0_ = Transform::Identity(), nom0_ = Transform::Identity();
 };

@@ -56,7 +56,10 @@ ValidationError SimRunner::Impl::start(const GcmscParams& p_in) {
   period = params.system.cartesianPeriod;
   ticks_per_cycle = std::max(1, static_cast<int>(std::lround(period / kServoPeriod)));
   stats.begin(rr, period);
-  log.beginPrimitive(params.trajectory.trNom, params.force.trForce);
+  rr.field = params.fusion.field || params.field.fieldMonitor;
+  rr.obstacle_min_mm = rr.obstacle_final_mm = 1e9;
+  rr.max_field_vel_mm_s = 0.0;
+  log.beginPrimitive(params.trajectory.trNom, params.force.trForce, rr.field);
   next_progress = 0.0;
   tick = 0;
   timed_out = false;
@@ -154,7 +157,13 @@ void SimRunner::Impl::recordCycle(const GcmscInputs& in, const GcmscStatus& st) 
   row.tn_meas = forwardKinematics(arm, in.q);
   row.q = in.q;
   row.env = envv;
+  row.status = &st;
   log.row(row);
+  if (rr.field) {
+    rr.obstacle_final_mm = st.obstacle_distance * 1000.0;
+    rr.obstacle_min_mm = std::min(rr.obstacle_min_mm, rr.obstacle_final_mm);
+    rr.max_field_vel_mm_s = std::max(rr.max_field_vel_mm_s, st.field_vel.norm() * 1000.0);
+  }
   if (opt.progress && st.time >= next_progress) {
     std::fprintf(stderr, "\r%s: t=%6.2f s  %-8s env=%8.3f %s  |F|=%6.2f N", task.name.c_str(),
                  st.time, toString(out.segment), envv, rr.env_unit.c_str(),

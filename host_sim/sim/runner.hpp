@@ -84,6 +84,10 @@ struct RunResult {
   std::string exec_state = "init";   ///< the executive's state at the end (idle, running, ...)
   std::string stop_cause = "none";   ///< the executive's latched stop cause (bus_off, ...)
   std::uint64_t stop_frame = 0;      ///< executive frames run when the primitive ended (0: none)
+  /// Virtual force field (reported when it is on or monitored): the tool's smallest and last
+  /// distance to an obstacle [mm] and the field's fastest push [mm/s].
+  bool field = false;
+  double obstacle_min_mm = 1e9, obstacle_final_mm = 1e9, max_field_vel_mm_s = 0.0;
 };
 
 /// The simulated arm of gcmsc-sim, stepped one servo period (1 ms) at a time: the scene, the

@@ -4,6 +4,9 @@
 #pragma once
 
 #include <string>
+#include <vector>
+
+#include "core/enum_names.hpp"
 
 #include "host_sim/taskfile/taskfile.hpp"
 #include "host_sim/taskfile/toml_reader.hpp"
@@ -28,8 +31,19 @@ struct Loader {
   void readJoint(Section& s);
   void readSprings(Section& s);
   void readMonitor(Section& s);
+  void readField(Section& s);
   void readOperator(Section& s);
   void readScene(Section& s);
 };
+
+// An enum-valued key: its allowed names are the enum's own (core/enum_names.hpp), in declaration
+// order. False when the key is absent or not one of them (the Section has said why).
+template <class E>
+bool readEnum(Section& s, std::string_view key, Need need, E& out) {
+  std::vector<std::string> names;
+  for (const EnumName<E>& e : enumTable(E{})) names.emplace_back(e.name);
+  const auto v = s.string(key, need, names);
+  return v && enumFromName(*v, out);
+}
 
 }  // namespace gcmsc::taskfile::detail

@@ -33,16 +33,6 @@ Transform toTransform(const RawTransform& r) {
 }
 
 /// Reads an optional transform key into out (unchanged when absent); returns true if present.
-// An enum-valued key: its allowed names are the enum's own (core/enum_names.hpp), in declaration
-// order. False when the key is absent or not one of them (the Section has said why).
-template <class E>
-bool readEnum(Section& s, std::string_view key, Need need, E& out) {
-  std::vector<std::string> names;
-  for (const EnumName<E>& e : enumTable(E{})) names.emplace_back(e.name);
-  const auto v = s.string(key, need, names);
-  return v && enumFromName(*v, out);
-}
-
 bool readTransform(Section& s, std::string_view key, Need need, Transform& out) {
   if (auto r = s.transform(key, need)) {
     out = toTransform(*r);
@@ -98,6 +88,7 @@ void Loader::readFusion(Section& s) {
   if (auto v = s.boolean("teleop", Need::kRequired)) f.teleop = *v;
   if (auto v = s.boolean("jointSensor", Need::kRequired)) f.jointSensor = *v;
   if (auto v = s.boolean("springs", Need::kRequired)) f.springs = *v;
+  if (auto v = s.boolean("field", Need::kOptional)) f.field = *v;  // not one of the paper's six
   s.finish();
 }
 

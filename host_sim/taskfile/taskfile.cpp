@@ -49,7 +49,8 @@ void Loader::run(const toml::table& root) {
                       {"dither", f.dither, "dither", &Loader::readDither},
                       {"teleop", f.teleop, "teleop", &Loader::readTeleop},
                       {"joint", f.jointSensor, "jointSensor", &Loader::readJoint},
-                      {"springs", f.springs, "springs", &Loader::readSprings}};
+                      {"springs", f.springs, "springs", &Loader::readSprings},
+                      {"field", f.field, "field", &Loader::readField}};
   for (const auto& src : srcs) {
     Section sec = sensor.table(src.name, Need::kOptional);
     if (sec.present()) {

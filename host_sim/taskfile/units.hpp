@@ -63,6 +63,10 @@ constexpr double nmmPerSToNmPerS(double v) {
 constexpr double degSqToRadSq(double k) {
   return k * (kPi / 180.0) * (kPi / 180.0);
 }
+/// fieldGain K of the virtual force field [mm^2 per paper-sample] -> [m^2 per paper-sample]
+constexpr double mmSqToMSq(double k) {
+  return k * 1e-6;
+}
 /// times [s] -> [s]
 constexpr double secondToSecond(double s) {
   return s;

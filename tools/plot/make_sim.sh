@@ -1,9 +1,13 @@
 #!/usr/bin/env bash
-# make_sim.sh GCMSC_SIM OUT_DIR TASK_DIR
-# `make sim`: runs every task file of TASK_DIR through gcmsc-sim (10 ms Cartesian period, as
-# the paper), renders the paper's figures with gnuplot and writes OUT_DIR/REPORT.md.
+# make_sim.sh GCMSC_SIM OUT_DIR TASK_DIR...
+# `make sim`: runs every task file of each TASK_DIR through gcmsc-sim (10 ms Cartesian period, as
+# the paper), renders the paper's figures with gnuplot and writes OUT_DIR/REPORT.md. A task with
+# the virtual force field on (`field = true` in [fusion]) is also run with it off (the monitor
+# kept), into OUT_DIR/<task>/nofield, and its figure shows both runs.
 set -uo pipefail
-sim=$1 out=$2 tasks=$3
+sim=$1 out=$2
+shift 2
+tasks="$*"
 here=$(cd "$(dirname "$0")" && pwd)
 mkdir -p "$out"
 # task -> "figure layout" list and the paper's value (Sec. VIII).
@@ -24,6 +28,7 @@ FIGS[bolt_seating]="-:fz";                PAPER[bolt_seating]="operator puts the
 FIGS[bolt_unscrew]="-:tz";                PAPER[bolt_unscrew]="stops at 90 deg on orientThreshold"
 FIGS[bolt_screw]="-:tz";                  PAPER[bolt_screw]="90 deg on orientThreshold, or on time"
 FIGS[dome_cleaning]="-:env -:xyz";        PAPER[dome_cleaning]="about 20 N normal force while the operator moves; pad turns to the normal"
+FIGS[card_teleop_field]="-:field -:fz";   PAPER[card_teleop_field]="not a Sec. VIII task: Sec. I's virtual force field keeps the teleoperated gripper off the card chassis"
 report=$out/REPORT.md
 {
   echo "# make sim: the paper's Sec. VIII tasks in simulation"
@@ -35,16 +40,26 @@ report=$out/REPORT.md
   echo "| task | result | key figure | paper | figure file |"
   echo "|---|---|---|---|---|"
 } >"$report"
-for f in "$tasks"/*.toml; do
+for f in $(for d in "$@"; do ls "$d"/*.toml; done); do
   name=$(basename "$f" .toml)
   dir=$out/$name
   mkdir -p "$dir"
   "$sim" "$f" --out "$dir" >"$dir/stdout.json" 2>"$dir/stderr.txt"
   rc=$?
+  field_note=""
+  if grep -qx 'field = true' "$f"; then
+    mkdir -p "$dir/nofield"
+    sed 's/^field = true$/field = false/' "$f" >"$dir/nofield/$name.toml"
+    "$sim" "$dir/nofield/$name.toml" --out "$dir/nofield" >"$dir/nofield/stdout.json" 2>&1
+    nf=$(grep -m1 '"result"' "$dir/nofield/result.json" 2>/dev/null | sed -E 's/.*: "([^"]*)".*/\1/')
+    nfmin=$(grep -m1 '"obstacle_min_mm"' "$dir/nofield/result.json" 2>/dev/null | sed -E 's/.*: ([^,]*),?/\1/')
+    field_note=", field off: $nf at $nfmin mm"
+  fi
   js=$dir/result.json; [ -s "$js" ] || js=$dir/stdout.json
   get() { grep -m1 "\"$1\"" "$js" 2>/dev/null | sed -E 's/.*: "?([^",]*)"?,?/\1/'; }
   result=$(get result); [ -n "$result" ] || result="not run (rc=$rc: $(tail -1 "$dir/stderr.txt"))"
   key="t_end $(get t_end_s) s, env $(get env_start) -> $(get env_final) (min $(get env_min), max $(get env_max)) $(get env_unit), max force vel $(get max_force_vel_mm_s) mm/s, max abs Fz $(get max_abs_force_z_n) N, final Fz $(get final_force_z_n) N"
+  [ -n "$(get obstacle_min_mm)" ] && key="$key, nearest obstacle $(get obstacle_min_mm) mm (field on)$field_note"
   [ "$(get started)" = "true" ] || key="$(get error)"
   figs=""
   for spec in ${FIGS[$name]:-"-:fz"}; do
@@ -53,7 +68,8 @@ for f in "$tasks"/*.toml; do
     [ "$num" != "-" ] && png=$out/fig${num}_${name}.png
     if [ -s "$dir/log.csv" ] && [ "$(wc -l <"$dir/log.csv")" -gt 2 ]; then
       label="$name"; [ "$num" != "-" ] && label="Fig. $num: $name"
-      bash "$here/plot_task.sh" "$layout" "$dir" "$png" "$label (sim, $result)" \
+      FIELD_SAFETY_MM=$(sed -nE 's/^safetyDistance = ([0-9.]+).*/\1/p' "$f") \
+        bash "$here/plot_task.sh" "$layout" "$dir" "$png" "$label (sim, $result)" \
         && figs="$figs [$(basename "$png")]($(basename "$png"))"
     fi
   done

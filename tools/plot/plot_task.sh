@@ -8,6 +8,10 @@
 #   tz   torque (solid) and rotation (dashed) about FORCE Z against time (the bolt tasks; the
 #        paper has no figure): FORCE's rotation about NOM z, which is FORCE z where trNom and
 #        trForce do not turn (the bolt files)
+#   field the tool's distance to the nearest obstacle (solid), its safety distance (dotted, from
+#        FIELD_SAFETY_MM when set), the speed of the virtual force field's push (dashed) and,
+#        when RUN_DIR/nofield/log.csv exists, the distance with the field off (grey) against
+#        time (tasks/field/)
 #   env  force along FORCE Z (solid) and the environment coordinate `env` (dashed) against time
 #        (dome_cleaning: the normal force and the pad's angle from the surface normal, fig 9 has
 #        no plot in the paper)
@@ -44,6 +48,17 @@ case "$layout" in
       set ytics nomirror; set y2tics;
       plot '$csv' every ::1 using $t:$fz with lines lw 2 lc rgb 'black' title 'normal force (N)',
            '' every ::1 using $t:$envc axes x1y2 with lines lw 2 dt 2 lc rgb 'blue' title 'pad angle from normal (deg)'" ;;
+  field)
+    dist=$(col obstacle_mm); fs=$(col field_speed)
+    [ -n "$dist" ] || { echo "plot_task: $csv has no field columns" >&2; exit 1; }
+    safety=""
+    [ -n "${FIELD_SAFETY_MM:-}" ] && safety=", $FIELD_SAFETY_MM with lines lw 1 dt 3 lc rgb 'red' title 'safety distance (mm)'"
+    # The same task run with the field off (make_sim.sh), if there is one.
+    [ -s "$dir/nofield/log.csv" ] && safety="$safety, '$dir/nofield/log.csv' every ::1 using $t:$dist with lines lw 2 lc rgb 'gray60' title 'tool distance, field off (mm)'"
+    gnuplot -e "$common; set ylabel 'distance to the nearest obstacle (mm)'; set y2label 'field push (mm/s)';
+      set ytics nomirror; set y2tics;
+      plot '$csv' every ::1 using $t:$dist with lines lw 2 lc rgb 'black' title 'tool distance (mm)',
+           '' every ::1 using $t:$fs axes x1y2 with lines lw 2 dt 2 lc rgb 'blue' title 'field push (mm/s)'$safety" ;;
   xyz)
     gnuplot -e "$common; set ylabel 'force (N)';
       plot '$csv' every $every::1 using $t:$fx with linespoints pt 4 ps 0.6 lc rgb 'black' title 'X',

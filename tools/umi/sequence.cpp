@@ -179,6 +179,14 @@ class Loader : public taskfile::TomlFileErrors {
                    ": the task file is not valid:\n  " + msg);
       return;
     }
+    const FieldParams& f = loaded.task->params.field;
+    if (loaded.task->params.fusion.field || f.fieldMonitor) {
+      // The uplink's parameter encoding has no field: the remote site would run without it.
+      error(t, "step '" + s.label +
+                   "': the virtual force field ([sensor.field]) is not carried by the uplink; "
+                   "the remote site would run this step without it");
+      return;
+    }
     s.task = *loaded.task;
     s.scene = *loaded.scene;
     seq.steps.push_back(std::move(s));

@@ -51,6 +51,27 @@ GcmscParams allSources() {
   return board::scenario::params();
 }
 
+/// Runs up to n steps of a started g with Eigen's malloc check on; returns the steps that ran and
+/// the allocations counted meanwhile.
+int stepsWithoutHeap(Gcmsc& g, int n, long& allocs) {
+  GcmscInputs in = inputsAt(nominalQ());
+  in.hand = handControllerHome();
+  GcmscOutputs out;
+  const long before = g_allocs;
+  Eigen::internal::set_is_malloc_allowed(false);
+  int ran = 0;
+  for (int k = 0; k < n; ++k) {
+    in.wrench(2) = 3.0 + 0.01 * k;
+    in.hand(1) += 1e-4;
+    if (g.step(in, out) != GcmscResult::kRunning) break;
+    in.q = out.q_cmd;
+    ++ran;
+  }
+  Eigen::internal::set_is_malloc_allowed(true);
+  allocs = g_allocs - before;
+  return ran;
+}
+
 // The worst path plus the virtual force field (not in the shared scenario: see
 // core/gcmsc/README.md) with every shape, field and monitor on.
 TEST(NoAlloc, StepWithTheForceFieldAllocatesNothing) {
@@ -74,21 +95,9 @@ TEST(NoAlloc, StepWithTheForceFieldAllocatesNothing) {
   ASSERT_TRUE(validate(p).ok());
   static Gcmsc g{puma560::model()};
   ASSERT_TRUE(g.start(p, nominalQ()).ok());
-  GcmscInputs in = inputsAt(nominalQ());
-  in.hand = handControllerHome();
-  GcmscOutputs out;
-  const long before = g_allocs;
-  Eigen::internal::set_is_malloc_allowed(false);
-  int ran = 0;
-  for (int k = 0; k < 100; ++k) {
-    in.wrench(2) = 3.0 + 0.01 * k;
-    if (g.step(in, out) != GcmscResult::kRunning) break;
-    in.q = out.q_cmd;
-    ++ran;
-  }
-  Eigen::internal::set_is_malloc_allowed(true);
-  EXPECT_EQ(g_allocs - before, 0);
-  EXPECT_EQ(ran, 100);
+  long allocs = -1;
+  EXPECT_EQ(stepsWithoutHeap(g, 100, allocs), 100);
+  EXPECT_EQ(allocs, 0);
   EXPECT_LT(g.status().obstacle_distance, 0.05);  // the field was near an obstacle
   EXPECT_GT(g.status().field_vel.norm(), 0.0);
 }
@@ -98,24 +107,12 @@ TEST(NoAlloc, FullStepWithEverySourceAllocatesNothing) {
   ASSERT_TRUE(validate(p).ok());
   static Gcmsc g{puma560::model()};
   ASSERT_TRUE(g.start(p, nominalQ()).ok());
-  GcmscInputs in = inputsAt(nominalQ());
-  in.hand = handControllerHome();
-  GcmscOutputs out;
-  const long before = g_allocs;
-  Eigen::internal::set_is_malloc_allowed(false);
-  int ran = 0;
-  for (int k = 0; k < 200; ++k) {  // nominal and ending segments
-    in.wrench(2) = 3.0 + 0.01 * k;
-    in.hand(1) += 1e-4;
-    if (g.step(in, out) != GcmscResult::kRunning) break;
-    in.q = out.q_cmd;
-    ++ran;
-  }
-  Eigen::internal::set_is_malloc_allowed(true);
-  EXPECT_EQ(g_allocs - before, 0);
-  EXPECT_EQ(ran, 200);
+  long allocs = -1;
+  EXPECT_EQ(stepsWithoutHeap(g, 200, allocs), 200);  // nominal and ending segments
+  EXPECT_EQ(allocs, 0);
   EXPECT_EQ(g.status().segment, GcmscSegment::kEnding);
   // The counter works (the test can fail).
+  const long before = g_allocs;
   void* m = std::malloc(16);
   EXPECT_EQ(g_allocs - before, 1);
   std::free(m);

@@ -51,6 +51,15 @@ accept = ["finished"]
 T
 $umi check "$w/bad3.toml" 2>"$w/e"; rc=$?
 check "unknown result name refused" "[ $rc = 2 ] && grep -q 'bad3.toml:6:.*not a result code name' '$w/e'"
+cat >"$w/field.toml" <<T
+[sequence]
+name = "field"
+task_dir = "$PWD/tasks/field"
+[[step]]
+task = "card_teleop_field.toml"
+T
+$umi check "$w/field.toml" 2>"$w/e"; rc=$?
+check "a step with the virtual force field is refused (not on the uplink)" "[ $rc = 2 ] && grep -q 'field.toml:4:.*not carried by the uplink' '$w/e'"
 
 # simulate before send (kinematic plant), then send over loopback with delay and loss
 $umi simulate $ex/quick.toml --plant kinematic >"$w/pred" 2>&1; prc=$?
