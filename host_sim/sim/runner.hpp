@@ -87,6 +87,10 @@ struct RunResult {
   std::string gripper_result;        ///< the last gripper command's result ("": none ran)
   double gripper_width_mm = 0.0;     ///< its final opening
   double gripper_force_n = 0.0;      ///< its final grip force
+  /// Virtual force field (reported when it is on or monitored): the tool's smallest and last
+  /// distance to an obstacle [mm] and the field's fastest push [mm/s].
+  bool field = false;
+  double obstacle_min_mm = 1e9, obstacle_final_mm = 1e9, max_field_vel_mm_s = 0.0;
 };
 
 /// The simulated arm of gcmsc-sim, stepped one servo period (1 ms) at a time: the scene, the
