@@ -20,9 +20,18 @@ bool isSync(const Frame& f, std::uint8_t& counter) {
 
 // ---------------------------------------------------------------- NodeEmu
 void NodeEmu::heartbeat(std::int64_t now_ns) noexcept {
+  if (faults.emcy != 0 && !emcy_sent_) {
+    can::Emcy e;
+    e.error_code = faults.emcy;
+    e.error_register = 0x01;
+    Frame out;
+    if (can::encodeEmcy(node_, e, out) == can::EncodeStatus::kOk) send(out);
+    emcy_sent_ = true;
+  }
   if (faults.mute || faults.no_heartbeat || now_ns < next_hb_ns_) return;
   Frame f;
-  (void)can::encodeHeartbeat(node_, p::kNmtOperational, f);
+  (void)can::encodeHeartbeat(
+      node_, faults.not_operational ? p::kNmtPreOperational : p::kNmtOperational, f);
   send(f);
   next_hb_ns_ = now_ns + std::int64_t{p::kHeartbeatPeriodUs} * 1000;
 }
@@ -37,6 +46,19 @@ std::uint8_t NodeEmu::pdoCounter(std::uint8_t sync) const noexcept {
   const int n = p::kSyncCounterOverflow;
   c = ((c - 1) % n + n) % n + 1;
   return static_cast<std::uint8_t>(c);
+}
+
+void NodeEmu::sendPdo(const Frame& f) noexcept {
+  if (!faults.frozen) {
+    have_frozen_pdo_ = false;
+    send(f);
+    return;
+  }
+  if (!have_frozen_pdo_) {
+    frozen_pdo_ = f;
+    have_frozen_pdo_ = true;
+  }
+  send(frozen_pdo_);
 }
 
 void NodeEmu::send(const Frame& f) noexcept {
@@ -59,7 +81,7 @@ void EncoderEmu::step(std::int64_t now_ns, const CanPlantState& plant) noexcept 
     s.velocity_rad_s = plant.qd[joint_];
     s.sync_counter = pdoCounter(k);
     Frame out;
-    if (can::encodeEncoder(joint_, s, !faults.invalid, out) == can::EncodeStatus::kOk) send(out);
+    if (can::encodeEncoder(joint_, s, !faults.invalid, out) == can::EncodeStatus::kOk) sendPdo(out);
     break;  // one SYNC per step: the plant state passed in belongs to this SYNC
   }
   heartbeat(now_ns);
@@ -168,7 +190,7 @@ void AmplifierEmu::step(std::int64_t now_ns, const CanPlantState&) noexcept {
     s.mode = state_ == State::kOperationEnabled ? mode_ : std::int8_t{0};
     s.sync_counter = pdoCounter(k);
     Frame out;
-    if (can::encodeAmpStatus(joint_, s, out) == can::EncodeStatus::kOk) send(out);
+    if (can::encodeAmpStatus(joint_, s, out) == can::EncodeStatus::kOk) sendPdo(out);
     break;  // one SYNC per step
   }
   heartbeat(now_ns);
@@ -205,7 +227,7 @@ void ForceSensorEmu::step(std::int64_t now_ns, const CanPlantState& plant) noexc
     r.error = faults.invalid;
     r.sync_counter = pdoCounter(k);
     Frame out;
-    if (can::encodeForce(r, out) == can::EncodeStatus::kOk) send(out);
+    if (can::encodeForce(r, out) == can::EncodeStatus::kOk) sendPdo(out);
     break;  // one SYNC per step
   }
   heartbeat(now_ns);
@@ -241,7 +263,7 @@ void HandControllerEmu::step(std::int64_t now_ns, const CanPlantState& plant) no
     s.error = faults.invalid;
     s.sync_counter = pdoCounter(k);
     Frame out;
-    if (can::encodeHand(s, out) == can::EncodeStatus::kOk) send(out);
+    if (can::encodeHand(s, out) == can::EncodeStatus::kOk) sendPdo(out);
     break;  // one SYNC per step
   }
   heartbeat(now_ns);

@@ -39,6 +39,9 @@ struct NodeFaults {
   bool no_heartbeat = false;  ///< PDOs but no heartbeat
   int counter_offset = 0;     ///< PDO carries SYNC counter + offset (stale data)
   bool invalid = false;       ///< device flags its value invalid (encoder PosValid=0, error bits)
+  bool frozen = false;        ///< repeats the PDO it sent when frozen was set (value and counter)
+  bool not_operational = false;  ///< heartbeats report NMT pre-operational
+  std::uint16_t emcy = 0;        ///< non-zero: sends one EMCY with this error code
 };
 
 class NodeEmu {
@@ -56,10 +59,16 @@ class NodeEmu {
   void heartbeat(std::int64_t now_ns) noexcept;
   [[nodiscard]] std::uint8_t pdoCounter(std::uint8_t sync) const noexcept;
   void send(const can::Frame& f) noexcept;
+  /// A process data object: sent as is, or while faults.frozen the one sent before (the first
+  /// PDO after frozen was set is kept).
+  void sendPdo(const can::Frame& f) noexcept;
   can::Bus* port_;
   std::uint32_t node_;
   std::int64_t next_hb_ns_ = 0;
   std::uint32_t syncs_ = 0;
+  can::Frame frozen_pdo_{};
+  bool have_frozen_pdo_ = false;
+  bool emcy_sent_ = false;
 };
 
 class EncoderEmu : public NodeEmu {

@@ -91,7 +91,10 @@ void SimRunner::Impl::frameTask() {
   const bool running = res == GcmscResult::kRunning && prim->running();
   Sample smp;
   const double t_task = prim->status().time;
-  if (sense(t_task, smp) && stopOnCanFault(running, smp)) return;
+  const bool can_fault = sense(t_task, smp);
+  if (opt.on_sensed) opt.on_sensed(smp.q, plant->time());
+  if (can_fault && stopOnCanFault(running, smp)) return;
+  if (stopOnBadSample(running, smp)) return;
   if (tick % static_cast<std::uint64_t>(ticks_per_cycle) == 0) {
     cycle = true;
     if (running && !cartesianCycle(smp, t_task)) return;
@@ -110,6 +113,27 @@ bool SimRunner::Impl::stopOnCanFault(bool running, const Sample& smp) {
   rr.can_fault_bits = faults().bits;
   rr.can_fault = canFaultNames(rr.can_fault_bits);
   rr.error = "CAN fault: " + rr.can_fault;
+  res = prim->result();
+  endInThisFrame(smp);
+  return true;
+}
+
+// A sample that is not finite (the joints, the F/T wrench, the hand controller while it is in
+// use) is a fault of the servo cycle that reads it, whether or not the primitive steps in it: a
+// task fault for the executive (the primitive's sensor_fault). The servo never sees it: a
+// non-finite joint is replaced by its last finite value. True: the running primitive ended in
+// this frame.
+bool SimRunner::Impl::stopOnBadSample(bool running, Sample& smp) {
+  if (smp.q.allFinite() && smp.ft.allFinite() && (!hand_in_use || smp.hand.allFinite())) {
+    last_good_q = smp.q;
+    return false;
+  }
+  for (int j = 0; j < 6; ++j)
+    if (!std::isfinite(smp.q(j))) smp.q(j) = last_good_q(j);
+  exec->reportFault(board::StopCause::kTaskFault, 0);
+  if (!running) return false;
+  if (prim->running()) prim->abort(GcmscResult::kSensorFault);
+  rr.error = "a sample that is not finite";
   res = prim->result();
   endInThisFrame(smp);
   return true;
@@ -238,6 +262,12 @@ const GcmscStatus& SimRunner::status() const {
 }
 const JointVec<6>& SimRunner::servoReference() const {
   return impl_->servo->reference();
+}
+void SimRunner::restartCard() {
+  impl_->restartCard();
+}
+const board::Executive& SimRunner::executive() const {
+  return *impl_->exec;
 }
 std::uint64_t SimRunner::frames() const {
   return impl_->frame;

@@ -28,6 +28,9 @@
 namespace gcmsc::hostsim {
 class CanRig;
 }
+namespace gcmsc::board {
+class Executive;
+}
 
 namespace gcmsc::sim {
 
@@ -58,6 +61,11 @@ struct RunOptions {
   /// start posture (a simulation convenience: host_sim/envs/worlds.md). Refused
   /// (env_unavailable) for a scene that is not TaskEnv::placeableAtArm().
   std::optional<JointVec<6>> start_q;
+  /// Seed of the F/T sensor's white noise (host_sim/plant FtSensorSpec::seed).
+  std::uint32_t noise_seed = 1;
+  /// Test hook: called every servo tick with the joint angles the drivers decoded [rad], before
+  /// anything reads them (e.g. to make one not finite, as a corrupted sample would be).
+  std::function<void(JointVec<6>& q, double t)> on_sensed;
 };
 
 struct RunResult {
@@ -135,6 +143,13 @@ class SimRunner {
   [[nodiscard]] const GcmscStatus& status() const;
   /// The joint servo's current reference [rad] (what it holds after a stop).
   [[nodiscard]] const JointVec<6>& servoReference() const;
+  /// The card restarts (power loss, reset): the primitive and the executive lose their state and
+  /// come back as at boot (executive idle, amplifiers disabled, no primitive), the servo holding
+  /// the measured joints. A primitive that was running is cut short: progress().result is
+  /// "card_restart".
+  void restartCard();
+  /// The cyclic executive (its state, stop cause and task accounting).
+  [[nodiscard]] const board::Executive& executive() const;
   /// Executive frames (servo ticks) run since setup.
   [[nodiscard]] std::uint64_t frames() const;
   /// The statistics so far (of the current or last primitive), and the setup failure.

@@ -66,6 +66,7 @@ struct SimRunner::Impl {
   /// next step() or start() completes it (servo, bus cycle, plant step) with this sample.
   bool pending = false;
   Sample pending_smp;
+  JointVec<6> last_good_q = JointVec<6>::Zero();  ///< the last finite joint sample [rad]
 
   Impl(const SimTask& t, const RunOptions& o)
       : task(t.task), scene(t.scene), opt(o), op(t.scene.operator_script) {
@@ -129,6 +130,9 @@ struct SimRunner::Impl {
   }
   void frameTask();
   bool stopOnCanFault(bool running, const Sample& smp);
+  bool stopOnBadSample(bool running, Sample& smp);
+  bool makeExecutive();
+  void restartCard();
   bool cartesianCycle(const Sample& smp, double t_task);
   void recordCycle(const GcmscInputs& in, const GcmscStatus& st);
   void endInThisFrame(const Sample& smp) {

@@ -57,7 +57,9 @@ bool SimRunner::Impl::buildScene() {
     }
     env = std::make_unique<AnchoredEnv>(std::move(env), arm, *opt.start_q);
   }
-  plant = ArmPlant::create(arm, *env, defaultPlantSpec(), &err);
+  PlantSpec spec = defaultPlantSpec();
+  spec.ft.seed = opt.noise_seed;
+  plant = ArmPlant::create(arm, *env, spec, &err);
   if (!plant) return fail(err, "env_unavailable");
   rr.env_unit = env->envUnit();
   return true;
@@ -142,21 +144,47 @@ bool SimRunner::Impl::settle() {
 
 // The primitive and the cyclic executive that runs it, one task per 1 ms frame.
 bool SimRunner::Impl::startExecutive() {
-  prim = std::make_unique<Gcmsc>(arm);
-  safety.servo = servo.get();
-  tasks[0] = board::frame_plan::task(board::frame_plan::kSimServo, &servoTask, this);
-  exec = std::make_unique<board::Executive>(board::kDefaultExecConfig, tasks, 1, nullptr, 0, clock,
-                                            safety, nullptr);
-  if (exec->init() != board::ExecStatus::kOk) {
+  if (!makeExecutive()) {
     rr.error = "executive configuration rejected";
     rr.result = "io_error";
     failEarly();
     return false;
   }
-  exec->setStopHook(board::abortPrimitiveOnStop, prim.get());
+  last_good_q = io->joints();
   rr.env_start = rr.env_min = rr.env_max = rr.env_final = plant->env();
   ticks_per_cycle = std::max(1, static_cast<int>(std::lround(period / kServoPeriod)));
   return true;
+}
+
+// A new primitive and executive, as the card has them at boot (init: idle, amplifiers
+// disabled).
+bool SimRunner::Impl::makeExecutive() {
+  prim = std::make_unique<Gcmsc>(arm);
+  safety.servo = servo.get();
+  tasks[0] = board::frame_plan::task(board::frame_plan::kSimServo, &servoTask, this);
+  exec = std::make_unique<board::Executive>(board::kDefaultExecConfig, tasks, 1, nullptr, 0, clock,
+                                            safety, nullptr);
+  if (exec->init() != board::ExecStatus::kOk) return false;
+  exec->setStopHook(board::abortPrimitiveOnStop, prim.get());
+  return true;
+}
+
+// The card's restart: what it held in memory is gone (the primitive, the executive's state); it
+// boots into idle with the amplifiers disabled and the servo holding the measured joints. No
+// primitive resumes: only a new start() moves the arm.
+void SimRunner::Impl::restartCard() {
+  completePending();
+  if (res == GcmscResult::kRunning) {
+    rr.result = "card_restart";
+    rr.error = "the card restarted while the primitive ran";
+    rr.stop_frame = frame;
+    res = GcmscResult::kAborted;
+  }
+  (void)makeExecutive();  // the configuration init() accepted at setup
+  servo->reset(io->joints());
+  last_good_q = io->joints();
+  rr.exec_state = board::toString(exec->state());
+  rr.stop_cause = board::toString(exec->stopCause());
 }
 
 }  // namespace gcmsc::sim
