@@ -218,7 +218,7 @@ void ForceSensorEmu::step(std::int64_t now_ns, const CanPlantState& plant) noexc
     can::ForceRaw r;
     for (int i = 0; i < 6; ++i) {
       double g = bias_[i];
-      for (int c = 0; c < 6; ++c) g += inv_[i][c] * plant.wrench_sensor[c];
+      for (int c = 0; c < 6; ++c) g += inv_[i][c] * (plant.wrench_sensor[c] + spike[c]);
       g = std::nearbyint(g);
       if (g >= 32767.0 || g <= -32768.0)
         r.saturation = static_cast<std::uint8_t>(r.saturation | (1u << i));

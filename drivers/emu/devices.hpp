@@ -121,6 +121,8 @@ class ForceSensorEmu : public NodeEmu {
   /// @param cal the calibration the driver uses; the emulator inverts it to make counts
   ForceSensorEmu(can::Bus& port, const can::ForceCalibration& cal) noexcept;
   void step(std::int64_t now_ns, const CanPlantState& plant) noexcept;
+  /// Added to the wrench of every sample while set (a spike, for fault injection) [N, N m].
+  double spike[6] = {};
 
  private:
   double inv_[6][6] = {};

@@ -8,3 +8,12 @@ SOAK_CYCLES ?= 10000000
 .PHONY: soak
 soak: deps-check $(SOAK_BIN)
 	$(SOAK_BIN) --cycles $(SOAK_CYCLES) --out $(O)/soak
+$(eval $(call host_program,$(FAULTS_BIN),tools/campaign/faults.cpp tools/campaign/fault_plan.cpp tools/campaign/campaign.cpp,simrun))
+HOST_BINS += $(FAULTS_BIN)
+
+N ?= 1000
+FAULTS_SEED ?= 1
+FAULTS_JOBS ?= 2
+.PHONY: faults
+faults: deps-check $(FAULTS_BIN)
+	nice -n 19 $(FAULTS_BIN) --runs $(N) --seed $(FAULTS_SEED) --jobs $(FAULTS_JOBS) --out $(O)/faults

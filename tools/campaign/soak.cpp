@@ -18,6 +18,10 @@ using namespace gcmsc;
 
 namespace {
 
+// The smallest environment range the tolerance is a fraction of [mm or deg]: the F/T noise of
+// another seed moves a compliant task's end by a fraction of a millimetre.
+constexpr double kMinSpan = 5.0;
+
 struct Options {
   std::uint64_t cycles = 10'000'000;
   std::string tasks_dir = "tasks/paper";
@@ -41,14 +45,14 @@ void help() {
       "counters stay 0 and its accepted frames per bus cycle equal the standalone run's; resident\n"
       "memory after the first round stays within K kB; each run's result code is its standalone\n"
       "run's (round 0 bit for bit, later rounds the code and the environment's final value within\n"
-      "F of its standalone range); log.csv and result.json complete and parseable.\n"
+      "F of max(its standalone range, 5 mm or deg)); log.csv and result.json complete and parseable.\n"
       "  --cycles N        servo cycles to run at least (default 10000000; at least 2 rounds run)\n"
       "  --tasks DIR       the task files' folder (default tasks/paper)\n"
       "  --task FILE       one task file (repeatable; instead of --tasks)\n"
       "  --out DIR         each task's log.csv and result.json, rewritten every round, and\n"
       "                    summary.txt (default build/soak)\n"
       "  --rss-slack-kb K  allowed growth of resident memory after round 0 (default 8192)\n"
-      "  --env-tol F       env_final tolerance, fraction of max(|env range|, 1) (default 0.05)\n"
+      "  --env-tol F       env_final tolerance, fraction of max(|env range|, 5) (default 0.05)\n"
       "  --verbose         one line per run\n");
 }
 
@@ -171,7 +175,7 @@ void compare(const Run& ref, Run& run, int round, double env_tol) {
       bad("round 0 (the standalone seed) differs from the standalone run");
     return;
   }
-  const double span = std::fmax(1.0, std::fabs(a.env_max - a.env_min));
+  const double span = std::fmax(kMinSpan, std::fabs(a.env_max - a.env_min));
   if (std::fabs(a.env_final - b.env_final) > env_tol * span)
     bad("env_final " + std::to_string(b.env_final) + ", standalone " + std::to_string(a.env_final));
   const double ra = static_cast<double>(ref.accepted) / a.can_cycles;
