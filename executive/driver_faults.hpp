@@ -9,7 +9,8 @@
 //   hand_controller_stale, hand_controller_lost -> kHandControllerLost (a missing hand-controller
 //                                                sample ends the primitive as a loss at once;
 //                                                the supervisor's 5-cycle "lost" maps the same)
-//   force_saturated, device_emcy              -> kTaskFault (the primitive's kSensorFault)
+//   force_saturated, device_emcy              -> kTaskFault (the primitive's kSensorFault; the
+//                                                hand controller's EMCY only while teleoperating)
 // Header-only, no heap: the same code on the board, the firmware and in host_sim.
 #pragma once
 
@@ -84,19 +85,21 @@ constexpr StopCause stopCauseForFaults(std::uint32_t bits) {
 
 /// The faults that concern the running primitive. With teleoperation off nothing reads the hand
 /// controller (core checks its samples only when fusion.teleop is on), so its stale and lost
-/// samples and its node's heartbeat and NMT state are left out: the supervisor still counts them,
-/// but an operator unplugging the hand controller does not stop an autonomous task. Every other
-/// fault is kept.
+/// samples, its EMCY and its node's heartbeat and NMT state are left out: the supervisor still
+/// counts them, but an operator unplugging the hand controller does not stop an autonomous task.
+/// Every other fault is kept.
 inline can::FaultSet relevantFaults(const can::FaultSet& f, bool hand_controller_in_use) {
   if (hand_controller_in_use) return f;
   can::FaultSet r = f;
   const auto hc = static_cast<std::uint16_t>(1u << can::kHandNodeIndex);
   r.heartbeat_missing = static_cast<std::uint16_t>(r.heartbeat_missing & ~hc);
   r.not_operational = static_cast<std::uint16_t>(r.not_operational & ~hc);
+  r.sensor_emcy = static_cast<std::uint16_t>(r.sensor_emcy & ~hc);
   r.bits &= ~(can::kFaultHandControllerStale | can::kFaultHandControllerLost |
-              can::kFaultHeartbeatMissing | can::kFaultNodeNotOperational);
+              can::kFaultHeartbeatMissing | can::kFaultNodeNotOperational | can::kFaultDeviceEmcy);
   if (r.heartbeat_missing != 0) r.bits |= can::kFaultHeartbeatMissing;
   if (r.not_operational != 0) r.bits |= can::kFaultNodeNotOperational;
+  if (r.sensor_emcy != 0) r.bits |= can::kFaultDeviceEmcy;
   return r;
 }
 

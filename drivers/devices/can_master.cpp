@@ -237,7 +237,7 @@ FaultSet CanSupervisor::check(const CanMaster& m, std::int64_t now_ns) noexcept 
       fs.amplifier_fault = static_cast<std::uint8_t>(fs.amplifier_fault | bit);
     fs.amplifier_emcy[j] = m.amp_emcy_[j];
     if (m.enc_counter_[j] == k && m.sensor_emcy_[encoderNodeIndex(j)] != 0)
-      fs.bits |= kFaultDeviceEmcy;
+      fs.sensor_emcy = static_cast<std::uint16_t>(fs.sensor_emcy | (1u << encoderNodeIndex(j)));
   }
   if (fs.encoder_stale != 0) fs.bits |= kFaultEncoderStale;
   if (fs.amplifier_stale != 0) fs.bits |= kFaultAmplifierStale;
@@ -247,8 +247,11 @@ FaultSet CanSupervisor::check(const CanMaster& m, std::int64_t now_ns) noexcept 
   } else if (m.force_.saturated()) {
     fs.bits |= kFaultForceSaturated;
   }
-  if (m.sensor_emcy_[kForceNodeIndex] != 0 || m.sensor_emcy_[kHandNodeIndex] != 0)
-    fs.bits |= kFaultDeviceEmcy;
+  if (m.sensor_emcy_[kForceNodeIndex] != 0)
+    fs.sensor_emcy = static_cast<std::uint16_t>(fs.sensor_emcy | (1u << kForceNodeIndex));
+  if (m.sensor_emcy_[kHandNodeIndex] != 0)
+    fs.sensor_emcy = static_cast<std::uint16_t>(fs.sensor_emcy | (1u << kHandNodeIndex));
+  if (fs.sensor_emcy != 0) fs.bits |= kFaultDeviceEmcy;
   if (m.hand_counter_ != k) {
     fs.bits |= kFaultHandControllerStale;
     if (hand_missing_ < CanMaster::kHandLossCycles) ++hand_missing_;

@@ -84,6 +84,7 @@ struct FaultSet {
   std::uint16_t not_operational = 0;
   std::uint8_t bus_off = 0;              ///< bit b: bus b
   std::uint16_t amplifier_emcy[6] = {};  ///< last EMCY error code of each amplifier (0 = none)
+  std::uint16_t sensor_emcy = 0;  ///< bit = node index of a sensor with an EMCY (kFaultDeviceEmcy)
   [[nodiscard]] bool any() const noexcept { return bits != 0; }
   [[nodiscard]] bool has(FaultBit b) const noexcept { return (bits & b) != 0; }
 };

@@ -75,6 +75,22 @@ TEST(DriverFaults, HandControllerFaultsConcernOnlyATeleoperatingPrimitive) {
   EXPECT_EQ(stopCauseForFaults(r.bits), StopCause::kHeartbeatLost);
 }
 
+// The hand controller's EMCY concerns only a teleoperating primitive; another sensor's EMCY
+// stops every primitive (gcmsc-faults seed 489 draws a hand-controller EMCY on the autonomous
+// door_close, which must carry on).
+TEST(DriverFaults, HandControllerEmcyConcernsOnlyATeleoperatingPrimitive) {
+  can::FaultSet f;
+  f.bits = can::kFaultDeviceEmcy;
+  f.sensor_emcy = static_cast<std::uint16_t>(1u << can::kHandNodeIndex);
+  EXPECT_EQ(stopCauseForFaults(relevantFaults(f, true).bits), StopCause::kTaskFault);
+  EXPECT_EQ(relevantFaults(f, false).bits, 0u);
+  f.sensor_emcy = static_cast<std::uint16_t>(f.sensor_emcy | (1u << can::kForceNodeIndex));
+  const can::FaultSet r = relevantFaults(f, false);
+  EXPECT_EQ(r.bits, can::kFaultDeviceEmcy);
+  EXPECT_EQ(r.sensor_emcy, 1u << can::kForceNodeIndex);
+  EXPECT_EQ(stopCauseForFaults(r.bits), StopCause::kTaskFault);
+}
+
 TEST(PrimitiveStop, HookAbortsARunningPrimitiveWithDeadlineMissed) {
   static Gcmsc g{puma560::model()};
   ASSERT_TRUE(g.start(holdParams(), puma560::homeQ()).ok());

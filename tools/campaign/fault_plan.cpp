@@ -24,8 +24,7 @@ const std::vector<FaultClass>& faultClasses() {
       {"encoder_invalid", I::kInvalid, D::kEncoder, "sensor_stale", "sensor_stale"},
       {"amplifier_fault", I::kAmplifierFault, D::kAmplifier, "amplifier_fault", "amplifier_fault"},
       {"heartbeat_missing", I::kNoHeartbeat, D::kAnyNode, "heartbeat_lost", "heartbeat_lost"},
-      {"node_not_operational", I::kNotOperational, D::kAnyNode, "heartbeat_lost",
-       "heartbeat_lost"},
+      {"node_not_operational", I::kNotOperational, D::kAnyNode, "heartbeat_lost", "heartbeat_lost"},
       {"sensor_emcy", I::kSensorEmcy, D::kAnyNode, "sensor_fault", "task_fault"},
       {"force_spike", I::kForceSpike, D::kForce, "sensor_fault", "task_fault"},
       {"bus_off_recovery", I::kBusOff, D::kBus, "bus_off", "bus_off"},
@@ -38,7 +37,9 @@ const std::vector<FaultClass>& faultClasses() {
 
 Draw drawRun(std::uint64_t seed, std::size_t n_tasks, const std::vector<std::size_t>& teleop) {
   std::mt19937_64 rng(seed);
-  auto pick = [&](std::size_t n) { return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng); };
+  auto pick = [&](std::size_t n) {
+    return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng);
+  };
   Draw d;
   d.seed = seed;
   d.klass = pick(faultClasses().size());
@@ -52,10 +53,15 @@ Draw drawRun(std::uint64_t seed, std::size_t n_tasks, const std::vector<std::siz
       break;
     case Device::kAnyNode:
       // Sensor EMCYs come from the encoders, the F/T sensor and the hand controller.
-      d.index = c.inject == Inject::kSensorEmcy
-                    ? std::array<int, 8>{0, 1, 2, 3, 4, 5, can::kForceNodeIndex,
-                                         can::kHandNodeIndex}[pick(8)]
-                    : static_cast<int>(pick(can::kNodeCount));
+      d.index = c.inject == Inject::kSensorEmcy ? std::array<int, 8>{0,
+                                                                     1,
+                                                                     2,
+                                                                     3,
+                                                                     4,
+                                                                     5,
+                                                                     can::kForceNodeIndex,
+                                                                     can::kHandNodeIndex}[pick(8)]
+                                                : static_cast<int>(pick(can::kNodeCount));
       break;
     case Device::kBus:
       d.index = static_cast<int>(pick(3));

@@ -29,7 +29,7 @@ namespace {
 
 namespace p = can::protocol;
 
-constexpr int kHoldTicks = 80;       // after the stop: past the executive's 52-frame safe stop
+constexpr int kHoldTicks = 80;        // after the stop: past the executive's 52-frame safe stop
 constexpr int kBusRestartTicks = 10;  // bus-off recovery: the port restarts this long after
 constexpr int kMaxStopCycles = 3;
 
@@ -41,6 +41,7 @@ struct Options {
   std::string out = "build/faults";
   double env_tol = 0.05;
   bool verbose = false;
+  bool plan = false;
 };
 
 void help() {
@@ -63,7 +64,8 @@ void help() {
       "  --out DIR    per-worker run files, runs.tsv and summary.md (default build/faults);\n"
       "               the files of a failed run are kept in DIR/fail-SEED\n"
       "  --env-tol F  carry-on runs: env_final within F of max(|standalone env range|, 5)\n"
-      "  --verbose    one line per run\n");
+      "  --verbose    one line per run\n"
+      "  --plan       print each run's draw (seed, class, device, task, u) and run nothing\n");
 }
 
 int parse(int argc, char** argv, Options& o) {
@@ -97,6 +99,8 @@ int parse(int argc, char** argv, Options& o) {
       if (*end != '\0' || !(o.env_tol >= 0)) return 2;
     } else if (a == "--verbose") {
       o.verbose = true;
+    } else if (a == "--plan") {
+      o.plan = true;
     } else {
       std::fprintf(stderr, "gcmsc-faults: unknown argument or missing value '%s' (--help)\n",
                    a.c_str());
@@ -218,7 +222,8 @@ void injectCan(hostsim::CanRig& rig, const FaultClass& c, int index) {
 }
 
 bool isHandDevice(const FaultClass& c, int index) {
-  return c.device == Device::kHand || (c.device == Device::kAnyNode && index == can::kHandNodeIndex);
+  return c.device == Device::kHand ||
+         (c.device == Device::kAnyNode && index == can::kHandNodeIndex);
 }
 
 /// The run of draw d on task t (standalone s).
@@ -388,6 +393,18 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%sgcmsc-faults: no tasks\n", err.c_str());
     return 2;
   }
+  if (o.plan) {
+    std::vector<std::size_t> tele;
+    for (std::size_t i = 0; i < tasks.size(); ++i)
+      if (tasks[i].task.task.params.fusion.teleop) tele.push_back(i);
+    for (int i = 0; i < o.runs; ++i) {
+      const Draw d = drawRun(o.seed + static_cast<std::uint64_t>(i), tasks.size(), tele);
+      const FaultClass& c = faultClasses()[d.klass];
+      std::printf("%llu\t%s\t%s\t%s\t%.3f\n", static_cast<unsigned long long>(d.seed), c.name,
+                  deviceName(c, d.index).c_str(), tasks[d.task].name.c_str(), d.u);
+    }
+    return 0;
+  }
   std::error_code ec;
   std::filesystem::create_directories(o.out, ec);
   std::vector<Standalone> ref;
@@ -442,9 +459,11 @@ int main(int argc, char** argv) {
       if (ok && col[9] == "1") row.max_cycles = std::max(row.max_cycles, std::atoi(col[8].c_str()));
       if (!ok) {
         ++failed;
-        std::printf("FAIL seed %s: %s on %s (%s) at %s s: %s\n  rerun: gcmsc-faults --seed %s --runs 1 --verbose\n",
-                    col[0].c_str(), col[1].c_str(), col[3].c_str(), col[2].c_str(),
-                    col[4].c_str(), col.size() > 11 ? col[11].c_str() : "", col[0].c_str());
+        std::printf(
+            "FAIL seed %s: %s on %s (%s) at %s s: %s\n  rerun: gcmsc-faults --seed %s --runs 1 "
+            "--verbose\n",
+            col[0].c_str(), col[1].c_str(), col[3].c_str(), col[2].c_str(), col[4].c_str(),
+            col.size() > 11 ? col[11].c_str() : "", col[0].c_str());
       }
     }
   }
