@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <functional>
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "drivers/devices/protocol.hpp"
+#include "executive/executive.hpp"
 #include "host_sim/can/can_rig.hpp"
 #include "host_sim/sim/runner.hpp"
 #include "host_sim/taskfile/taskfile.hpp"
@@ -261,6 +263,102 @@ TEST(FaultInjection, DeadlineOverrunStopsWithDeadlineMissedAndTheArmIsHeld) {
   EXPECT_EQ(sim.progress().exec_state, "fault");  // the safe stop ended in the fault state
   const RunResult r = sim.finish();
   EXPECT_EQ(r.result, "deadline_missed");
+}
+
+TEST(FaultInjection, FrozenEncoderStopsWithSensorStale) {
+  // The encoder repeats one PDO, value and SYNC counter: the counter check finds it stale.
+  expectStop({"frozen_encoder", "tasks/paper/door_open_auto.toml",
+              [](hostsim::CanRig& rig) { rig.devices().encoder(1).faults.frozen = true; },
+              GcmscResult::kSensorStale, "sensor_stale", "sensor_stale", "encoder_stale"});
+}
+
+TEST(FaultInjection, ForceSpikeBeyondTheGaugesStopsWithSensorFault) {
+  expectStop({"force_spike", "tasks/paper/door_open_auto.toml",
+              [](hostsim::CanRig& rig) { rig.devices().forceSensor().spike[2] = 5000.0; },
+              GcmscResult::kSensorFault, "sensor_fault", "task_fault", "force_saturated"});
+}
+
+TEST(FaultInjection, ForceSensorEmcyStopsWithSensorFault) {
+  expectStop({"fts_emcy", "tasks/paper/door_open_auto.toml",
+              [](hostsim::CanRig& rig) { rig.devices().forceSensor().faults.emcy = 0x5000; },
+              GcmscResult::kSensorFault, "sensor_fault", "task_fault", "device_emcy"});
+}
+
+// A hand-controller EMCY does not concern an autonomous task: the door opens to the same end.
+TEST(FaultInjection, HandControllerEmcyDoesNotStopAnAutonomousTask) {
+  const SimTask task = loadTask("tasks/paper/door_open_auto.toml");
+  RunOptions o;
+  bool injected = false;
+  o.on_can_tick = [&](hostsim::CanRig& rig, double t) {
+    if (t >= kTFault && !injected) {
+      injected = true;
+      rig.devices().handController().faults.emcy = 0x5000;
+    }
+  };
+  const RunResult r = runTask(task, o);
+  ASSERT_TRUE(injected);
+  EXPECT_EQ(r.result, "end_conditions_met") << r.error;
+  EXPECT_GT(r.env_final, 29.0);
+}
+
+// A joint sample that is not finite stops the primitive in the servo cycle that reads it, even
+// between the primitive's 10 ms steps, and the servo never sees it.
+TEST(FaultInjection, NonFiniteJointSampleStopsInItsServoCycle) {
+  const SimTask task = loadTask("tasks/paper/door_open_auto.toml");
+  RunOptions o;
+  int calls = 0, at_injection = -1;
+  o.on_sensed = [&](JointVec<6>& q, double t) {
+    ++calls;
+    if (t >= kTFault + 0.0034 && at_injection < 0) {  // not on a Cartesian cycle
+      at_injection = calls;
+      q(3) = std::nan("");
+    }
+  };
+  bool finite = true;
+  o.on_tick = [&](ArmPlant& plant, double) { finite = finite && plant.trueJoints().allFinite(); };
+  SimRunner sim(task, o);
+  ASSERT_TRUE(sim.setup());
+  ASSERT_TRUE(sim.start(task.task.params).ok());
+  while (sim.running()) (void)sim.tick();
+  ASSERT_GE(at_injection, 0);
+  EXPECT_EQ(calls - at_injection + 1, 1);
+  const JointVec<6> ref = sim.servoReference();
+  for (int k = 0; k < 80; ++k) (void)sim.tick();
+  EXPECT_TRUE(ref.allFinite());
+  EXPECT_EQ(sim.servoReference(), ref);
+  EXPECT_TRUE(finite);
+  EXPECT_FALSE(sim.executive().amplifiersEnabled());
+  const RunResult r = sim.finish();
+  EXPECT_EQ(r.result, "sensor_fault");
+  EXPECT_EQ(r.stop_cause, "task_fault");
+}
+
+// A card restart mid-primitive: the executive comes back idle with the amplifiers disabled, no
+// primitive runs and the servo holds where the arm is; nothing moves it afterwards.
+TEST(FaultInjection, CardRestartComesBackIdleWithAmplifiersOffAndNoMotion) {
+  const SimTask task = loadTask("tasks/paper/door_open_auto.toml");
+  RunOptions o;
+  const std::string dir = ::testing::TempDir() + "gcmsc_fault_card_restart";
+  o.out_dir = dir;
+  SimRunner sim(task, o);
+  ASSERT_TRUE(sim.setup());
+  ASSERT_TRUE(sim.start(task.task.params).ok());
+  while (sim.running() && sim.time() < kTFault) (void)sim.tick();
+  ASSERT_TRUE(sim.running());
+  ASSERT_TRUE(sim.executive().amplifiersEnabled());
+  sim.restartCard();
+  EXPECT_FALSE(sim.running());
+  EXPECT_FALSE(sim.primitive().running());
+  EXPECT_EQ(sim.executive().state(), board::ExecState::kIdle);
+  EXPECT_FALSE(sim.executive().amplifiersEnabled());
+  const JointVec<6> ref = sim.servoReference();
+  for (int k = 0; k < 200; ++k) (void)sim.tick();
+  EXPECT_EQ(sim.servoReference(), ref);
+  EXPECT_EQ(sim.executive().state(), board::ExecState::kIdle);
+  EXPECT_FALSE(sim.primitive().running());
+  const RunResult r = sim.finish();
+  EXPECT_EQ(r.result, "card_restart");
+  expectFilesComplete(dir, r);
 }
 
 }  // namespace
