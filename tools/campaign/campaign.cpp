@@ -1,5 +1,7 @@
 #include "tools/campaign/campaign.hpp"
 
+#include <malloc.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -152,6 +154,9 @@ std::string nonFinite(const GcmscInputs& in, const GcmscOutputs& out, const Gcms
 }
 
 long residentKb() {
+  // What the heap holds free goes back to the system first: freed MuJoCo models leave pages
+  // that would otherwise count as resident, more or less of them by the last scene's sizes.
+  (void)malloc_trim(0);
   std::ifstream f("/proc/self/status");
   for (std::string line; std::getline(f, line);)
     if (line.rfind("VmRSS:", 0) == 0) return std::atol(line.c_str() + 6);

@@ -32,7 +32,8 @@ std::string checkRunFiles(const std::string& dir, const sim::RunResult& r);
 /// its status. "" if so, else the first field that is not.
 std::string nonFinite(const GcmscInputs& in, const GcmscOutputs& out, const GcmscStatus& st);
 
-/// Resident set size of this process [kB] (/proc/self/status VmRSS; 0 if unreadable).
+/// Resident set size of this process [kB] (/proc/self/status VmRSS, after malloc_trim: the heap's
+/// free pages returned; 0 if unreadable).
 long residentKb();
 
 }  // namespace gcmsc::campaign

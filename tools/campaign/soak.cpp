@@ -27,7 +27,7 @@ struct Options {
   std::string tasks_dir = "tasks/paper";
   std::vector<std::string> files;
   std::string out = "build/soak";
-  long rss_slack_kb = 8192;
+  long rss_slack_kb = 2048;
   double env_tol = 0.05;
   bool verbose = false;
 };
@@ -52,7 +52,7 @@ void help() {
       "  --task FILE       one task file (repeatable; instead of --tasks)\n"
       "  --out DIR         each task's log.csv and result.json, rewritten every round, and\n"
       "                    summary.txt (default build/soak)\n"
-      "  --rss-slack-kb K  allowed growth of resident memory after round 0 (default 8192)\n"
+      "  --rss-slack-kb K  allowed growth of resident memory after round 0 (default 2048)\n"
       "  --env-tol F       env_final tolerance, fraction of max(|env range|, 5) (default 0.05)\n"
       "  --verbose         one line per run\n");
 }
