@@ -39,6 +39,9 @@ struct NodeFaults {
   bool no_heartbeat = false;  ///< PDOs but no heartbeat
   int counter_offset = 0;     ///< PDO carries SYNC counter + offset (stale data)
   bool invalid = false;       ///< device flags its value invalid (encoder PosValid=0, error bits)
+  bool frozen = false;        ///< repeats the PDO it sent when frozen was set (value and counter)
+  bool not_operational = false;  ///< heartbeats report NMT pre-operational
+  std::uint16_t emcy = 0;        ///< non-zero: sends one EMCY with this error code
 };
 
 class NodeEmu {
@@ -58,10 +61,16 @@ class NodeEmu {
   void send(const can::Frame& f) noexcept;
   /// An EMCY with this error code (error register 1, or 0 for the 0x0000 error reset).
   void sendEmcy(std::uint16_t code) noexcept;
+  /// A process data object: sent as is, or while faults.frozen the one sent before (the first
+  /// PDO after frozen was set is kept).
+  void sendPdo(const can::Frame& f) noexcept;
   can::Bus* port_;
   std::uint32_t node_;
   std::int64_t next_hb_ns_ = 0;
   std::uint32_t syncs_ = 0;
+  can::Frame frozen_pdo_{};
+  bool have_frozen_pdo_ = false;
+  bool emcy_sent_ = false;
 };
 
 class EncoderEmu : public NodeEmu {
@@ -114,6 +123,8 @@ class ForceSensorEmu : public NodeEmu {
   /// @param cal the calibration the driver uses; the emulator inverts it to make counts
   ForceSensorEmu(can::Bus& port, const can::ForceCalibration& cal) noexcept;
   void step(std::int64_t now_ns, const CanPlantState& plant) noexcept;
+  /// Added to the wrench of every sample while set (a spike, for fault injection) [N, N m].
+  double spike[6] = {};
 
  private:
   double inv_[6][6] = {};
