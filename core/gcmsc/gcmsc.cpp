@@ -133,7 +133,7 @@ void Gcmsc::armState(const JointArg<6>& q_now, const StartPoses& poses) {
   s.q_cmd = q_now;
   s.need_wrench = p.fusion.force || p.monitor.forceMonitor || p.monitor.torqueMonitor ||
                   (p.fusion.teleop && p.teleop.forceReflection) || selectsForce(p.monitor.select);
-  s.window = static_cast<int>(std::lround(p.monitor.testTime / config::kMonitorSamplePeriodS));
+  s.window = static_cast<int>(monitorWindowSamples(p.monitor.testTime));
   s.next_sample = config::kMonitorSamplePeriodS;
   s.termination.reset(s.window, p.monitor.select);
 }

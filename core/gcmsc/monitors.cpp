@@ -57,6 +57,13 @@ MonitorVerdict thresholdMonitors(const MonitorParams& p, const MonitoredValues& 
   return out;
 }
 
+std::size_t monitorWindowSamples(double testTime) {
+  constexpr double kMax = static_cast<double>(config::kMaxMonitorWindowSamples + 1);
+  const double n = std::floor(testTime / config::kMonitorSamplePeriodS + 1e-6);
+  if (!(n >= 1.0)) return 0;  // also NaN
+  return n >= kMax ? config::kMaxMonitorWindowSamples + 1 : static_cast<std::size_t>(n);
+}
+
 void TerminationMonitor::reset(int window, std::uint8_t select) {
   GCMSC_ASSERT(window >= 1 && static_cast<std::size_t>(window) <= config::kMaxMonitorWindowSamples);
   window_ = static_cast<std::size_t>(window);

@@ -15,7 +15,7 @@
 //               equivalent angle when no orientation spring DOF is selected);
 //   forceErr  = |force-error vector| over the selected translational DOFs of selVectFc;
 //   torqueErr = the same over the rotational DOFs (errors as force control computes them, SENSE).
-// With n = testTime / 200 ms, each *Err condition is the mean of the last n samples, and each
+// With n = monitorWindowSamples(testTime), each *Err condition is the mean of the last n samples, and each
 // *Vel condition the mean of the last n rates |c_k - c_{k-1}| / 0.2 s (n + 1 samples). A
 // condition is satisfied when its mean is below its parameter; the conditions are tested once
 // the window is full (n samples, n + 1 if any *Vel bit is selected) at each fresh sample, and the
@@ -59,6 +59,12 @@ struct MonitorVerdict {
 /// @param joint the joint sensor's nearest approach (joint -1: not computed this cycle)
 [[nodiscard]] MonitorVerdict thresholdMonitors(const MonitorParams& p, const MonitoredValues& v,
                                                const JointLimitDistance& joint);
+
+/// Samples in a window of testTime [s]: the 200 ms samples taken in the last testTime, i.e.
+/// floor(testTime / 200 ms) (a window that is not a whole number of samples is rounded down;
+/// 1e-6 of a sample absorbs binary rounding, so 1.0 s is 5). Clamped to
+/// config::kMaxMonitorWindowSamples + 1; 0 below one sample or for a non-finite testTime.
+[[nodiscard]] std::size_t monitorWindowSamples(double testTime);
 
 /// The four sampled quantities.
 struct TerminationSample {

@@ -81,9 +81,13 @@ struct SystemParams {
 
 struct TrajectoryParams {
   Transform trNom = Transform::Identity();  ///< TN -> NOM (frame of interpolated motion)
-  /// Destination of TN in BASE, or (destIsRelative) the motion of NOM relative to its initial
-  /// pose: trTnDest_abs = trTnInit * trNom * trTnDest * trNom^-1.
+  /// The paper's trTnDest: the nominal destination of TN in BASE (Sec. III).
   Transform trTnDest = Transform::Identity();
+  /// Extension: trTnDest is the motion of NOM relative to its initial pose,
+  /// trTnDest_abs = trTnInit * trNom * trTnDest * trNom^-1; false is the paper's absolute
+  /// trTnDest. Task files give the two as different keys (trTnDest, trTnDestRelative). The C++
+  /// default is true so that a default-constructed set (trTnDest identity) holds NOM still
+  /// instead of commanding TN to BASE's origin.
   bool destIsRelative = true;
   TimeVelSel timeVelSel = TimeVelSel::kTime;
   /// kTime: duration of the nominal motion [s]; kVelocity: translational speed [m/s].
@@ -180,7 +184,9 @@ struct MonitorParams {
   Vec6 jSafetyLimit = Vec6::Zero();  ///< distance to a joint limit or singularity [rad], >= 0
   std::uint8_t select = 0;     ///< termination conditions tested in the ending segment (select_bit)
   double endTime = 0.0;        ///< longest ending segment [s]
-  double testTime = 1.0;       ///< moving-average window [s], multiple of 200 ms, <= 64 samples
+  /// Moving-average window [s] (the paper gives it in ms): it holds floor(testTime / 200 ms)
+  /// samples, 1 .. config::kMaxMonitorWindowSamples.
+  double testTime = 1.0;
   double endTransErr = 0.001;  ///< [m]
   double endAngErr = 0.01;     ///< [rad]
   double endTransVel = 0.001;  ///< [m/s]
@@ -289,8 +295,8 @@ GCMSC_ENUM_NAMES(ParamField, GCMSC_PARAM_FIELDS)
   X(kSelectedZeroGain, "selected_zero_gain")                                                   \
   /* testTime needs more samples than config::kMaxMonitorWindowSamples */                      \
   X(kWindowTooLong, "window_too_long")                                                         \
-  /* testTime is not a whole number of 200 ms samples (>= 1) */                                \
-  X(kNotMultipleOf200ms, "not_multiple_of_200ms")                                              \
+  /* testTime is shorter than one 200 ms sample: the window would hold no sample */            \
+  X(kEmptyWindow, "empty_window")                                                              \
   X(kProfileTooShort, "profile_too_short") /* time mode: 2 * accTime > timeVelVal */           \
   /* start(): destination has no IK solution from the current joints */                        \
   X(kUnreachable, "unreachable")                                                               \

@@ -1,6 +1,7 @@
 // validate(): the whole parameter set checked before any motion (paper Sec. II, DESIGN.md).
 #include <cmath>
 
+#include "core/gcmsc/monitors.hpp"
 #include "core/gcmsc/params.hpp"
 #include "core/geometry/geometry.hpp"
 
@@ -207,12 +208,9 @@ ValidationError checkMonitor(const MonitorParams& m) {
   GCMSC_CHECK(checkVec<6>(F::kJSafetyLimit, m.jSafetyLimit, 0.0, 1.0));
   GCMSC_CHECK(checkScalar(F::kEndTime, m.endTime, 0.0, 3600.0));
   if (!finite(m.testTime)) return fail(F::kTestTime, R::kNotFinite);
-  const double samples = m.testTime / config::kMonitorSamplePeriodS;
-  const double n = std::round(samples);
-  if (n < 1.0 || std::abs(samples - n) > 1e-6) return fail(F::kTestTime, R::kNotMultipleOf200ms);
-  if (n > static_cast<double>(config::kMaxMonitorWindowSamples)) {
-    return fail(F::kTestTime, R::kWindowTooLong);
-  }
+  const std::size_t n = monitorWindowSamples(m.testTime);
+  if (n < 1) return fail(F::kTestTime, R::kEmptyWindow);
+  if (n > config::kMaxMonitorWindowSamples) return fail(F::kTestTime, R::kWindowTooLong);
   GCMSC_CHECK(checkScalar(F::kEndTransErr, m.endTransErr, 0.0, 10.0, true));
   GCMSC_CHECK(checkScalar(F::kEndAngErr, m.endAngErr, 0.0, 10.0, true));
   GCMSC_CHECK(checkScalar(F::kEndTransVel, m.endTransVel, 0.0, 10.0, true));

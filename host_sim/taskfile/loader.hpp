@@ -21,6 +21,7 @@ struct Loader {
   void readTask(Section& s);
   void readSystem(Section& s);
   void readTrajectory(Section& s, bool trajectory_on);
+  void readDestination(Section& s, bool trajectory_on, TrajectoryParams& p);
   void readFusion(Section& s);
   void readForce(Section& s);
   void readDither(Section& s);

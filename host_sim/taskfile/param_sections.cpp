@@ -1,7 +1,10 @@
 // The parameter set's sections of a task file: [system], [fusion], [trajectory], [sensor.*],
 // [monitor], converted to SI (units.hpp) into Task::params.
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
+#include "core/config.hpp"
 #include "core/enum_names.hpp"
 #include "host_sim/taskfile/loader.hpp"
 #include "host_sim/taskfile/units.hpp"
@@ -101,14 +104,40 @@ void Loader::readFusion(Section& s) {
   s.finish();
 }
 
+// trTnDest is the paper's destination of TN in BASE (Sec. III); trTnDestRelative is this
+// schema's extension (the motion of NOM from where it starts, destIsRelative). One of them is
+// required when the trajectory is on; both is an error.
+void Loader::readDestination(Section& s, bool trajectory_on, TrajectoryParams& p) {
+  const std::vector<std::string> keys = s.keys();
+  auto given = [&](const char* k) { return std::find(keys.begin(), keys.end(), k) != keys.end(); };
+  const bool absolute = given("trTnDest");
+  const bool relative = given("trTnDestRelative");
+  if (absolute && relative) {
+    (void)s.transform("trTnDest", Need::kOptional);
+    (void)s.transform("trTnDestRelative", Need::kOptional);
+    s.error("trTnDestRelative",
+            "give trTnDest (the paper's destination of TN in BASE) or trTnDestRelative (extension: "
+            "the motion of NOM from its start, in NOM), not both");
+    return;
+  }
+  if (!absolute && !relative) {
+    if (trajectory_on) {
+      s.error("trTnDest",
+              "missing: with fusion.trajectory on give trTnDest (the paper's destination of TN "
+              "in BASE) or the extension trTnDestRelative (the motion of NOM from its start)");
+    }
+    return;
+  }
+  if (auto r = s.transform(relative ? "trTnDestRelative" : "trTnDest", Need::kRequired)) {
+    p.trTnDest = toTransform(*r);
+    p.destIsRelative = relative;
+  }
+}
+
 void Loader::readTrajectory(Section& s, bool trajectory_on) {
   auto& p = task.params.trajectory;
   readTransform(s, "trNom", Need::kRequired, p.trNom);
-  if (auto r = s.transform("trTnDest", trajectory_on ? Need::kRequired : Need::kOptional,
-                           /*allow_relative=*/true)) {
-    p.trTnDest = toTransform(*r);
-    p.destIsRelative = r->relative;
-  }
+  readDestination(s, trajectory_on, p);
   (void)readEnum(s, "timeVelSel", Need::kRequired, p.timeVelSel);
   const bool velocity = p.timeVelSel == TimeVelSel::kVelocity;
   if (auto v = s.number("timeVelVal", Need::kRequired, positive(velocity ? "mm/s" : "s"))) {
@@ -264,8 +293,22 @@ void Loader::readMonitor(Section& s) {
     p.endTime = secondToSecond(*v);
   }
   auto need = [&](std::uint8_t bit) { return (select & bit) ? Need::kRequired : Need::kOptional; };
-  if (auto v = s.number("testTime", select ? Need::kRequired : Need::kOptional, positive("s"))) {
-    p.testTime = secondToSecond(*v);
+  // The paper: "a moving average of data sampled each 200 ms over a window of testTime ms".
+  // The window holds the samples of the last testTime ms: floor(testTime / 200) of them (a
+  // testTime that is not a multiple of 200 ms is rounded down to whole samples); below 200 ms
+  // it would hold none.
+  if (auto v = s.number("testTime", select ? Need::kRequired : Need::kOptional, positive("ms"))) {
+    constexpr double kSampleMs = config::kMonitorSamplePeriodS * 1000.0;
+    if (*v < kSampleMs) {
+      char b[160];
+      std::snprintf(b, sizeof b,
+                    "%g ms gives an empty window: the termination conditions are sampled every "
+                    "200 ms, so testTime must be at least 200 ms",
+                    *v);
+      s.error("testTime", b);
+    } else {
+      p.testTime = msToS(*v);
+    }
   }
   namespace sb = select_bit;
   if (auto v = s.number("endTransErr", need(sb::kEndTransErr), positive("mm"))) {

@@ -310,8 +310,7 @@ std::optional<std::vector<std::string>> Section::names(std::string_view key, Nee
   return out;
 }
 
-std::optional<RawTransform> Section::transform(std::string_view key, Need need,
-                                               bool allow_relative) {
+std::optional<RawTransform> Section::transform(std::string_view key, Need need) {
   const toml::node* n = get(key, need);
   if (!n) return std::nullopt;
   const toml::table* t = n->as_table();
@@ -352,11 +351,12 @@ std::optional<RawTransform> Section::transform(std::string_view key, Need need,
       out.angle_deg = *a;
     }
   }
-  if (allow_relative) {
-    if (auto r = s.boolean("relative", Need::kRequired)) {
-      out.relative = *r;
-      out.has_relative = true;
-    }
+  if (t->contains("relative")) {
+    (void)s.get("relative", Need::kOptional);  // reported here, not again as an unknown key
+    s.error("relative",
+            "not a transform key: trajectory.trTnDest is the paper's destination of TN in BASE; "
+            "a destination relative to NOM's start is the extension key trajectory."
+            "trTnDestRelative = { translation_mm = [...], rpy_deg = [...] }");
   }
   s.finish();
   if (errors_->size() != before) return std::nullopt;

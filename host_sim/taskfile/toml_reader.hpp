@@ -53,8 +53,6 @@ struct RawTransform {
   double angle_deg = 0.0;
   std::array<double, 3> rpy_deg{0, 0, 0};
   bool has_rpy = false;
-  bool relative = false;  ///< only for keys that allow "relative" (trTnDest)
-  bool has_relative = false;
 };
 
 class Section {
@@ -80,10 +78,9 @@ class Section {
   std::optional<std::vector<std::string>> names(std::string_view key, Need need,
                                                 const std::vector<std::string>& allowed);
   /// A transform written as an inline table { translation_mm = [..], rpy_deg = [..] } or
-  /// { translation_mm = [..], axis = [..], angle_deg = .. }; allow_relative admits
-  /// "relative = true|false".
-  std::optional<RawTransform> transform(std::string_view key, Need need,
-                                        bool allow_relative = false);
+  /// { translation_mm = [..], axis = [..], angle_deg = .. }. A `relative` key inside is an
+  /// error that names the extension key trTnDestRelative.
+  std::optional<RawTransform> transform(std::string_view key, Need need);
   /// A sub-table (a [a.b] section or an inline table).
   Section table(std::string_view key, Need need);
   /// An array of tables ([[a.b]] or [ {..}, {..} ]): one Section each.

@@ -63,6 +63,10 @@ constexpr double nmmPerSToNmPerS(double v) {
 constexpr double degSqToRadSq(double k) {
   return k * (kPi / 180.0) * (kPi / 180.0);
 }
+/// testTime [ms] (the paper's unit for it: "a window of testTime ms") -> [s]
+constexpr double msToS(double ms) {
+  return ms * 1e-3;
+}
 /// times [s] -> [s]
 constexpr double secondToSecond(double s) {
   return s;

@@ -21,7 +21,7 @@ TEST(EnumNames, NamesAreTheStableStrings) {
   EXPECT_STREQ(toString(GcmscSegment::kStopped), "stopped");
   EXPECT_STREQ(toString(GcmscMonitor::kJointSafetyLimit), "joint_safety_limit");
   EXPECT_STREQ(toString(ParamField::kMassPropMass), "massProp.mass");
-  EXPECT_STREQ(toString(ParamReason::kNotMultipleOf200ms), "not_multiple_of_200ms");
+  EXPECT_STREQ(toString(ParamReason::kEmptyWindow), "empty_window");
   EXPECT_STREQ(toString(puma560::IkStatus::kOutOfReach), "out of reach");
   EXPECT_STREQ(uplink::toString(uplink::MsgType::kAuthorityRelease), "authority_release");
   EXPECT_STREQ(uplink::toString(uplink::DecodeStatus::kSeqOutOfWindow), "seq_out_of_window");

@@ -43,7 +43,7 @@ springs = true
 
 [trajectory]
 trNom = { translation_mm = [10, 20, 30], rpy_deg = [0, 0, 90] }
-trTnDest = { relative = true, translation_mm = [0, 0, 50], rpy_deg = [0, 0, 0] }
+trTnDestRelative = { translation_mm = [0, 0, 50], rpy_deg = [0, 0, 0] }
 timeVelSel = "time"
 timeVelVal = 2.0
 accTime = 0.5
@@ -92,7 +92,7 @@ forceThreshold = 100
 torqueThreshold = 10000
 jSafetyLimit = [1, 1, 1, 1, 2, 1]
 select = ["endTransErr", "endAngErr", "endTransVel", "endAngVel", "endForceErr", "endTorqueErr", "endForceVel", "endTorqueVel"]
-testTime = 1.0
+testTime = 1000
 endTransErr = 2
 endAngErr = 0.1
 endTransVel = 1

@@ -12,6 +12,7 @@
 
 #include "core/arm/puma560.hpp"
 #include "core/gcmsc/gcmsc.hpp"
+#include "core/gcmsc/monitors.hpp"
 #include "host_sim/taskfile/taskfile.hpp"
 #include "host_sim/taskfile/units.hpp"
 #include "test/host_sim/taskfile/taskfile_fixture.hpp"
@@ -88,18 +89,46 @@ TEST(TaskFileTransform, RpyOfAnOpticalCameraFrame) {
   EXPECT_NEAR((r.col(1) - gcmsc::Vec3(0, 0, -1)).norm(), 0.0, 1e-15);
 }
 
-TEST(TaskFileTransform, RelativeFlagAndDefaults) {
+// Paper Sec. III: "trTnDest is the constant transform used to specify the nominal destination of
+// the TN frame (is the expected value of the trTn transform at the end of nominal motion)".
+TEST(TaskFileTransform, TrTnDestIsThePapersAbsoluteDestination) {
+  std::string t = setLine(
+      kFull, "trTnDestRelative",
+      "trTnDest = { translation_mm = [500, 0, 300], rpy_deg = [180, 0, 0] }");
+  const auto& q = params(loadString(t, "t.toml"));
+  EXPECT_FALSE(q.trajectory.destIsRelative);
+  EXPECT_DOUBLE_EQ(q.trajectory.trTnDest.translation().x(), 0.5);
+  EXPECT_DOUBLE_EQ(q.trajectory.trTnDest.translation().z(), 0.3);
+}
+
+TEST(TaskFileTransform, TrTnDestRelativeIsTheNamedExtension) {
   const auto& p = params(loadString(kFull, "t.toml"));
   EXPECT_TRUE(p.trajectory.destIsRelative);
   EXPECT_DOUBLE_EQ(p.trajectory.trTnDest.translation().z(), 0.05);
   // trSense is not given: it is trForce (the paper: FORCE and SENSE usually coincide).
   EXPECT_TRUE(p.force.trSense.isApprox(p.force.trForce));
-  std::string t = setLine(
-      kFull, "trTnDest",
-      "trTnDest = { relative = false, translation_mm = [500, 0, 300], rpy_deg = [180, 0, 0] }");
-  const auto& q = params(loadString(t, "t.toml"));
-  EXPECT_FALSE(q.trajectory.destIsRelative);
-  EXPECT_DOUBLE_EQ(q.trajectory.trTnDest.translation().x(), 0.5);
+}
+
+TEST(TaskFileTransform, BothDestinationKeysIsAnError) {
+  std::string t = setLine(kFull, "trTnDestRelative",
+                          "trTnDest = { translation_mm = [500, 0, 300] }\n"
+                          "trTnDestRelative = { translation_mm = [0, 0, 50] }");
+  LoadResult r = loadString(t, "t.toml");
+  expectOneError(r, "trajectory.trTnDestRelative", lineOf(t, "trTnDestRelative ="), "not both");
+}
+
+TEST(TaskFileTransform, TheOldRelativeFieldNamesTheExtensionKey) {
+  std::string t = setLine(kFull, "trTnDestRelative",
+                          "trTnDest = { relative = true, translation_mm = [0, 0, 50] }");
+  LoadResult r = loadString(t, "t.toml");
+  expectOneError(r, "trajectory.trTnDest.relative", lineOf(t, "trTnDest ="),
+                 "is the extension key trajectory.trTnDestRelative");
+}
+
+TEST(TaskFileTransform, ADestinationIsRequiredWithTheTrajectoryOn) {
+  std::string t = setLine(kFull, "trTnDestRelative", "");
+  LoadResult r = loadString(t, "t.toml");
+  expectOneError(r, "trajectory.trTnDest", lineOf(t, "[trajectory]"), "or the extension");
 }
 
 TEST(TaskFileTransform, BothRotationFormsIsAnError) {
@@ -118,10 +147,10 @@ TEST(TaskFileTransform, ZeroAxisIsAnError) {
   expectOneError(r, "trajectory.trNom.axis", lineOf(t, "trNom ="), "non-zero");
 }
 
-TEST(TaskFileTransform, RelativeOnlyWhereAllowed) {
+TEST(TaskFileTransform, RelativeIsNotATransformKey) {
   std::string t = setLine(kFull, "trNom", "trNom = { relative = true }");
   LoadResult r = loadString(t, "t.toml");
-  expectOneError(r, "trajectory.trNom.relative", lineOf(t, "trNom ="), "unknown key");
+  expectOneError(r, "trajectory.trNom.relative", lineOf(t, "trNom ="), "not a transform key");
 }
 
 // ---- errors: file, line, key; nothing runs -----------------------------------------------
@@ -274,10 +303,30 @@ TEST(TaskFileErrors, MissingFile) {
 
 // ---- validate() after conversion: the failing field, at its line -------------------------
 
-TEST(TaskFileValidate, TestTimeNotAMultipleOf200ms) {
-  std::string t = setLine(kFull, "testTime", "testTime = 0.3");
+// Paper Sec. V: "Each termination condition is calculated as a moving average of data sampled
+// each 200 ms over a window of testTime ms."
+TEST(TaskFileTestTime, IsInMsAndConvertedOnce) {
+  std::string t = setLine(kFull, "testTime", "testTime = 1400");
+  const auto& p = params(loadString(t, "t.toml"));
+  EXPECT_DOUBLE_EQ(p.monitor.testTime, 1.4);
+}
+
+TEST(TaskFileTestTime, ANonMultipleOf200msKeepsTheWholeSamplesInsideIt) {
+  std::string t = setLine(kFull, "testTime", "testTime = 1100");
   LoadResult r = loadString(t, "t.toml");
-  expectOneError(r, "monitor.testTime", lineOf(t, "testTime ="), "not_multiple_of_200ms");
+  ASSERT_TRUE(r.ok()) << r.errorText();
+  EXPECT_DOUBLE_EQ(r.task->params.monitor.testTime, 1.1);
+  EXPECT_EQ(gcmsc::monitorWindowSamples(r.task->params.monitor.testTime), 5u);
+}
+
+TEST(TaskFileTestTime, BelowOneSampleIsAnEmptyWindowNamedAtItsKey) {
+  for (const char* v : {"150", "199.9", "0.2"}) {  // 0.2: seconds written where ms belong
+    std::string t = setLine(kFull, "testTime", std::string("testTime = ") + v);
+    LoadResult r = loadString(t, "t.toml");
+    expectOneError(r, "monitor.testTime", lineOf(t, "testTime ="), "empty window");
+  }
+  std::string t = setLine(kFull, "testTime", "testTime = 200");
+  EXPECT_TRUE(loadString(t, "t.toml").ok());
 }
 
 TEST(TaskFileValidate, SelectedForceDofWithZeroGain) {
@@ -300,9 +349,8 @@ TEST(TaskFileValidate, CartesianPeriodNotWholeMs) {
 }
 
 TEST(TaskFileValidate, DefaultedFieldIsReportedAtItsSection) {
-  // testTime is optional when select is empty; its default (1 s) is valid, so make the
-  // selected window too long instead: 64 samples max = 12.8 s.
-  std::string t = setLine(kFull, "testTime", "testTime = 13.0");
+  // A selected window too long for the ring buffer: 64 samples max = 12.8 s.
+  std::string t = setLine(kFull, "testTime", "testTime = 13000");
   LoadResult r = loadString(t, "t.toml");
   expectOneError(r, "monitor.testTime", lineOf(t, "testTime ="), "window_too_long");
 }

@@ -104,6 +104,11 @@ TEST(TaskFileUnits, DegreePerDegree) {
   EXPECT_DOUBLE_EQ(p.springs.springGains(3), 0.015);
 }
 
+TEST(TaskFileUnits, Millisecond) {
+  EXPECT_DOUBLE_EQ(units::msToS(1400.0), 1.4);
+  EXPECT_DOUBLE_EQ(units::msToS(200.0), 0.2);
+}
+
 TEST(TaskFileUnits, Second) {
   EXPECT_DOUBLE_EQ(units::secondToSecond(2.5), 2.5);
   LoadResult r = loadString(kFull, "t.toml");
@@ -112,7 +117,7 @@ TEST(TaskFileUnits, Second) {
   EXPECT_DOUBLE_EQ(p.system.maxSensorAge, 0.004);
   EXPECT_DOUBLE_EQ(p.trajectory.timeVelVal, 2.0);
   EXPECT_DOUBLE_EQ(p.trajectory.accTime, 0.5);
-  EXPECT_DOUBLE_EQ(p.monitor.testTime, 1.0);  // seconds in task files (see tasks/README.md)
+  EXPECT_DOUBLE_EQ(p.monitor.testTime, 1.0);  // 1000 ms in the file (the paper's unit)
   EXPECT_DOUBLE_EQ(p.monitor.endTime, 20.0);
   EXPECT_DOUBLE_EQ(p.dither.ditherPeriod(0), 0.5);
   ASSERT_TRUE(r.ok());
