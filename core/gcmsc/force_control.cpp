@@ -33,11 +33,14 @@ void forceControl(const ForceParams& p, const Transform& trSensor, const Transfo
   out.contact_tn = total_tn - gravityWrenchTn(p.massProp, r_world_tn);              // 2
   out.sense = deadZoneFilter(wrenchToFrame(tn_sense, out.contact_tn), p.deadZone);  // 3, 4
   out.contact_force = wrenchToFrame(tn_force, out.contact_tn);
+  out.limited = 0;
   for (int i = 0; i < 6; ++i) {  // 5, 6
     const bool sel = p.selVectFc[static_cast<std::size_t>(i)];
     out.error(i) = sel ? p.forceSetpoints(i) - out.sense(i) : 0.0;
     const double lim = p.maxForceVel(i) * dt;
-    out.d_force(i) = std::clamp(gain_rate(i) * dt * out.error(i), -lim, lim);
+    const double raw = gain_rate(i) * dt * out.error(i);
+    out.d_force(i) = std::clamp(raw, -lim, lim);
+    if (std::abs(raw) > lim * (1.0 + 1e-9)) out.limited |= static_cast<std::uint8_t>(1u << i);
   }
   out.d_nom = diffFromFrame(p.trForce, out.d_force);  // 7 (eq. 4)
 }

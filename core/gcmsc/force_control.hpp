@@ -20,6 +20,8 @@
 // 15 N (the paper's ORU insertion).
 #pragma once
 
+#include <cstdint>
+
 #include "core/eigen.hpp"
 #include "core/gcmsc/params.hpp"
 
@@ -38,6 +40,9 @@ struct ForceControlOut {
   Vec6 error = Vec6::Zero();          ///< forceSetpoints - sense in selected DOFs, else 0
   Vec6 d_force = Vec6::Zero();        ///< differential motion in FORCE (eq. 3), limited
   Vec6 d_nom = Vec6::Zero();          ///< the same in NOM (eq. 4)
+  /// Bit i: maxForceVel(i) cut d_force(i) this cycle (by more than 1e-9 of the limit, so a
+  /// commanded speed equal to the limit does not count).
+  std::uint8_t limited = 0;
 };
 
 /// Contact wrenches (steps 1-4) and the force-control perturbation (steps 5-7).

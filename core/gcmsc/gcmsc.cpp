@@ -237,6 +237,7 @@ void Gcmsc::measure(const GcmscInputs& in, Cycle& c, GcmscOutputs& out) {
   }
   out.contact_force = c.fc.contact_force;
   out.sense_force = c.fc.sense;
+  out.force_vel_limited = p.fusion.force ? c.fc.limited : std::uint8_t{0};
   status_.contact_force = c.fc.contact_force;
 
   // Trajectory (nominal segment only).
@@ -360,7 +361,8 @@ void Gcmsc::stepSegment(const Cycle& c) {
   if (c.at_sample) {
     s.next_sample += config::kMonitorSamplePeriodS;
     TerminationSample ts;
-    ts.trans_err = c.monitored.pos;
+    ts.trans_err = positionDofError(c.del.translation(), p.force.trForce.linear(),
+                                    p.force.selVectFc, p.fusion.force);
     ts.ang_err = anyOrientationSpring(p.springs.selVectSp)
                      ? springAngle(p.springs.selVectSp, c.del.linear()).theta
                      : c.monitored.ang;

@@ -48,6 +48,9 @@ struct GcmscOutputs {
   /// Contact wrench in SENSE after the dead zone: what force control compares with
   /// forceSetpoints in FORCE's DOFs (paper IV.B) [N, N m].
   Vec6 sense_force = Vec6::Zero();
+  /// Bit i: maxForceVel(i) limited force control's perturbation along FORCE DOF i this cycle
+  /// (0 when force control is off): shows where a velocity limit shapes the motion.
+  std::uint8_t force_vel_limited = 0;
   /// Force reflection: hand-controller joint torques [N m] (zero when off).
   JointVec<6> hand_torque = JointVec<6>::Zero();
   GcmscSegment segment = GcmscSegment::kIdle;

@@ -12,8 +12,8 @@ namespace {
 
 /// eq. 7 term for one limit; x = theta_actual - theta_limit.
 double pushAway(double rate, double dt, double x) {
-  // At (numerically) zero distance the direction is ambiguous; the velocity limit caps the
-  // magnitude, so a tiny signed floor keeps it finite.
+  // At (numerically) zero distance the direction is ambiguous; a tiny signed floor keeps it
+  // finite (jSafetyLimit stops the motion long before, and maxJointSensorVel can cap it).
   constexpr double kMin = 1e-9;
   const double xs = std::abs(x) < kMin ? std::copysign(kMin, x) : x;
   return rate * dt / xs;
@@ -32,38 +32,49 @@ void consider(const Vec6& jSafetyLimit, int joint, double distance, JointLimitDi
 
 }  // namespace
 
+// Paper IV.E: "Joint angle perturbations for all the joints are computed" with eq. 7, where
+// "theta_limit is the limit that the joint is approaching, either as a joint limit or
+// singularity": for each joint the nearest of its two limits and the singularities it governs.
 void jointSensor(const JointSensorParams& p, const Vec6& rate, const Vec6& jSafetyLimit,
                  const ArmModel<6>& arm, const JointVec<6>& q, const Jacobian<6>& j_tn,
                  const Mat3& r_base_tn, const Transform& trNom, double dt, bool compute_motion,
                  JointSensorOut& out) {
   out.dtheta.setZero();
   out.nearest = JointLimitDistance{};
+  double nearest_dist[6];
+  double nearest_limit[6];
   for (int i = 0; i < 6; ++i) {
     const DhLink& l = arm.dh[static_cast<std::size_t>(i)];
     const double d_lo = q(i) - l.q_min;
     const double d_hi = l.q_max - q(i);
     consider(jSafetyLimit, i, std::max(0.0, std::min(d_lo, d_hi)), out.nearest);
-    if (d_lo < p.jointSensorZone(i)) out.dtheta(i) += pushAway(rate(i), dt, q(i) - l.q_min);
-    if (d_hi < p.jointSensorZone(i)) out.dtheta(i) += pushAway(rate(i), dt, q(i) - l.q_max);
+    nearest_dist[i] = d_lo <= d_hi ? d_lo : d_hi;
+    nearest_limit[i] = d_lo <= d_hi ? l.q_min : l.q_max;
   }
   if (p.singularities) {
     const auto approaches = puma560::singularApproaches(q);
     for (const puma560::SingularApproach& a : approaches) {
       if (a.joint < 0 || a.joint >= 6) continue;
       consider(jSafetyLimit, a.joint, a.distance, out.nearest);
-      if (a.distance < p.jointSensorZone(a.joint)) {
-        out.dtheta(a.joint) += pushAway(rate(a.joint), dt, q(a.joint) - a.theta_limit);
+      const auto j = static_cast<std::size_t>(a.joint);
+      if (a.distance < nearest_dist[j]) {
+        nearest_dist[j] = a.distance;
+        nearest_limit[j] = a.theta_limit;
       }
     }
   }
   if (!compute_motion) {
-    out.dtheta.setZero();
     out.d_nom.setZero();
     return;
   }
   for (int i = 0; i < 6; ++i) {
+    // Extensions, off at 0 (the paper's law): act only within jointSensorZone of the limit;
+    // limit the rate to maxJointSensorVel.
+    const double zone = p.jointSensorZone(i);
+    if (zone > 0.0 && !(nearest_dist[i] < zone)) continue;
+    out.dtheta(i) = pushAway(rate(i), dt, q(i) - nearest_limit[i]);
     const double lim = p.maxJointSensorVel(i) * dt;
-    out.dtheta(i) = std::clamp(out.dtheta(i), -lim, lim);
+    if (lim > 0.0) out.dtheta(i) = std::clamp(out.dtheta(i), -lim, lim);
   }
   const Vec6 d_base = j_tn * out.dtheta;
   Vec6 d_tn;  // Paul's ^T d: TN's motion about its own origin, in TN axes

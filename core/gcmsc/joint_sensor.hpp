@@ -1,13 +1,16 @@
 // Joint sensor (paper IV.E, eq. 7): keeps the arm out of joint limits and singularities.
-// For every joint i and every limit theta_limit it is approaching (the arm model's q_min and
-// q_max and, if enabled, the wrist/elbow/shoulder singularity values of
-// puma560::singularApproaches()), when |theta_actual - theta_limit| < jointSensorZone_i:
-//     dtheta_i += rate_i * dt / (theta_actual - theta_limit),  rate_i = K_i / 0.01 s,
-// which pushes away from the limit and grows as it nears. Each dtheta_i is limited to
+// "Joint angle perturbations for all the joints are computed": for every joint i, with
+// theta_limit "the limit that the joint is approaching, either as a joint limit or
+// singularity" taken as the nearest of the arm model's q_min, q_max and (if enabled) the
+// wrist/elbow/shoulder singularity values of puma560::singularApproaches() governed by joint i:
+//     dtheta_i = rate_i * dt / (theta_actual - theta_limit),  rate_i = K_i / 0.01 s,
+// which pushes away from that limit and grows as it nears. Two named extensions, both off at 0
+// so that the default is the paper's law: jointSensorZone_i > 0 applies the term only while the
+// distance to that limit is below it; maxJointSensorVel_i > 0 limits dtheta_i to
 // maxJointSensorVel_i * dt. The joint motion is mapped by the arm Jacobian (at TN) to TN's
 // differential motion, moved to NOM (Paul's ^T d, then diffToFrame(trNom)), and entered into
-// trDel's merged perturbation as -d because a perturbation d on trDel moves the arm by -d. The same
-// distances feed the jSafetyLimit monitor (nearestLimit).
+// trDel's merged perturbation as -d because a perturbation d on trDel moves the arm by -d. The
+// distances to every limit and singularity feed the jSafetyLimit monitor (nearest).
 #pragma once
 
 #include "core/arm/arm_model.hpp"

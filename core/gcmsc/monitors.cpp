@@ -57,6 +57,16 @@ MonitorVerdict thresholdMonitors(const MonitorParams& p, const MonitoredValues& 
   return out;
 }
 
+double positionDofError(const Vec3& p, const Mat3& r_nom_force, const SelVect& selVectFc,
+                        bool force_on) {
+  const Vec3 p_force = r_nom_force.transpose() * p;
+  double sq = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    if (!force_on || !selVectFc[static_cast<std::size_t>(i)]) sq += p_force(i) * p_force(i);
+  }
+  return std::sqrt(sq);
+}
+
 std::size_t monitorWindowSamples(double testTime) {
   constexpr double kMax = static_cast<double>(config::kMaxMonitorWindowSamples + 1);
   const double n = std::floor(testTime / config::kMonitorSamplePeriodS + 1e-6);
@@ -80,34 +90,39 @@ bool TerminationMonitor::full() const {
   return count_ >= need;
 }
 
+// Paper Sec. V: "Each termination condition is calculated as a moving average of data sampled
+// each 200 ms over a window of testTime ms" and "The endTransVel and endAngVel parameters are
+// the rate of change of the endTransErr and endAngErr conditions" (likewise endForceVel,
+// endTorqueVel). The error condition is A_k = mean of the newest n samples; its rate of change
+// is (A_k - A_{k-1}) / 0.2 s = (c_k - c_{k-n}) / (n 0.2 s), compared by magnitude.
 std::uint8_t TerminationMonitor::add(const TerminationSample& s, const MonitorParams& p) {
   buf_[head_] = s;
   head_ = (head_ + 1) % kCapacity;
   if (count_ < kCapacity) ++count_;
-  // Means over the newest window_ samples (and window_ differences where available).
+  auto at = [&](std::size_t back) -> const TerminationSample& {  // back = 0: the newest
+    return buf_[(head_ + kCapacity - 1 - back) % kCapacity];
+  };
   double e[4] = {0.0, 0.0, 0.0, 0.0};
-  double v[4] = {0.0, 0.0, 0.0, 0.0};
   const std::size_t ne = count_ < window_ ? count_ : window_;
-  const std::size_t nv = count_ - 1 < window_ ? count_ - 1 : window_;
-  for (std::size_t k = 0; k < ne || k < nv; ++k) {  // bounded by window_ <= 64
-    const TerminationSample& c = buf_[(head_ + kCapacity - 1 - k) % kCapacity];
-    if (k < ne) {
-      e[0] += c.trans_err;
-      e[1] += c.ang_err;
-      e[2] += c.force_err;
-      e[3] += c.torque_err;
-    }
-    if (k < nv) {
-      const TerminationSample& b = buf_[(head_ + kCapacity - 2 - k) % kCapacity];
-      v[0] += std::abs(c.trans_err - b.trans_err);
-      v[1] += std::abs(c.ang_err - b.ang_err);
-      v[2] += std::abs(c.force_err - b.force_err);
-      v[3] += std::abs(c.torque_err - b.torque_err);
-    }
+  for (std::size_t k = 0; k < ne; ++k) {  // bounded by window_ <= 64
+    const TerminationSample& c = at(k);
+    e[0] += c.trans_err;
+    e[1] += c.ang_err;
+    e[2] += c.force_err;
+    e[3] += c.torque_err;
   }
   const double dn = ne > 0 ? static_cast<double>(ne) : 1.0;
-  const double dv = nv > 0 ? static_cast<double>(nv) * config::kMonitorSamplePeriodS : 1.0;
-  means_ = {e[0] / dn, e[1] / dn, v[0] / dv, v[1] / dv, e[2] / dn, e[3] / dn, v[2] / dv, v[3] / dv};
+  double v[4] = {0.0, 0.0, 0.0, 0.0};
+  if (count_ > window_) {  // A_{k-1} exists: the sample that left the window is still held
+    const TerminationSample& c = at(0);
+    const TerminationSample& b = at(window_);
+    const double dt = static_cast<double>(window_) * config::kMonitorSamplePeriodS;
+    v[0] = std::abs(c.trans_err - b.trans_err) / dt;
+    v[1] = std::abs(c.ang_err - b.ang_err) / dt;
+    v[2] = std::abs(c.force_err - b.force_err) / dt;
+    v[3] = std::abs(c.torque_err - b.torque_err) / dt;
+  }
+  means_ = {e[0] / dn, e[1] / dn, v[0], v[1], e[2] / dn, e[3] / dn, v[2], v[3]};
   if (!full()) return 0;
   const double limits[8] = {p.endTransErr, p.endAngErr,    p.endTransVel, p.endAngVel,
                             p.endForceErr, p.endTorqueErr, p.endForceVel, p.endTorqueVel};

@@ -11,14 +11,17 @@
 // bit 0 endTransErr, 1 endAngErr, 2 endTransVel, 3 endAngVel, 4 endForceErr, 5 endTorqueErr,
 // 6 endForceVel, 7 endTorqueVel). Every 200 ms of ending-segment time (at 0.2 s, 0.4 s, ...:
 // the first cycle at or after each multiple) four quantities are sampled:
-//   transErr  = |trDel p|;  angErr = the orientation spring's theta of trDel (springs.hpp; the
-//               equivalent angle when no orientation spring DOF is selected);
+//   transErr  = |trDel p| over the position DOFs: p's components along the FORCE axes that
+//               selVectFc does not put under force control (all three when force control is off);
+//   angErr    = the orientation spring's theta of trDel (springs.hpp; the equivalent angle when
+//               no orientation spring DOF is selected);
 //   forceErr  = |force-error vector| over the selected translational DOFs of selVectFc;
 //   torqueErr = the same over the rotational DOFs (errors as force control computes them, SENSE).
-// With n = monitorWindowSamples(testTime), each *Err condition is the mean of the last n samples, and each
-// *Vel condition the mean of the last n rates |c_k - c_{k-1}| / 0.2 s (n + 1 samples). A
-// condition is satisfied when its mean is below its parameter; the conditions are tested once
-// the window is full (n samples, n + 1 if any *Vel bit is selected) at each fresh sample, and the
+// With n = monitorWindowSamples(testTime), each *Err condition is the moving average A_k of the
+// last n samples, and each *Vel condition the rate of change of that average,
+// |A_k - A_{k-1}| / 0.2 s = |c_k - c_{k-n}| / (n 0.2 s) (n + 1 samples). A condition is
+// satisfied when its value is below its parameter; the conditions are tested once the window
+// is full (n samples, n + 1 if any *Vel bit is selected) at each fresh sample, and the
 // primitive ends with kEndConditionsMet when all selected ones are satisfied. select == 0 tests
 // nothing: the ending segment then runs to endTime (the paper's ORU insertion, "completed on the
 // time monitor").
@@ -66,6 +69,13 @@ struct MonitorVerdict {
 /// config::kMaxMonitorWindowSamples + 1; 0 below one sample or for a non-finite testTime.
 [[nodiscard]] std::size_t monitorWindowSamples(double testTime);
 
+/// endTransErr's sample: |trDel p| "including only the position degree of freedom components".
+/// The position DOFs are those force control does not select: p is taken along the FORCE axes
+/// (where selVectFc applies) and its components with selVectFc 0 are kept; with force control
+/// off all three are. @param p trDel's p [m] (NOM axes); @param r_nom_force trForce's rotation
+[[nodiscard]] double positionDofError(const Vec3& p, const Mat3& r_nom_force,
+                                      const SelVect& selVectFc, bool force_on);
+
 /// The four sampled quantities.
 struct TerminationSample {
   double trans_err = 0.0;   ///< [m]
@@ -85,8 +95,9 @@ class TerminationMonitor {
   /// window is full).
   std::uint8_t add(const TerminationSample& s, const MonitorParams& p);
   [[nodiscard]] bool full() const;
-  /// Mean of the last n values of each quantity: errors (0..3), rates (4..7), in select_bit order
-  /// (trans, ang, transVel, angVel, force, torque, forceVel, torqueVel).
+  /// The eight conditions in select_bit order (trans, ang, transVel, angVel, force, torque,
+  /// forceVel, torqueVel): moving averages of the errors, rates of change of those averages
+  /// (0 until n + 1 samples are held).
   [[nodiscard]] const std::array<double, 8>& means() const { return means_; }
   [[nodiscard]] std::size_t count() const { return count_; }
 

@@ -151,13 +151,16 @@ struct TeleopParams {
   Vec6 maxReflectTorque = Vec6::Zero();  ///< per hand-controller joint [N m], >= 0
 };
 
-/// Joint sensor (IV.E, eq. 7): Δθ = K (θ_actual − θ_limit)^-1 for the joint limits of the arm
-/// model and (if singularities) the PUMA's wrist, elbow and shoulder singularities, applied
-/// when the joint is within jointSensorZone of that limit.
+/// Joint sensor (IV.E, eq. 7): Δθ = K (θ_actual − θ_limit)^-1 for every joint, θ_limit the
+/// nearest of its joint limits and (if singularities) the PUMA's wrist, elbow and shoulder
+/// singularities it governs. jointSensorZone and maxJointSensorVel are extensions (not paper
+/// parameters); 0 switches each off, leaving the paper's law.
 struct JointSensorParams {
-  Vec6 jointSensorGain = Vec6::Zero();    ///< K_theta [rad^2 per paper-sample], >= 0
-  Vec6 jointSensorZone = Vec6::Zero();    ///< activation distance [rad], >= 0
-  Vec6 maxJointSensorVel = Vec6::Zero();  ///< [rad/s], >= 0
+  Vec6 jointSensorGain = Vec6::Zero();  ///< K_theta [rad^2 per paper-sample], >= 0
+  /// Extension: act only within this distance of the limit [rad], >= 0; 0: everywhere (paper).
+  Vec6 jointSensorZone = Vec6::Zero();
+  /// Extension: rate limit [rad/s], >= 0; 0: no limit (paper).
+  Vec6 maxJointSensorVel = Vec6::Zero();
   bool singularities = true;
 };
 
@@ -182,8 +185,8 @@ struct MonitorParams {
   double torqueThreshold = 10.0;  ///< |contact torque| in FORCE [N m]
   bool jSafetyMonitor = false;
   Vec6 jSafetyLimit = Vec6::Zero();  ///< distance to a joint limit or singularity [rad], >= 0
-  std::uint8_t select = 0;     ///< termination conditions tested in the ending segment (select_bit)
-  double endTime = 0.0;        ///< longest ending segment [s]
+  std::uint8_t select = 0;  ///< termination conditions tested in the ending segment (select_bit)
+  double endTime = 0.0;     ///< longest ending segment [s]
   /// Moving-average window [s] (the paper gives it in ms): it holds floor(testTime / 200 ms)
   /// samples, 1 .. config::kMaxMonitorWindowSamples.
   double testTime = 1.0;

@@ -34,6 +34,8 @@ std::string resultJson(const std::string& task_name, const std::string& env, con
                        double period_s) {
   char b[4096];
   const GcmscStatus& s = r.status;
+  unsigned lim[6];
+  for (int i = 0; i < 6; ++i) lim[i] = static_cast<unsigned>(r.force_vel_limited_cycles[i]);
   std::snprintf(
       b, sizeof b,
       "{\n  \"task\": \"%s\",\n  \"env\": \"%s\",\n  \"result\": \"%s\",\n"
@@ -43,7 +45,9 @@ std::string resultJson(const std::string& task_name, const std::string& env, con
       "  \"stop_frame\": %llu,\n  \"cartesian_period_ms\": %.0f,\n"
       "  \"t_end_s\": %.3f,\n  \"env_unit\": \"%s\",\n  \"env_start\": %.4f,\n"
       "  \"env_final\": %.4f,\n  \"env_max\": %.4f,\n  \"env_min\": %.4f,\n"
-      "  \"max_force_vel_mm_s\": %.4f,\n  \"max_abs_force_z_n\": %.4f,\n"
+      "  \"max_force_vel_mm_s\": %.4f,\n"
+      "  \"force_vel_limited_cycles\": [%u, %u, %u, %u, %u, %u],\n"
+      "  \"max_abs_force_z_n\": %.4f,\n"
       "  \"final_force_z_n\": %.4f,\n  \"monitors\": {\n    \"trdel_p_mm\": %.4f,\n"
       "    \"trdel_angle_deg\": %.4f,\n    \"contact_force_n\": %.4f,\n"
       "    \"contact_torque_nmm\": %.4f,\n    \"nearest_monitor\": \"%s\",\n"
@@ -55,11 +59,11 @@ std::string resultJson(const std::string& task_name, const std::string& env, con
       r.can_frames, static_cast<unsigned>(r.can_cycles), r.exec_state.c_str(), r.stop_cause.c_str(),
       static_cast<unsigned long long>(r.stop_frame), period_s * 1000.0, r.t_end_s,
       r.env_unit.c_str(), r.env_start, r.env_final, r.env_max, r.env_min, r.max_force_vel_mm_s,
-      r.max_abs_force_z_n, r.final_force_z_n, r.trdel_p_mm, r.trdel_angle_deg,
-      s.contact_force.head<3>().norm(), s.contact_force.tail<3>().norm() * 1000.0,
-      toString(s.nearest_monitor), s.nearest_ratio, static_cast<unsigned>(s.conditions_met),
-      s.window_full ? "true" : "false", r.cycles, r.sim_s, r.wall_s,
-      r.wall_s > 0 ? r.sim_s / r.wall_s : 0.0);
+      lim[0], lim[1], lim[2], lim[3], lim[4], lim[5], r.max_abs_force_z_n, r.final_force_z_n,
+      r.trdel_p_mm, r.trdel_angle_deg, s.contact_force.head<3>().norm(),
+      s.contact_force.tail<3>().norm() * 1000.0, toString(s.nearest_monitor), s.nearest_ratio,
+      static_cast<unsigned>(s.conditions_met), s.window_full ? "true" : "false", r.cycles, r.sim_s,
+      r.wall_s, r.wall_s > 0 ? r.sim_s / r.wall_s : 0.0);
   return b;
 }
 

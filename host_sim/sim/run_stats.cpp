@@ -28,6 +28,9 @@ void RunStats::add(RunResult& rr, const GcmscOutputs& out, double env) {
                      (static_cast<double>(vel_window_) * period_) * 1000.0;
     rr.max_force_vel_mm_s = std::max(rr.max_force_vel_mm_s, v);
   }
+  for (std::size_t i = 0; i < rr.force_vel_limited_cycles.size(); ++i) {
+    if ((out.force_vel_limited >> i) & 1u) ++rr.force_vel_limited_cycles[i];
+  }
   rr.max_abs_force_z_n = std::max(rr.max_abs_force_z_n, std::abs(out.contact_force(2)));
   rr.final_force_z_n = out.contact_force(2);
 }

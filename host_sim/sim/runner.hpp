@@ -14,6 +14,7 @@
 // straight to the plant.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -69,6 +70,8 @@ struct RunResult {
   double env_final = 0.0, env_max = 0.0, env_min = 0.0, env_start = 0.0;
   std::string env_unit;
   double max_force_vel_mm_s = 0.0;
+  /// Cycles in which maxForceVel limited force control, per FORCE DOF (x, y, z, rx, ry, rz).
+  std::array<std::uint32_t, 6> force_vel_limited_cycles{};
   double max_abs_force_z_n = 0.0;  ///< largest |contact force z| in FORCE seen
   double final_force_z_n = 0.0;
   GcmscStatus status;  ///< final status (monitors)

@@ -222,10 +222,11 @@ void Loader::readJoint(Section& s) {
   if (s.numbers("jointSensorGain", Need::kRequired, 6, nonNegative("deg^2"), v)) {
     for (int i = 0; i < 6; ++i) p.jointSensorGain(i) = degSqToRadSq(v[i]);
   }
-  if (s.numbers("jointSensorZone", Need::kRequired, 6, nonNegative("deg"), v)) {
+  // Extensions, not paper parameters: absent (or 0) leaves eq. 7 as the paper gives it.
+  if (s.numbers("jointSensorZone", Need::kOptional, 6, nonNegative("deg"), v)) {
     for (int i = 0; i < 6; ++i) p.jointSensorZone(i) = degToRad(v[i]);
   }
-  if (s.numbers("maxJointSensorVel", Need::kRequired, 6, nonNegative("deg/s"), v)) {
+  if (s.numbers("maxJointSensorVel", Need::kOptional, 6, nonNegative("deg/s"), v)) {
     for (int i = 0; i < 6; ++i) p.maxJointSensorVel(i) = degPerSToRadPerS(v[i]);
   }
   if (auto b = s.boolean("singularities", Need::kOptional)) p.singularities = *b;

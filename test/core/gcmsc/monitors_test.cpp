@@ -2,6 +2,8 @@
 // operator stop, sensor faults, external aborts and IK failure each give their own code.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "core/gcmsc/monitors.hpp"
 #include "gcmsc_test_util.hpp"
 
@@ -137,8 +139,8 @@ TEST(TerminationMonitor, ErrorWindowMeanAndVelocity) {
   EXPECT_EQ(met[2], 0);  // window full, mean 2 mm
   EXPECT_EQ(met[3], select_bit::kEndTransErr);
   EXPECT_NEAR(m.means()[0], 0.004 / 3, 1e-15);
-  // Velocity: rates |dc|/0.2 s over the last 3 differences: (5, 5, 0) mm/s -> 3.33 mm/s
-  EXPECT_NEAR(m.means()[2], (0.005 + 0.005 + 0.0) / 3, 1e-12);
+  // Velocity: the rate of change of that mean, (4/3 - 2) mm / 0.2 s in magnitude.
+  EXPECT_NEAR(m.means()[2], (2.0 - 4.0 / 3.0) * 1e-3 / 0.2, 1e-12);
   // A velocity selection needs n + 1 samples.
   TerminationMonitor mv;
   mv.reset(3, select_bit::kEndTransVel);
@@ -150,6 +152,101 @@ TEST(TerminationMonitor, ErrorWindowMeanAndVelocity) {
     EXPECT_EQ(mv.full(), i == 3);
   }
   EXPECT_EQ(last, select_bit::kEndTransVel);
+}
+
+// Paper Sec. V: "The endTransVel and endAngVel parameters are the rate of change of the
+// endTransErr and endAngErr conditions" (and "The endForceVel and endTorqueVel parameters are
+// the rate of change of the endForceErr and endTorqueErr conditions"), each condition being "a
+// moving average of data sampled each 200 ms over a window of testTime ms".
+TEST(TerminationMonitor, RateIsTheRateOfChangeOfTheMovingAverage) {
+  MonitorParams mp;
+  mp.endTransVel = 0.002;  // 2 mm/s
+  mp.endForceVel = 1.0;    // 1 N/s
+  const std::uint8_t sel = select_bit::kEndTransVel | select_bit::kEndForceVel;
+  // A condition oscillating about a steady level (1, 3, 1, 3, ... mm; 4, 6, 4, ... N) has a
+  // steady two-sample average: its rate of change is 0, although each sample changes by 10 mm/s
+  // and 10 N/s.
+  TerminationMonitor osc;
+  osc.reset(2, sel);
+  std::uint8_t met = 0;
+  for (int k = 0; k < 6; ++k) {
+    TerminationSample s;
+    s.trans_err = k % 2 == 0 ? 0.001 : 0.003;
+    s.force_err = k % 2 == 0 ? 4.0 : 6.0;
+    met = osc.add(s, mp);
+    if (k >= 2) {
+      EXPECT_NEAR(osc.means()[2], 0.0, 1e-15) << k;
+      EXPECT_NEAR(osc.means()[6], 0.0, 1e-12) << k;
+      EXPECT_EQ(met, sel) << k;
+    }
+  }
+  // A steady ramp of 0.6 mm and 0.3 N per sample, with noise of +-0.5 mm and +-1 N on alternate
+  // samples, over a window of 4: the average's rate of change is the ramp's 3 mm/s and 1.5 N/s
+  // (the noise cancels over an even window), above the limits.
+  TerminationMonitor ramp;
+  ramp.reset(4, sel);
+  for (int k = 0; k < 9; ++k) {
+    TerminationSample s;
+    const double noise = k % 2 == 0 ? 1.0 : -1.0;
+    s.trans_err = 0.0006 * k + 0.0005 * noise;
+    s.force_err = 0.3 * k + 1.0 * noise;
+    met = ramp.add(s, mp);
+    EXPECT_EQ(ramp.full(), k >= 4) << k;
+  }
+  EXPECT_NEAR(ramp.means()[2], 0.003, 1e-12);
+  EXPECT_NEAR(ramp.means()[6], 1.5, 1e-12);
+  EXPECT_EQ(met, 0);
+}
+
+// Paper Sec. V: "a moving average of data sampled each 200 ms over a window of testTime ms". The
+// window holds the whole samples inside it; below one sample it is empty and rejected.
+TEST(TerminationMonitor, WindowSamplesOfTestTime) {
+  EXPECT_EQ(monitorWindowSamples(1.0), 5u);
+  EXPECT_EQ(monitorWindowSamples(1.1), 5u);  // not a multiple of 200 ms: rounded down
+  EXPECT_EQ(monitorWindowSamples(1.199), 5u);
+  EXPECT_EQ(monitorWindowSamples(0.2), 1u);
+  EXPECT_EQ(monitorWindowSamples(0.6), 3u);   // 0.6 / 0.2 is 2.9999999999999996 in binary
+  EXPECT_EQ(monitorWindowSamples(0.19), 0u);  // empty
+  EXPECT_EQ(monitorWindowSamples(std::nan("")), 0u);
+  EXPECT_EQ(monitorWindowSamples(1e300), config::kMaxMonitorWindowSamples + 1);
+  GcmscParams p = quietParams(1.0);
+  p.monitor.testTime = 0.3;  // one sample
+  EXPECT_TRUE(validate(p).ok());
+  p.monitor.testTime = 0.15;
+  EXPECT_EQ(validate(p).field, ParamField::kTestTime);
+  EXPECT_EQ(validate(p).reason, ParamReason::kEmptyWindow);
+}
+
+// Paper Sec. V: "The endTransErr condition is the magnitude of the trDel transform p vector
+// including only the position degree of freedom components." Position DOFs are the DOFs
+// selVectFc leaves to position control, along the FORCE axes.
+TEST(TerminationMonitor, EndTransErrCountsOnlyThePositionDofs) {
+  const Vec3 p(0.003, 0.004, 0.012);
+  const SelVect z_force{false, false, true, false, false, false};
+  EXPECT_NEAR(positionDofError(p, Mat3::Identity(), z_force, true), 0.005, 1e-15);
+  EXPECT_NEAR(positionDofError(p, Mat3::Identity(), z_force, false), 0.013, 1e-15);
+  const SelVect all{true, true, true, true, true, true};
+  EXPECT_EQ(positionDofError(p, Mat3::Identity(), all, true), 0.0);
+  // FORCE turned 90 deg about NOM x: FORCE z is NOM -y, so z force control leaves NOM x and z.
+  const Mat3 rx = Eigen::AngleAxisd(90 * kDeg, Vec3::UnitX()).toRotationMatrix();
+  EXPECT_NEAR(positionDofError(p, rx, z_force, true), std::hypot(0.003, 0.012), 1e-15);
+}
+
+// In the loop: force control pushes along z (a force-controlled DOF) without limit, so |trDel p|
+// grows; the position DOFs x and y stay at 0 and endTransErr is met once the window is full.
+TEST(Termination, EndTransErrIgnoresForceControlledMotion) {
+  GcmscParams p = zPush();
+  p.trajectory.timeVelVal = 0.1;
+  p.monitor.select = select_bit::kEndTransErr;
+  p.monitor.endTransErr = 1e-4;
+  p.monitor.testTime = 0.4;
+  p.monitor.endTime = 5.0;
+  Gcmsc g{puma560::model()};
+  ASSERT_TRUE(g.start(p, nominalQ()).ok());
+  GcmscResult r;
+  EXPECT_EQ(runUntilStop(g, inputsAt(nominalQ()), 1000, r), 10 + 40);
+  EXPECT_EQ(r, GcmscResult::kEndConditionsMet);
+  EXPECT_GT(std::abs(g.status().trDel.translation().z()), 0.005);  // force control moved along z
 }
 
 TEST(TerminationMonitor, EachConditionBit) {

@@ -315,6 +315,69 @@ TEST(JointSensor, JointLimitPushAndMonitorDistance) {
   EXPECT_LT((o.q_cmd - q).cwiseAbs().head<4>().maxCoeff(), 1e-8);
 }
 
+// Paper IV.E: "Joint angle perturbations for all the joints are computed" with eq. 7, "where
+// ... theta_limit is the limit that the joint is approaching, either as a joint limit or
+// singularity". With no zone and no rate limit (the defaults) every joint is pushed away from
+// its nearest limit by K / (theta_actual - theta_limit).
+TEST(JointSensor, PaperLawActsOnEveryJointFromItsNearestLimit) {
+  const ArmModel<6> arm = puma560::model();
+  JointVec<6> q = nominalQ();
+  q(4) = 0.3;            // wrist pitch: the singularity q5 = 0 is nearer than either joint limit
+  JointSensorParams jp;  // jointSensorZone, maxJointSensorVel: 0 (extensions off)
+  jp.jointSensorGain = Vec6::Constant(1e-6);
+  jp.singularities = true;
+  JointSensorOut out;
+  jointSensor(jp, jp.jointSensorGain / 0.01, Vec6::Zero(), arm, q, jacobian(arm, q),
+              forwardKinematics(arm, q).linear(), Transform::Identity(), 0.01, true, out);
+  double wrist_limit = 0.0;
+  bool wrist_found = false;
+  const auto approaches = puma560::singularApproaches(q);
+  for (int i = 0; i < 6; ++i) {
+    const DhLink& l = arm.dh[static_cast<std::size_t>(i)];
+    double limit = q(i) - l.q_min <= l.q_max - q(i) ? l.q_min : l.q_max;
+    for (const auto& a : approaches) {
+      if (a.joint == i && a.distance < std::abs(q(i) - limit)) limit = a.theta_limit;
+    }
+    if (i == 4) {
+      wrist_limit = limit;
+      wrist_found = true;
+    }
+    EXPECT_NE(out.dtheta(i), 0.0) << i;  // all the joints
+    EXPECT_NEAR(out.dtheta(i), 1e-6 / (q(i) - limit), 1e-15) << i;
+  }
+  ASSERT_TRUE(wrist_found);
+  EXPECT_NEAR(wrist_limit, 0.0, 1e-12);  // the singularity, not a joint limit
+  EXPECT_GT(out.dtheta(4), 0.0);         // away from it
+  // Without singularities the wrist's nearest limit is a joint limit.
+  jp.singularities = false;
+  jointSensor(jp, jp.jointSensorGain / 0.01, Vec6::Zero(), arm, q, jacobian(arm, q),
+              forwardKinematics(arm, q).linear(), Transform::Identity(), 0.01, true, out);
+  const DhLink& w = arm.dh[4];
+  const double lim4 = q(4) - w.q_min <= w.q_max - q(4) ? w.q_min : w.q_max;
+  EXPECT_NEAR(out.dtheta(4), 1e-6 / (q(4) - lim4), 1e-15);
+}
+
+// The extensions: a zone confines the law to the neighbourhood of a limit; a rate limit caps it.
+TEST(JointSensor, ZoneAndRateLimitAreExtensions) {
+  const ArmModel<6> arm = puma560::model();
+  JointVec<6> q = nominalQ();
+  q(4) = arm.dh[4].q_max - 0.05;
+  JointSensorParams jp;
+  jp.jointSensorGain = Vec6::Constant(1e-5);
+  jp.singularities = false;
+  jp.maxJointSensorVel = Vec6::Constant(0.01);  // 1e-4 rad per 10 ms
+  JointSensorOut out;
+  jointSensor(jp, jp.jointSensorGain / 0.01, Vec6::Zero(), arm, q, jacobian(arm, q),
+              forwardKinematics(arm, q).linear(), Transform::Identity(), 0.01, true, out);
+  EXPECT_NEAR(out.dtheta(4), -1e-4, 1e-15);  // 2e-4 uncapped
+  EXPECT_NE(out.dtheta(0), 0.0);             // no zone: every joint
+  jp.jointSensorZone = Vec6::Constant(0.1);
+  jointSensor(jp, jp.jointSensorGain / 0.01, Vec6::Zero(), arm, q, jacobian(arm, q),
+              forwardKinematics(arm, q).linear(), Transform::Identity(), 0.01, true, out);
+  EXPECT_NEAR(out.dtheta(4), -1e-4, 1e-15);
+  EXPECT_EQ(out.dtheta(0), 0.0);  // joint 1 is not within 0.1 rad of a limit
+}
+
 TEST(JointSensor, SingularityPush) {
   const ArmModel<6> arm = puma560::model();
   JointVec<6> q = nominalQ();

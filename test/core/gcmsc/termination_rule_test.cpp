@@ -66,7 +66,7 @@ TEST(TerminationRule, BothSelectedConditionsMetEndsTheMotion) {
   EXPECT_EQ(met, select_bit::kEndTransErr | select_bit::kEndTorqueErr);
 }
 
-// For each condition: a window whose mean equals the limit is not satisfied; the next double
+// For each condition: a window whose value equals the limit is not satisfied; the next double
 // above the mean as the limit is.
 TEST(TerminationRule, AConditionHoldsOnlyStrictlyBelowItsLimit) {
   TerminationSample a, b;
@@ -83,9 +83,10 @@ TEST(TerminationRule, AConditionHoldsOnlyStrictlyBelowItsLimit) {
     TerminationMonitor probe;
     probe.reset(2, bit);
     MonitorParams mp;
+    // a, b, b: the error means and the rate of change of the mean (|b - a| / 0.4 s) are > 0.
     probe.add(a, mp);
     probe.add(b, mp);
-    probe.add(a, mp);
+    probe.add(b, mp);
     const double mean = probe.means()[static_cast<std::size_t>(bit_index)];
     ASSERT_GT(mean, 0.0) << bit_index;
     for (const bool just_above : {false, true}) {
@@ -98,7 +99,7 @@ TEST(TerminationRule, AConditionHoldsOnlyStrictlyBelowItsLimit) {
       m.reset(2, bit);
       m.add(a, mp);
       m.add(b, mp);
-      EXPECT_EQ(m.add(a, mp), just_above ? bit : 0)
+      EXPECT_EQ(m.add(b, mp), just_above ? bit : 0)
           << "bit " << bit_index << " limit " << (just_above ? "above" : "equal to") << " the mean";
     }
   }

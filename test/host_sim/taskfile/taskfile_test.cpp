@@ -92,9 +92,8 @@ TEST(TaskFileTransform, RpyOfAnOpticalCameraFrame) {
 // Paper Sec. III: "trTnDest is the constant transform used to specify the nominal destination of
 // the TN frame (is the expected value of the trTn transform at the end of nominal motion)".
 TEST(TaskFileTransform, TrTnDestIsThePapersAbsoluteDestination) {
-  std::string t = setLine(
-      kFull, "trTnDestRelative",
-      "trTnDest = { translation_mm = [500, 0, 300], rpy_deg = [180, 0, 0] }");
+  std::string t = setLine(kFull, "trTnDestRelative",
+                          "trTnDest = { translation_mm = [500, 0, 300], rpy_deg = [180, 0, 0] }");
   const auto& q = params(loadString(t, "t.toml"));
   EXPECT_FALSE(q.trajectory.destIsRelative);
   EXPECT_DOUBLE_EQ(q.trajectory.trTnDest.translation().x(), 0.5);
