@@ -137,7 +137,7 @@ void Gcmsc::armState(const JointArg<6>& q_now, const StartPoses& poses) {
   s.q_cmd = q_now;
   s.need_wrench = p.fusion.force || p.monitor.forceMonitor || p.monitor.torqueMonitor ||
                   (p.fusion.teleop && p.teleop.forceReflection) || selectsForce(p.monitor.select);
-  s.window = static_cast<int>(std::lround(p.monitor.testTime / config::kMonitorSamplePeriodS));
+  s.window = static_cast<int>(monitorWindowSamples(p.monitor.testTime));
   s.next_sample = config::kMonitorSamplePeriodS;
   s.termination.reset(s.window, p.monitor.select);
 }
@@ -242,6 +242,7 @@ void Gcmsc::measure(const GcmscInputs& in, Cycle& c, GcmscOutputs& out) {
   }
   out.contact_force = c.fc.contact_force;
   out.sense_force = c.fc.sense;
+  out.force_vel_limited = p.fusion.force ? c.fc.limited : std::uint8_t{0};
   status_.contact_force = c.fc.contact_force;
 
   // Trajectory (nominal segment only).
@@ -379,7 +380,8 @@ void Gcmsc::stepSegment(const Cycle& c) {
   if (c.at_sample) {
     s.next_sample += config::kMonitorSamplePeriodS;
     TerminationSample ts;
-    ts.trans_err = c.monitored.pos;
+    ts.trans_err = positionDofError(c.del.translation(), p.force.trForce.linear(),
+                                    p.force.selVectFc, p.fusion.force);
     ts.ang_err = anyOrientationSpring(p.springs.selVectSp)
                      ? springAngle(p.springs.selVectSp, c.del.linear()).theta
                      : c.monitored.ang;

@@ -92,9 +92,13 @@ struct SystemParams {
 
 struct TrajectoryParams {
   Transform trNom = Transform::Identity();  ///< TN -> NOM (frame of interpolated motion)
-  /// Destination of TN in BASE, or (destIsRelative) the motion of NOM relative to its initial
-  /// pose: trTnDest_abs = trTnInit * trNom * trTnDest * trNom^-1.
+  /// The paper's trTnDest: the nominal destination of TN in BASE (Sec. III).
   Transform trTnDest = Transform::Identity();
+  /// Extension: trTnDest is the motion of NOM relative to its initial pose,
+  /// trTnDest_abs = trTnInit * trNom * trTnDest * trNom^-1; false is the paper's absolute
+  /// trTnDest. Task files give the two as different keys (trTnDest, trTnDestRelative). The C++
+  /// default is true so that a default-constructed set (trTnDest identity) holds NOM still
+  /// instead of commanding TN to BASE's origin.
   bool destIsRelative = true;
   TimeVelSel timeVelSel = TimeVelSel::kTime;
   /// kTime: duration of the nominal motion [s]; kVelocity: translational speed [m/s].
@@ -160,13 +164,16 @@ struct TeleopParams {
   Vec6 maxReflectTorque = Vec6::Zero();  ///< per hand-controller joint [N m], >= 0
 };
 
-/// Joint sensor (IV.E, eq. 7): Δθ = K (θ_actual − θ_limit)^-1 for the joint limits of the arm
-/// model and (if singularities) the PUMA's wrist, elbow and shoulder singularities, applied
-/// when the joint is within jointSensorZone of that limit.
+/// Joint sensor (IV.E, eq. 7): Δθ = K (θ_actual − θ_limit)^-1 for every joint, θ_limit the
+/// nearest of its joint limits and (if singularities) the PUMA's wrist, elbow and shoulder
+/// singularities it governs. jointSensorZone and maxJointSensorVel are extensions (not paper
+/// parameters); 0 switches each off, leaving the paper's law.
 struct JointSensorParams {
-  Vec6 jointSensorGain = Vec6::Zero();    ///< K_theta [rad^2 per paper-sample], >= 0
-  Vec6 jointSensorZone = Vec6::Zero();    ///< activation distance [rad], >= 0
-  Vec6 maxJointSensorVel = Vec6::Zero();  ///< [rad/s], >= 0
+  Vec6 jointSensorGain = Vec6::Zero();  ///< K_theta [rad^2 per paper-sample], >= 0
+  /// Extension: act only within this distance of the limit [rad], >= 0; 0: everywhere (paper).
+  Vec6 jointSensorZone = Vec6::Zero();
+  /// Extension: rate limit [rad/s], >= 0; 0: no limit (paper).
+  Vec6 maxJointSensorVel = Vec6::Zero();
   bool singularities = true;
 };
 
@@ -216,9 +223,11 @@ struct MonitorParams {
   double torqueThreshold = 10.0;  ///< |contact torque| in FORCE [N m]
   bool jSafetyMonitor = false;
   Vec6 jSafetyLimit = Vec6::Zero();  ///< distance to a joint limit or singularity [rad], >= 0
-  std::uint8_t select = 0;     ///< termination conditions tested in the ending segment (select_bit)
-  double endTime = 0.0;        ///< longest ending segment [s]
-  double testTime = 1.0;       ///< moving-average window [s], multiple of 200 ms, <= 64 samples
+  std::uint8_t select = 0;  ///< termination conditions tested in the ending segment (select_bit)
+  double endTime = 0.0;     ///< longest ending segment [s]
+  /// Moving-average window [s] (the paper gives it in ms): it holds floor(testTime / 200 ms)
+  /// samples, 1 .. config::kMaxMonitorWindowSamples.
+  double testTime = 1.0;
   double endTransErr = 0.001;  ///< [m]
   double endAngErr = 0.01;     ///< [rad]
   double endTransVel = 0.001;  ///< [m/s]
@@ -342,8 +351,8 @@ GCMSC_ENUM_NAMES(ParamField, GCMSC_PARAM_FIELDS)
   X(kSelectedZeroGain, "selected_zero_gain")                                                   \
   /* testTime needs more samples than config::kMaxMonitorWindowSamples */                      \
   X(kWindowTooLong, "window_too_long")                                                         \
-  /* testTime is not a whole number of 200 ms samples (>= 1) */                                \
-  X(kNotMultipleOf200ms, "not_multiple_of_200ms")                                              \
+  /* testTime is shorter than one 200 ms sample: the window would hold no sample */            \
+  X(kEmptyWindow, "empty_window")                                                              \
   X(kProfileTooShort, "profile_too_short") /* time mode: 2 * accTime > timeVelVal */           \
   /* start(): destination has no IK solution from the current joints */                        \
   X(kUnreachable, "unreachable")                                                               \

@@ -67,6 +67,10 @@ constexpr double degSqToRadSq(double k) {
 constexpr double mmSqToMSq(double k) {
   return k * 1e-6;
 }
+/// testTime [ms] (the paper's unit for it: "a window of testTime ms") -> [s]
+constexpr double msToS(double ms) {
+  return ms * 1e-3;
+}
 /// times [s] -> [s]
 constexpr double secondToSecond(double s) {
   return s;

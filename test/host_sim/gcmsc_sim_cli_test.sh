@@ -44,7 +44,7 @@ check "--set malformed TOML exits 2" '[ $rc = 2 ] && grep -q "not a TOML value" 
 "$bin" tasks/paper/door_close.toml --set task.name.x=1 >/dev/null 2>"$tmp/e"; rc=$?
 check "--set through a value exits 2" '[ $rc = 2 ] && grep -q "is a value, not a section" "$tmp/e"'
 "$bin" tasks/paper/door_close.toml --direct --out "$tmp/s2" --set scene.door_open_deg=12 \
-  --set 'trajectory.trTnDest={ relative = true, translation_mm = [0, 0, 0], rpy_deg = [0, 0, -14] }' \
+  --set 'trajectory.trTnDestRelative={ translation_mm = [0, 0, 0], rpy_deg = [0, 0, -14] }' \
   >/dev/null 2>&1; rc=$?
 check "--set values are used" \
   '[ $rc = 0 ] && grep -qE "\"env_start\": 1[12]\.9|\"env_start\": 12\.0" "$tmp/s2/result.json"'

@@ -23,7 +23,7 @@ import tempfile
 # The task-file keys the variants change, in one place (a key renamed in the task-file schema is
 # a one-line change here).
 K = {
-    "dest": "trajectory.trTnDest",
+    "dest": "trajectory.trTnDestRelative",
     "door_start": "scene.door_open_deg",
     "card_start": "scene.card_travel_mm",
     "oru_start": "scene.oru_travel_mm",
@@ -42,8 +42,8 @@ K = {
 
 
 def relative_rotation(deg):
-    """trTnDest as the door tasks write it: NOM rotated by deg about its z (the hinge)."""
-    return "{ relative = true, translation_mm = [0, 0, 0], rpy_deg = [0, 0, %g] }" % deg
+    """trTnDestRelative as the door tasks write it: NOM rotated by deg about its z (the hinge)."""
+    return "{ translation_mm = [0, 0, 0], rpy_deg = [0, 0, %g] }" % deg
 
 
 def vec(v):
