@@ -15,19 +15,35 @@
 #   make fuzz          the libFuzzer targets, FUZZ_TIME seconds each
 #   make mutation      plant one-line bugs in a copy of the tree; the unit suites must catch each
 #   make format-check  clang-format dry run over the tree
+#   make test SAN=1    the same suite with every host program built with AddressSanitizer and
+#                      UndefinedBehaviorSanitizer, in build/san (docs/testing.md)
+#   make test-tsan     the threaded programs' tests under ThreadSanitizer, in build/tsan
 #   make clean
 # Builds in parallel on every core unless -j is given (make -j1 builds serially).
 SHELL := /bin/bash
 .DEFAULT_GOAL := all
+# SAN=1: every host object and program with ASan and UBSan (-fno-sanitize-recover=all: the first
+# report fails the program), at -O1 so that reports point at the source, in a build directory of
+# its own. The cross and firmware builds are the same as without.
+ifeq ($(SAN),1)
+O ?= build/san
+HOST_OPT ?= -O1 -g -fno-omit-frame-pointer
+endif
 O ?= build
 HOST := $(O)/host
 # A -j on the command line overrides this.
 MAKEFLAGS += -j$(shell nproc)
 
 include mk/toolchain-host.mk
+ifeq ($(SAN),1)
+SAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all
+HOST_CXXFLAGS_COMMON += $(SAN_FLAGS)
+HOST_LDFLAGS += $(SAN_FLAGS)
+endif
 include mk/toolchain-aarch64.mk
 include mk/toolchain-cortexm7.mk
 include mk/rules.mk
+include mk/fuzz.mk
 include mk/cross-rules.mk
 
 # Filled in by the module.mk files.

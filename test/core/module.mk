@@ -9,7 +9,9 @@ define core_test_suite
 $(eval $(call host_program,$(HOST)/test/core_$(1)_tests,$(wildcard test/core/$(1)/*.cpp),core $(TEST_DEPS_$(1)),$(KDL_LIBS) $(GTEST_LIBS)))
 TEST_BINS += $(HOST)/test/core_$(1)_tests
 endef
-$(foreach s,$(CORE_TEST_SUBDIRS),$(eval $(call core_test_suite,$(s))))
+# Under SAN=1 without noheap: its counting allocator replaces malloc and operator new in the
+# program, which AddressSanitizer's own allocator must own (the plain build runs it).
+$(foreach s,$(filter-out $(if $(filter 1,$(SAN)),noheap),$(CORE_TEST_SUBDIRS)),$(eval $(call core_test_suite,$(s))))
 
 # The same suites cross-built for the card (run under qemu-aarch64 by test/board/aarch64_test.sh),
 # without the files that need the host: the KDL oracle (no aarch64 KDL here) and the counting
@@ -24,7 +26,6 @@ $(foreach s,$(A64_CORE_SUITES),$(eval $(call a64_test,$(A64)/test/core_$(s)_test
 # libFuzzer target of the uplink message decoder (clang++; mk/deps-link.txt), built from sources
 # so that the sanitizers see the whole decoder. A brief run is in make test
 # (test/core/uplink/fuzz_brief_test.sh); make fuzz-uplink [UPLINK_FUZZ_TIME=600] runs long.
-FUZZ_CXX ?= clang++
 UPLINK_FUZZ := $(HOST)/fuzz/uplink_fuzz
 UPLINK_FUZZ_SRCS := test/core/uplink/fuzz/uplink_fuzz.cpp $(sort $(wildcard core/uplink/*.cpp)) \
   core/gcmsc/validate.cpp core/geometry/geometry.cpp drivers/uplink/sodium_mac.cpp \
@@ -35,9 +36,9 @@ $(UPLINK_FUZZ): $(UPLINK_FUZZ_SRCS) $(wildcard core/uplink/*.hpp) core/gcmsc/par
 	@$(FUZZ_CXX) -std=c++17 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
 	  -I. $(EIGEN_INC) -o $@ $(UPLINK_FUZZ_SRCS) -lsodium
 HOST_BINS += $(UPLINK_FUZZ)
-UPLINK_FUZZ_TIME ?= 600
-.PHONY: fuzz-uplink fuzz
+UPLINK_FUZZ_TIME ?= $(FUZZ_TIME)
+.PHONY: fuzz-uplink
+FUZZ_NAMES += uplink
 fuzz-uplink: $(UPLINK_FUZZ)
 	@mkdir -p $(O)/fuzz/uplink-corpus
-	$(UPLINK_FUZZ) -max_total_time=$(UPLINK_FUZZ_TIME) -print_final_stats=1 $(O)/fuzz/uplink-corpus
-fuzz: fuzz-uplink
+	nice -n 19 $(UPLINK_FUZZ) -max_total_time=$(UPLINK_FUZZ_TIME) -print_final_stats=1 $(O)/fuzz/uplink-corpus

@@ -9,9 +9,13 @@ $(eval $(call host_program,$(DRIVERS_TEST_BIN),$(DRIVERS_TEST_SRCS),candrv uplin
 TEST_BINS += $(DRIVERS_TEST_BIN)
 
 # The static SocketCAN test program for the qemu guest (test/drivers/qemu/socketcan_qemu_test.sh).
+# Not under SAN=1: AddressSanitizer cannot link a static program, and the guest has no shared
+# libraries (test/module.mk leaves its test out there).
 CAN_GUEST_BIN := $(HOST)/test/gcmsc-socketcan-guest
+ifneq ($(SAN),1)
 $(eval $(call host_program,$(CAN_GUEST_BIN),test/drivers/qemu/guest_socketcan.cpp,socketcan cansim,-static -pthread))
 HOST_BINS += $(CAN_GUEST_BIN)
+endif
 
 # libFuzzer target for every CAN decoder (clang++, mk/deps-can.txt), built from sources so the
 # sanitizers see the whole decoder. Brief run: test/drivers/can_fuzz_brief_test.sh (make test);
@@ -26,9 +30,9 @@ $(CAN_FUZZ): $(CAN_FUZZ_SRCS) $(wildcard drivers/*/*.hpp) host_sim/can/candump_l
 	@$(CAN_FUZZ_CXX) -std=c++17 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
 	  -I. $(EIGEN_INC) -o $@ $(CAN_FUZZ_SRCS)
 HOST_BINS += $(CAN_FUZZ)
-CAN_FUZZ_TIME ?= 600
-.PHONY: fuzz-can fuzz
+CAN_FUZZ_TIME ?= $(FUZZ_TIME)
+.PHONY: fuzz-can
+FUZZ_NAMES += can
 fuzz-can: $(CAN_FUZZ)
 	@mkdir -p $(O)/fuzz/can-corpus
-	$(CAN_FUZZ) -max_total_time=$(CAN_FUZZ_TIME) -print_final_stats=1 $(O)/fuzz/can-corpus
-fuzz: fuzz-can
+	nice -n 19 $(CAN_FUZZ) -max_total_time=$(CAN_FUZZ_TIME) -print_final_stats=1 $(O)/fuzz/can-corpus

@@ -9,3 +9,10 @@ $(call host_obj,$(HOSTSIM_TEST_SRCS)): FLAGS_test += -DGCMSC_SOURCE_DIR=\"$(CURD
 $(eval $(call host_program,$(HOSTSIM_TEST_BIN),$(HOSTSIM_TEST_SRCS),simrun uplink_host,$(GTEST_LIBS)))
 $(HOSTSIM_TEST_BIN): | $(CANREPLAY_BIN)
 TEST_BINS += $(HOSTSIM_TEST_BIN)
+
+# libFuzzer targets (mk/fuzz.mk) of the task-file loader and the world-file reader, seeded with
+# the tree's task and world files.
+$(eval $(call fuzz_program,taskfile_fuzz,test/host_sim/fuzz/taskfile_fuzz.cpp,taskfile,,\
+  $(sort $(wildcard tasks/paper/*.toml))))
+$(eval $(call fuzz_program,world_fuzz,test/host_sim/fuzz/world_fuzz.cpp,simrun,,\
+  $(sort $(wildcard tools/umi/examples/*.world.toml))))

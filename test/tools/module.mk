@@ -6,3 +6,17 @@ $(call host_obj,$(TOOLS_TEST_SRCS)): FLAGS_test += -DGCMSC_SOURCE_DIR=\"$(CURDIR
 $(eval $(call host_program,$(TOOLS_TEST_BIN),$(TOOLS_TEST_SRCS),replay,$(GTEST_LIBS)))
 $(TOOLS_TEST_BIN): | $(REPLAY_BIN)
 TEST_BINS += $(TOOLS_TEST_BIN)
+
+# libFuzzer targets (mk/fuzz.mk) of the tools' readers: gcmsc-umi's sequence files and session
+# logs, gcmsc-replay's CSV input and gcmsc-canreplay's candump logs. Seeds: the example
+# sequences, and a session log, a replay input and a candump log made by the tools themselves
+# (test/fuzz/seeds, test/fuzz/README.md).
+$(eval $(call fuzz_program,sequence_fuzz,test/tools/fuzz/sequence_fuzz.cpp tools/umi/sequence.cpp,\
+  taskfile,,$(filter-out %.world.toml,$(sort $(wildcard tools/umi/examples/*.toml)))))
+$(eval $(call fuzz_program,session_log_fuzz,\
+  test/tools/fuzz/session_log_fuzz.cpp tools/umi/session_log_read.cpp,taskfile,,\
+  $(sort $(wildcard test/fuzz/seeds/session/*))))
+$(eval $(call fuzz_program,replay_csv_fuzz,test/tools/fuzz/replay_csv_fuzz.cpp,replay,,\
+  $(sort $(wildcard test/fuzz/seeds/replay/*))))
+$(eval $(call fuzz_program,canreplay_fuzz,test/tools/fuzz/canreplay_fuzz.cpp,canreplay,,\
+  $(sort $(wildcard test/fuzz/seeds/candump/*))))

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdio>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -45,13 +46,16 @@ std::string txFields(uplink::MsgType t, std::uint32_t id, const uplink::Primitiv
 /// and accept masks decoded from the logged payloads and validated again) as a sequence that
 /// sendSequence() can send again: only those the remote accepted (a logged reply "accepted";
 /// each one left out is described in skipped, file:line), or with all every one. False and
-/// err (file:line) if none is left or one is bad (then nothing is sent).
+/// err (file:line) if none is left or one is bad; then seq is as it was and nothing is sent
+/// (skipped still says what a log with nothing accepted left out).
 bool loadLoggedSequence(const std::string& path, bool all, Sequence& seq,
                         std::vector<std::string>& skipped, std::string& err);
 
-/// Prints a session log back (every record's text, with its time). Exit code: the end record's
-/// exit code; 2 if the log cannot be opened, a line is not a record, or with verify a logged
-/// command does not decode and validate or the end record is missing.
-int replayLog(const std::string& path, bool verify);
+/// Prints a session log back (every record's text, with its time) on out; a line that is not a
+/// record or a logged command that does not verify is named (file:line) on err. Exit code: the end
+/// record's exit code; 2 if the log cannot be opened, a line is not a record, or with verify a
+/// logged command does not decode and validate or the end record is missing.
+int replayLog(const std::string& path, bool verify, std::FILE* out = stdout,
+              std::FILE* err = stderr);
 
 }  // namespace gcmsc::umi

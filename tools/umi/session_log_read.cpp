@@ -57,10 +57,10 @@ bool decodeLogged(const std::string& type, const std::string& ph, PrimitiveComma
 
 }  // namespace
 
-int replayLog(const std::string& path, bool verify) {
+int replayLog(const std::string& path, bool verify, std::FILE* out, std::FILE* err) {
   std::ifstream f(path);
   if (!f) {
-    std::fprintf(stderr, "gcmsc-umi: cannot open session log %s\n", path.c_str());
+    std::fprintf(err, "gcmsc-umi: cannot open session log %s\n", path.c_str());
     return 2;
   }
   std::string line;
@@ -72,13 +72,13 @@ int replayLog(const std::string& path, bool verify) {
     ++lineno;
     const std::string t = field(line, "t"), text = field(line, "text");
     if (t.empty()) {
-      std::fprintf(stderr, "%s:%d: not a session-log record\n", path.c_str(), lineno);
+      std::fprintf(err, "%s:%d: not a session-log record\n", path.c_str(), lineno);
       ++bad;
       continue;
     }
     const std::string ev = field(line, "event");
     ++events[ev];
-    std::printf("[%8.2f s] %s\n", std::atof(t.c_str()), text.c_str());
+    std::fprintf(out, "[%8.2f s] %s\n", std::atof(t.c_str()), text.c_str());
     if (ev == "end") {
       ended = true;
       exit_code = std::atoi(field(line, "exit").c_str());
@@ -88,21 +88,21 @@ int replayLog(const std::string& path, bool verify) {
       // The logged command decodes and validates again: the log can be re-sent as it was.
       PrimitiveCommand pc;
       if (!decodeLogged(field(line, "type"), ph, pc) || !validate(pc.params).ok()) {
-        std::fprintf(stderr, "%s:%d: logged command does not decode and validate\n", path.c_str(),
+        std::fprintf(err, "%s:%d: logged command does not decode and validate\n", path.c_str(),
                      lineno);
         ++bad;
       } else {
-        std::printf("           verified: command #%u decodes, parameter set valid\n",
-                    pc.command_id);
+        std::fprintf(out, "           verified: command #%u decodes, parameter set valid\n",
+                     pc.command_id);
       }
     }
   }
-  std::printf("replay: %d records:", lineno - bad);
-  for (const auto& [ev, n] : events) std::printf(" %s %d", ev.c_str(), n);
-  std::printf("\n");
+  std::fprintf(out, "replay: %d records:", lineno - bad);
+  for (const auto& [ev, n] : events) std::fprintf(out, " %s %d", ev.c_str(), n);
+  std::fprintf(out, "\n");
   if (!ended) {
     // Both stations write the end record on every way out short of being killed (SIGKILL).
-    std::printf("replay: no end record: the session log is incomplete\n");
+    std::fprintf(out, "replay: no end record: the session log is incomplete\n");
     if (verify) ++bad;
   }
   if (bad) return 2;
@@ -126,16 +126,17 @@ bool loadLoggedSequence(const std::string& path, bool all, Sequence& seq,
   }
   f.clear();
   f.seekg(0);
-  seq = Sequence{};
-  seq.file = path;
-  skipped.clear();
+  // Built aside: a log that is refused leaves seq as it was.
+  Sequence out;
+  out.file = path;
+  std::vector<std::string> left_out;
   int lineno = 0;
   while (std::getline(f, line)) {
     ++lineno;
     const std::string ev = logField(line, "event");
     if (ev == "session") {
       const std::string name = logField(line, "sequence");
-      seq.name = (name.empty() ? logField(line, "mode") + " session" : name) + " (re-sent from " +
+      out.name = (name.empty() ? logField(line, "mode") + " session" : name) + " (re-sent from " +
                  path + ")";
       continue;
     }
@@ -161,25 +162,27 @@ bool loadLoggedSequence(const std::string& path, bool all, Sequence& seq,
       // the remote ran or planned to run.
       const auto r = reply_code.find(logField(line, "command_id"));
       if (r == reply_code.end() || r->second != "accepted") {
-        skipped.push_back(path + ":" + std::to_string(lineno) + ": " + logField(line, "type") +
-                          " #" + std::to_string(pc.command_id) + " " + s.label + ": " +
-                          (r == reply_code.end() ? std::string("no reply logged")
-                                                 : "refused (" + r->second + ")"));
+        left_out.push_back(path + ":" + std::to_string(lineno) + ": " + logField(line, "type") +
+                           " #" + std::to_string(pc.command_id) + " " + s.label + ": " +
+                           (r == reply_code.end() ? std::string("no reply logged")
+                                                  : "refused (" + r->second + ")"));
         continue;
       }
     }
     s.task_path = path + ":" + std::to_string(lineno);
     s.accept_mask = pc.accept_mask;
     s.task.params = pc.params;
-    seq.steps.push_back(s);
+    out.steps.push_back(s);
   }
-  if (seq.steps.empty()) {
+  skipped = std::move(left_out);
+  if (out.steps.empty()) {
     err = skipped.empty() ? path + ": no logged start or queue command to re-send"
                           : path + ": no logged start or queue command the remote accepted (" +
                                 std::to_string(skipped.size()) +
                                 " refused or unanswered; --all re-sends them too)";
     return false;
   }
+  seq = std::move(out);
   return true;
 }
 
