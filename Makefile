@@ -17,7 +17,7 @@
 #   make format-check  clang-format dry run over the tree
 #   make test SAN=1    the same suite with every host program built with AddressSanitizer and
 #                      UndefinedBehaviorSanitizer, in build/san (docs/testing.md)
-#   make test-tsan     the threaded programs' tests under ThreadSanitizer, in build/tsan
+#   make test-tsan     the host's one threaded program under ThreadSanitizer, in build/tsan
 #   make clean
 # Builds in parallel on every core unless -j is given (make -j1 builds serially).
 SHELL := /bin/bash
@@ -25,8 +25,13 @@ SHELL := /bin/bash
 # SAN=1: every host object and program with ASan and UBSan (-fno-sanitize-recover=all: the first
 # report fails the program), at -O1 so that reports point at the source, in a build directory of
 # its own. The cross and firmware builds are the same as without.
+# SAN=thread: the same with ThreadSanitizer, in build/tsan (make test-tsan).
 ifeq ($(SAN),1)
 O ?= build/san
+HOST_OPT ?= -O1 -g -fno-omit-frame-pointer
+endif
+ifeq ($(SAN),thread)
+O ?= build/tsan
 HOST_OPT ?= -O1 -g -fno-omit-frame-pointer
 endif
 O ?= build
@@ -37,9 +42,12 @@ MAKEFLAGS += -j$(shell nproc)
 include mk/toolchain-host.mk
 ifeq ($(SAN),1)
 SAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all
+endif
+ifeq ($(SAN),thread)
+SAN_FLAGS := -fsanitize=thread
+endif
 HOST_CXXFLAGS_COMMON += $(SAN_FLAGS)
 HOST_LDFLAGS += $(SAN_FLAGS)
-endif
 include mk/toolchain-aarch64.mk
 include mk/toolchain-cortexm7.mk
 include mk/rules.mk
@@ -75,6 +83,19 @@ deps-check:
 
 test: deps-check $(TEST_BINS) $(HOST_BINS) $(BENCH_BINS)
 	@TEST_LOG_DIR=$(O)/test-logs GCMSC_BIN_DIR=$(HOST)/bin bash test/run.sh $(TEST_BINS) $(TEST_SCRIPTS)
+
+# The host's threads: gcmsc-wcet-host's stress spinners beside the timed primitive (every other
+# host program, the stations' consoles and UDP receive loops included, is one thread polling its
+# sockets and stdin). ThreadSanitizer watches one stress run of it; any report fails.
+.PHONY: test-tsan
+test-tsan: deps-check
+	@$(MAKE) --no-print-directory SAN=thread build/tsan/host/bin/gcmsc-wcet-host
+	@mkdir -p build/tsan/test-logs
+	TSAN_OPTIONS=halt_on_error=1:exitcode=66 build/tsan/host/bin/gcmsc-wcet-host --frames 3000 \
+	  --stress-threads 2 --conditions plain,stress tasks/paper/door_open_auto.toml \
+	  >build/tsan/test-logs/wcet-host.json 2>build/tsan/test-logs/wcet-host.log \
+	  && echo "test-tsan: gcmsc-wcet-host clean under ThreadSanitizer" \
+	  || { tail -40 build/tsan/test-logs/wcet-host.log; exit 1; }
 
 bench: deps-check $(BENCH_BINS)
 	@for b in $(BENCH_BINS); do echo "== $$b"; $$b --benchmark_min_time=0.2 || exit 1; done

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <string>
 #include <system_error>
+#include <vector>
 
 namespace gcmsc::fuzz {
 
@@ -69,6 +70,13 @@ inline bool placedError(const std::string& e, const std::string& file) {
 [[noreturn]] inline void fail(const char* what, const std::string& detail) {
   std::fprintf(stderr, "fuzz property violated: %s\n%s\n", what, detail.c_str());
   std::abort();
+}
+
+/// The errors of a refused file: at least one, each placedError() at file.
+inline void requirePlacedErrors(const std::vector<std::string>& errors, const std::string& file) {
+  if (errors.empty()) fail("refused without an error", file);
+  for (const auto& e : errors)
+    if (!placedError(e, file)) fail("error without place or reason", e);
 }
 
 }  // namespace gcmsc::fuzz

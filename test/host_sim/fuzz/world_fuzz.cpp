@@ -23,9 +23,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string path = scratch.write("world.toml", data, size);
   const sim::WorldLoad w = sim::loadWorld(path);
   if (!w.ok()) {
-    if (w.errors.empty()) fail("rejected without an error", "");
-    for (const auto& e : w.errors)
-      if (!fuzz::placedError(e, path)) fail("error without place or reason", e);
+    fuzz::requirePlacedErrors(w.errors, path);
     return 0;
   }
   if (!w.errors.empty()) fail("accepted with errors", w.errorText());

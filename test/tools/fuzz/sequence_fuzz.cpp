@@ -21,9 +21,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string path = scratch.write("sequence.toml", data, size);
   const umi::SequenceResult r = umi::loadSequence(path);
   if (!r.ok) {
-    if (r.errors.empty() || !r.sequence.steps.empty()) fail("rejected with steps or no error", "");
-    for (const auto& e : r.errors)
-      if (!fuzz::placedError(e, path)) fail("error without place or reason", e);
+    if (!r.sequence.steps.empty()) fail("rejected with steps", r.errorText());
+    fuzz::requirePlacedErrors(r.errors, path);
     return 0;
   }
   if (!r.errors.empty()) fail("accepted with errors", r.errorText());
