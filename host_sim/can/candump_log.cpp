@@ -1,8 +1,10 @@
 #include "host_sim/can/candump_log.hpp"
 
 #include <cctype>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 
 namespace gcmsc::hostsim {
 
@@ -50,11 +52,16 @@ bool parseCandumpLine(const char* line, can::Frame& f, int& bus) noexcept {
   const char* p = line;
   if (*p != '(') return false;
   char* end = nullptr;
+  // Seconds and microseconds are digits only; the seconds so few that the time in ns fits an
+  // int64 (about 292 years).
+  constexpr long long kMaxSec = std::numeric_limits<std::int64_t>::max() / 1000000000 - 1;
+  if (!std::isdigit(static_cast<unsigned char>(p[1]))) return false;
   const long long sec = std::strtoll(p + 1, &end, 10);
-  if (end == p + 1 || *end != '.') return false;
+  if (*end != '.' || sec > kMaxSec) return false;
   const char* us = end + 1;
+  if (!std::isdigit(static_cast<unsigned char>(*us))) return false;
   const long long usec = std::strtoll(us, &end, 10);
-  if (end - us != 6 || *end != ')' || sec < 0) return false;
+  if (end - us != 6 || *end != ')') return false;
   p = end + 1;
   if (*p != ' ') return false;
   ++p;
@@ -63,7 +70,7 @@ bool parseCandumpLine(const char* line, can::Frame& f, int& bus) noexcept {
   if (*p != ' ' || p == name) return false;
   const char* digits = p;
   while (digits > name && std::isdigit(static_cast<unsigned char>(digits[-1]))) --digits;
-  if (digits == p) return false;
+  if (digits == p || p - digits > 4) return false;  // a bus number of 1..4 digits
   bus = std::atoi(digits);
   ++p;
   can::Frame out;

@@ -41,6 +41,8 @@ TEST(Candump, ParsesBackAndRejectsMalformedLines) {
   EXPECT_TRUE(f.isFd());
   EXPECT_EQ(f.data[15], 0x0F);
   EXPECT_EQ(f.timestamp_ns, 1234567891000);
+  ASSERT_TRUE(parseCandumpLine("(9223372035.999999) can0 080#01", f, bus));
+  EXPECT_EQ(f.timestamp_ns, 9223372035999999000);
   ASSERT_TRUE(parseCandumpLine("(0.000001) can1 080#01", f, bus));
   EXPECT_EQ(bus, 1);
   EXPECT_FALSE(f.isFd());
@@ -54,7 +56,15 @@ TEST(Candump, ParsesBackAndRejectsMalformedLines) {
                        "(1.000000) can0 080##1"
                        "0102030405060708090A0B0C0D",
                        "(1.000000) can0 080#R",
-                       "(1.000000) can0 080#01zz"};
+                       "(1.000000) can0 080#01zz",
+                       // times whose nanoseconds overflow an int64, signs, and a bus number
+                       // beyond int (found by canreplay_fuzz)
+                       "(9223372036854775807.000000) can0 080#01",
+                       "(9223372036.000000) can0 080#01",
+                       "(-1.000000) can0 080#01",
+                       "(1.-00001) can0 080#01",
+                       "(+1.000000) can0 080#01",
+                       "(1.000000) can99999999999 080#01"};
   for (const char* b : bad) EXPECT_FALSE(parseCandumpLine(b, f, bus)) << b;
 }
 
