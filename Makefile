@@ -40,8 +40,10 @@ HOST := $(O)/host
 MAKEFLAGS += -j$(shell nproc)
 
 include mk/toolchain-host.mk
+# No vptr check: it needs the RTTI that core/, drivers/, executive/ and board/ are built without
+# (a test's check of a driver's class would name its missing typeinfo).
 ifeq ($(SAN),1)
-SAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all
+SAN_FLAGS := -fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-recover=all
 endif
 ifeq ($(SAN),thread)
 SAN_FLAGS := -fsanitize=thread

@@ -46,25 +46,17 @@ TEST(Candump, ParsesBackAndRejectsMalformedLines) {
   ASSERT_TRUE(parseCandumpLine("(0.000001) can1 080#01", f, bus));
   EXPECT_EQ(bus, 1);
   EXPECT_FALSE(f.isFd());
-  const char* bad[] = {"",
-                       "1234.567891 can0 080#01",
-                       "(1234.56789) can0 080#01",
-                       "(1.000000) can0 80#01",
-                       "(1.000000) can0 080#0",
-                       "(1.000000) can0 080#010203040506070809",
-                       "(1.000000) can 080#01",
-                       "(1.000000) can0 080##1"
-                       "0102030405060708090A0B0C0D",
-                       "(1.000000) can0 080#R",
-                       "(1.000000) can0 080#01zz",
-                       // times whose nanoseconds overflow an int64, signs, and a bus number
-                       // beyond int (found by canreplay_fuzz)
-                       "(9223372036854775807.000000) can0 080#01",
-                       "(9223372036.000000) can0 080#01",
-                       "(-1.000000) can0 080#01",
-                       "(1.-00001) can0 080#01",
-                       "(+1.000000) can0 080#01",
-                       "(1.000000) can99999999999 080#01"};
+  const char* bad[] = {
+      "", "1234.567891 can0 080#01", "(1234.56789) can0 080#01", "(1.000000) can0 80#01",
+      "(1.000000) can0 080#0", "(1.000000) can0 080#010203040506070809", "(1.000000) can 080#01",
+      "(1.000000) can0 080##1"
+      "0102030405060708090A0B0C0D",
+      "(1.000000) can0 080#R", "(1.000000) can0 080#01zz",
+      // times whose nanoseconds overflow an int64, signs, and a bus number
+      // beyond int (found by canreplay_fuzz)
+      "(9223372036854775807.000000) can0 080#01", "(9223372036.000000) can0 080#01",
+      "(-1.000000) can0 080#01", "(1.-00001) can0 080#01", "(+1.000000) can0 080#01",
+      "(1.000000) can99999999999 080#01"};
   for (const char* b : bad) EXPECT_FALSE(parseCandumpLine(b, f, bus)) << b;
 }
 
