@@ -45,7 +45,6 @@ fuzz-$(1): $(HOST)/fuzz/$(1) $(HOST)/fuzz/$(1)-seed/.stamp
 	@mkdir -p $(O)/fuzz/$(1)-corpus
 	nice -n 19 $(HOST)/fuzz/$(1) -max_total_time=$(FUZZ_TIME) -print_final_stats=1 \
 	  -artifact_prefix=$(O)/fuzz/$(1)- $(O)/fuzz/$(1)-corpus $(HOST)/fuzz/$(1)-seed
-fuzz: fuzz-$(1)
 endef
 
 # Every target, one after the other (each may use a core; two would compete with the build).
