@@ -16,3 +16,10 @@ TEST_BINS += $(HOSTSIM_TEST_BIN)
 .PHONY: variants
 variants: $(SIM_BIN)
 	@python3 test/host_sim/variants/variants.py --bin $(SIM_BIN) -j $$(nproc)
+
+# libFuzzer targets (mk/fuzz.mk) of the task-file loader and the world-file reader, seeded with
+# the tree's task and world files.
+$(eval $(call fuzz_program,taskfile_fuzz,test/host_sim/fuzz/taskfile_fuzz.cpp,taskfile,,\
+  $(sort $(wildcard tasks/paper/*.toml))))
+$(eval $(call fuzz_program,world_fuzz,test/host_sim/fuzz/world_fuzz.cpp,simrun,,\
+  $(sort $(wildcard tools/umi/examples/*.world.toml))))
