@@ -40,11 +40,15 @@ DecodeStatus RemoteSite::onDatagram(const std::uint8_t* data, std::size_t len, d
     counters_.unrouted.count(DecodeStatus::kUnknownSource);
     return DecodeStatus::kUnknownSource;
   }
-  // Conservative: every long datagram counts as a full MAC verify, whatever its outcome.
-  if (len > kHeavyFrame) heavy_rx_ = true;
   bool unreliable = false;
   const DecodeStatus st = linkOf(s).onDatagram(data, len, now, scratch_, unreliable);
-  if (st == DecodeStatus::kOk || st == DecodeStatus::kDuplicate) src = s;
+  // Only an authenticated, fresh datagram changes what the next tick does: a long one makes it
+  // skip its parameter-set job. A forged, replayed or stale one costs its verify in this call
+  // and nothing more (its verify plus the worst tick stays within the card's budget).
+  if (st == DecodeStatus::kOk || st == DecodeStatus::kDuplicate) {
+    src = s;
+    if (len > kHeavyFrame) heavy_rx_ = true;
+  }
   // The commands wait in the link's receive window; tick() handles them in stream order.
   return st;
 }

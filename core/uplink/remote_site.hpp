@@ -36,6 +36,9 @@
 //    decoded, one a tick, before the next primitive starts (at most 16 ticks: the link window). A
 //    flush (stop, abort, link loss, unaccepted result) still encodes its <= kQueueDepth results in
 //    one tick (no MAC).
+// Only a datagram that authenticated and is fresh (kOk, kDuplicate) counts as the heavy verify:
+// a forged or replayed one changes nothing the remote does, so a frame's work is at most one
+// verify (whatever its outcome) plus a tick with one heavy job.
 // With one datagram per tick (the card), a tick's work is at most one heavy job plus light work.
 // Backlogs are bounded (link windows, kOutboxDepth), so everything goes out a few ticks later.
 #pragma once
@@ -204,7 +207,7 @@ class RemoteSite {
   double last_status_ = -1e300;
   bool status_due_[kMaxStations] = {false, false};  ///< a status report waits for the budget
   std::uint8_t next_station_ = 1;  ///< the station whose command is looked at first (fairness)
-  bool heavy_rx_ = false;          ///< a heavy datagram was verified since the last tick
+  bool heavy_rx_ = false;          ///< a heavy datagram authenticated since the last tick
   RemoteCounters counters_;
   Message scratch_;
   PrimitiveCommand cmd_;

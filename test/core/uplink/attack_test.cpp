@@ -1,0 +1,87 @@
+// The remote site under attack, in simulated time: what an attacker on the path can send
+// (forged floods, the other station's traffic) changes nothing the remote does for the
+// legitimate holder (docs/uplink.md, "Threat model").
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <vector>
+
+#include "test/core/uplink/test_support.hpp"
+
+namespace gcmsc::uplink {
+namespace {
+
+using testing::SimNet;
+using testing::taggedCommand;
+
+linkemu::LinkEmuConfig loopback() {
+  linkemu::LinkEmuConfig e;
+  e.delay = 0.005;
+  e.seed = 7;
+  return e;
+}
+
+/// A 2 KB datagram with a well-formed header claiming station 1, a start type and a random MAC.
+std::vector<std::uint8_t> forgedStart(std::uint64_t packet) {
+  const std::size_t n = kPrimitiveCommandSize;
+  std::vector<std::uint8_t> f(kHeaderSize + n + kMacSize, 0xA5);
+  ByteWriter w(f.data(), kHeaderSize);
+  w.u8(kMagic0);
+  w.u8(kMagic1);
+  w.u8(kVersion);
+  w.u8(static_cast<std::uint8_t>(MsgType::kStart));
+  w.u8(kStation1);
+  w.u8(kRemote);
+  w.u16(static_cast<std::uint16_t>(n));
+  w.u64(packet);
+  w.u32(1);
+  w.u32(0);
+  w.u32(0);
+  return f;
+}
+
+/// Virtual seconds from sending a start to its reply arriving at station 1, with `rate` forged
+/// 2 KB frames a second claiming station 1 hitting the remote meanwhile.
+double startReplyTime(double rate, std::uint32_t& bad_mac) {
+  SimNet net(loopback());
+  EXPECT_TRUE(net.grant(0));
+  net.run(0.5);
+  const double t0 = net.now;
+  EXPECT_EQ(
+      net.st1->sendPrimitive(MsgType::kStart, taggedCommand(10, 0), net.now, net.stationPort(0)),
+      SendStatus::kOk);
+  double next_forged = net.now;
+  std::uint64_t packet = 1;
+  const auto replied = [&] {
+    for (const auto& r : net.log[0].replies)
+      if (r.command_id == 10) return true;
+    return false;
+  };
+  while (!replied() && net.now < t0 + 5.0) {
+    while (rate > 0 && next_forged <= net.now) {
+      const auto f = forgedStart(packet++);
+      std::uint8_t src = 0;
+      EXPECT_EQ(net.remote->onDatagram(f.data(), f.size(), net.now, src), DecodeStatus::kBadMac);
+      EXPECT_EQ(src, 0) << "a forged datagram teaches nothing about a station";
+      next_forged += 1.0 / rate;
+    }
+    net.step(0.01);
+  }
+  bad_mac = net.remote->link(kStation1).counters().rx[DecodeStatus::kBadMac];
+  EXPECT_TRUE(replied());
+  EXPECT_EQ(net.host.started.size(), replied() ? 1u : 0u);
+  return net.now - t0;
+}
+
+TEST(UplinkAttackTest, ForgedLongFloodDoesNotDelayALegitimateStart) {
+  std::uint32_t quiet_bad = 0, flood_bad = 0;
+  const double quiet = startReplyTime(0, quiet_bad);
+  const double flood = startReplyTime(120, flood_bad);  // 2 KB frames: 2 Mbit/s
+  EXPECT_EQ(quiet_bad, 0u);
+  EXPECT_GT(flood_bad, 1u) << "the flood reached the remote and was rejected";
+  EXPECT_NEAR(flood, quiet, 1e-9) << "the start is answered in its normal time";
+  EXPECT_LT(quiet, 0.1);
+}
+
+}  // namespace
+}  // namespace gcmsc::uplink
