@@ -114,6 +114,7 @@ class Serve {
   }
 
   void printSummary() {
+    link_.flushRejectLog();
     const RemoteCounters& n = remote_.counters();
     std::printf(
         "gcmsc-sim --remote: stopped at %.2f s simulated (%.2f s wall), env %.3f %s; %s; %u "

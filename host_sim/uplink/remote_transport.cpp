@@ -8,6 +8,7 @@
 #include "drivers/uplink/sodium_mac.hpp"
 #include "drivers/uplink/udp_port.hpp"
 #include "host_sim/uplink/port_text.hpp"
+#include "host_sim/uplink/reject_log.hpp"
 
 namespace gcmsc::uplink::host {
 namespace {
@@ -15,6 +16,12 @@ namespace {
 volatile std::sig_atomic_t g_stop = 0;
 void onSignal(int) {
   g_stop = 1;
+}
+
+void printLine(const std::string& line) {
+  if (line.empty()) return;
+  std::printf("%s\n", line.c_str());
+  std::fflush(stdout);
 }
 
 /// Downlink: to the stations directly, or through a link emulator per station.
@@ -42,6 +49,7 @@ struct RemoteTransport::Impl {
   std::optional<linkemu::LinkEmu> emu[kMaxStations];
   std::uint8_t buf[kMaxFrame + 64] = {};
   std::vector<std::uint8_t> out;
+  RejectLog rejects;
 };
 
 RemoteTransport::RemoteTransport() : impl_(std::make_unique<Impl>()) {}
@@ -102,18 +110,22 @@ bool RemoteTransport::receive(double now, double timeout_wall) {
   const DecodeStatus s = site_->onDatagram(impl_->buf, static_cast<std::size_t>(n), now, src);
   if (src) impl_->rport->learn(src, from);
   if (s != DecodeStatus::kOk && s != DecodeStatus::kDuplicate)
-    std::printf("[%8.2f s] rejected datagram from %s: %s\n", now, toString(from).c_str(),
-                toString(s));
+    printLine(impl_->rejects.add(now, s, toString(from)));
   return true;
 }
 
 void RemoteTransport::flush(double now) {
   impl_->port->now = now;
+  printLine(impl_->rejects.due(now));
   for (int i = 0; i < kMaxStations; ++i) {
     if (!impl_->emu[i]) continue;
     while (impl_->emu[i]->pop(now, impl_->out))
       impl_->rport->send(static_cast<std::uint8_t>(i + 1), impl_->out.data(), impl_->out.size());
   }
+}
+
+void RemoteTransport::flushRejectLog() {
+  printLine(impl_->rejects.due(impl_->port->now, true));
 }
 
 std::string RemoteTransport::stationSummary() const {

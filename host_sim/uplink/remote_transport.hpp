@@ -40,11 +40,14 @@ class RemoteTransport {
   DatagramPort& port();
 
   /// Waits up to timeout_wall [s] for one datagram and hands it to the remote site at time now;
-  /// a station's address is learned from a frame that authenticated; a rejected datagram is
-  /// printed. False if none came.
+  /// a station's address is learned from a frame that authenticated; rejected datagrams are
+  /// logged at most one line a second (RejectLog: counts per reason). False if none came.
   bool receive(double now, double timeout_wall);
-  /// At time now: the downlink emulators' due datagrams go out, and port() stamps with now.
+  /// At time now: the downlink emulators' due datagrams go out, port() stamps with now, and a
+  /// due summary of rejected datagrams is printed.
   void flush(double now);
+  /// Prints the summary of rejected datagrams not printed yet (at the end of service).
+  void flushRejectLog();
   /// "station 1: N commands, R frames rejected, T retransmissions; station 2: ..."
   [[nodiscard]] std::string stationSummary() const;
 

@@ -126,6 +126,7 @@ int main(int argc, char** argv) {
               link.address().c_str());
   std::fflush(stdout);
   serve(link, a.exit_after);
+  link.flushRejectLog();
   const RemoteCounters& n = link.site().counters();
   std::printf("gcmsc-uplink-remote: stopped; %s; %u primitives run, %u link-loss stops\n",
               link.stationSummary().c_str(), n.started, n.link_loss_stops);
