@@ -198,10 +198,12 @@ void printUplinkSummary(const UplinkSite& u) {
   std::printf(
       "uplink: %u commands (station 1: %u, station 2: %u), %u primitives run, %u results, "
       "%u flushed, %u link-loss stops, %u refused by the executive, station 1: %u frames "
-      "rejected\n",
+      "rejected, %u messages dropped (outbox full: station 1 %u, station 2 %u)\n",
       c.commands, c.commandsFrom(gcmsc::uplink::kStation1),
       c.commandsFrom(gcmsc::uplink::kStation2), c.started, c.results, c.flushed, c.link_loss_stops,
-      u.host.refusedStarts(), u.remote->link(gcmsc::uplink::kStation1).counters().rx.rejected());
+      u.host.refusedStarts(), u.remote->link(gcmsc::uplink::kStation1).counters().rx.rejected(),
+      c.outbox_overflow, c.outboxOverflow(gcmsc::uplink::kStation1),
+      c.outboxOverflow(gcmsc::uplink::kStation2));
 }
 
 }  // namespace gcmsc::board

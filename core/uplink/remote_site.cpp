@@ -206,6 +206,7 @@ void RemoteSite::post(std::uint8_t station, MsgType t, const std::uint8_t* p, st
   Outbox& ob = outbox_[station - 1];
   if (ob.count >= kOutboxDepth) {
     ++counters_.outbox_overflow;
+    ++counters_.station_outbox_overflow[station - 1u];
     return;
   }
   OutMsg& o = ob.items[(ob.head + ob.count) % kOutboxDepth];
@@ -244,13 +245,39 @@ void RemoteSite::sendFrames(std::uint8_t station, double now, const PrimitiveHos
   if (budget > 0 && l.everHeard()) (void)l.poll(now, port, budget);
 }
 
+// An authority notice goes to every station heard from. One caused by the other station
+// replaces that station's notice still waiting in the outbox (the newest state wins), so the
+// other station's requests and releases take at most one slot of a station's outbox and never
+// push out its replies and results.
 void RemoteSite::notifyAuthority(AuthorityEvent ev, std::uint8_t by) {
   AuthorityNotice a;
   a.holder = authority_;
   a.event = ev;
   a.by = by;
   const std::size_t n = encode(a, enc_.data(), enc_.size());
-  postAll(MsgType::kAuthority, enc_.data(), n);
+  for (std::uint8_t s = 1; s <= kMaxStations; ++s) {
+    if (!linkOf(s).everHeard()) continue;
+    if (by != s && coalesceNotice(s, by, enc_.data(), n)) {
+      ++counters_.notices_coalesced;
+      continue;
+    }
+    post(s, MsgType::kAuthority, enc_.data(), n);
+  }
+}
+
+bool RemoteSite::coalesceNotice(std::uint8_t station, std::uint8_t by, const std::uint8_t* p,
+                                std::size_t n) {
+  Outbox& ob = outbox_[station - 1];
+  for (std::size_t i = 0; i < ob.count; ++i) {
+    OutMsg& o = ob.items[(ob.head + i) % kOutboxDepth];
+    // AuthorityNotice: holder, event, by (messages.hpp).
+    if (o.type != MsgType::kAuthority || o.len != kAuthorityNoticeSize || o.payload[2] != by)
+      continue;
+    std::memcpy(o.payload.data(), p, n);
+    o.len = static_cast<std::uint16_t>(n);
+    return true;
+  }
+  return false;
 }
 
 void RemoteSite::sendStatus(std::uint8_t station, const PrimitiveHost& host, double now,

@@ -103,13 +103,23 @@ struct RemoteCounters {
   std::uint32_t link_loss_stops = 0;
   std::uint32_t status_reports = 0;
   std::uint32_t outbox_overflow = 0;  ///< reliable messages dropped: outbox full (never expected)
-  DecodeCounters unrouted;            ///< datagrams with no usable src (too short, unknown src)
+  /// ... per station: [s - 1] counts those meant for station s (outbox_overflow == the sum)
+  std::array<std::uint32_t, kMaxStations> station_outbox_overflow{};
+  /// Authority notices caused by the other station merged into one still waiting in a
+  /// station's outbox (the newest state replaces it): each station's share of the other's
+  /// outbox is one notice.
+  std::uint32_t notices_coalesced = 0;
+  DecodeCounters unrouted;  ///< datagrams with no usable src (too short, unknown src)
   [[nodiscard]] std::uint32_t reply(ReplyCode c) const {
     return replies[static_cast<std::size_t>(c)];
   }
   /// Replies with code c sent to station s (kStation1/kStation2; 0 for any other s).
   [[nodiscard]] std::uint32_t replyTo(std::uint8_t s, ReplyCode c) const {
     return s >= 1 && s <= kMaxStations ? station_replies[s - 1u][static_cast<std::size_t>(c)] : 0u;
+  }
+  /// Reliable messages for station s dropped because its outbox was full (0 for any other s).
+  [[nodiscard]] std::uint32_t outboxOverflow(std::uint8_t s) const {
+    return s >= 1 && s <= kMaxStations ? station_outbox_overflow[s - 1u] : 0u;
   }
   /// Commands delivered from station s (kStation1/kStation2; 0 for any other s).
   [[nodiscard]] std::uint32_t commandsFrom(std::uint8_t s) const {
@@ -188,6 +198,9 @@ class RemoteSite {
              const ValidationError& e = ValidationError{});
   void post(std::uint8_t station, MsgType t, const std::uint8_t* p, std::size_t n);
   void postAll(MsgType t, const std::uint8_t* p, std::size_t n);
+  /// Replaces an unsent authority notice in station's outbox caused by `by` (not station);
+  /// false if there is none.
+  bool coalesceNotice(std::uint8_t station, std::uint8_t by, const std::uint8_t* p, std::size_t n);
   void notifyAuthority(AuthorityEvent ev, std::uint8_t by);
   void sendStatus(std::uint8_t station, const PrimitiveHost& host, double now, DatagramPort& port);
   void finishCurrent(const PrimitiveHost& host);

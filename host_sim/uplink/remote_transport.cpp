@@ -132,10 +132,12 @@ std::string RemoteTransport::stationSummary() const {
   std::string s;
   for (std::uint8_t st = kStation1; st <= kStation2; ++st) {
     const auto& c = site_->link(st).counters();
-    char b[160];
-    std::snprintf(b, sizeof b, "%sstation %u: %u commands, %u frames rejected, %u retransmissions",
+    char b[200];
+    std::snprintf(b, sizeof b,
+                  "%sstation %u: %u commands, %u frames rejected, %u retransmissions, %u messages "
+                  "dropped (outbox full)",
                   s.empty() ? "" : "; ", unsigned(st), site_->counters().commandsFrom(st),
-                  c.rx.rejected(), c.retransmissions);
+                  c.rx.rejected(), c.retransmissions, site_->counters().outboxOverflow(st));
     s += b;
   }
   return s;

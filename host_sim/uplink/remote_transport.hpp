@@ -48,7 +48,8 @@ class RemoteTransport {
   void flush(double now);
   /// Prints the summary of rejected datagrams not printed yet (at the end of service).
   void flushRejectLog();
-  /// "station 1: N commands, R frames rejected, T retransmissions; station 2: ..."
+  /// "station 1: N commands, R frames rejected, T retransmissions, D messages dropped (outbox
+  /// full); station 2: ..."
   [[nodiscard]] std::string stationSummary() const;
 
  private:

@@ -83,5 +83,48 @@ TEST(UplinkAttackTest, ForgedLongFloodDoesNotDelayALegitimateStart) {
   EXPECT_LT(quiet, 0.1);
 }
 
+// Station 2 asks for authority over and over while station 1 holds it and runs a sequence over
+// the 8 s round trip (its acknowledgements in flight): station 1 gets every reply and result;
+// the "requested" notices are coalesced; nothing is dropped.
+TEST(UplinkAttackTest, TheOtherStationCannotStarveTheHolder) {
+  linkemu::LinkEmuConfig e;
+  e.delay = 4.0;
+  e.seed = 3;
+  SimNet net(e);
+  ASSERT_TRUE(net.grant(0));
+  const int n = 12;
+  for (int k = 0; k < n; ++k) {
+    const MsgType t = k == 0 ? MsgType::kStart : MsgType::kQueue;
+    ASSERT_EQ(net.st1->sendPrimitive(t, taggedCommand(100 + k, k), net.now, net.stationPort(0)),
+              SendStatus::kOk);
+  }
+  std::uint32_t asked = 0;
+  const double end = net.now + 120;
+  while (net.now < end) {
+    // as fast as station 2's window lets it
+    if (net.st2->sendSimple(MsgType::kAuthorityRequest, SimpleCommand{5000 + asked, 0}, net.now,
+                            net.stationPort(1)) == SendStatus::kOk)
+      ++asked;
+    net.step(0.01);
+  }
+  ASSERT_TRUE(net.runUntil([&] { return net.log[0].results.size() == n; }, 120));
+  EXPECT_GT(asked, 100u);
+  std::size_t accepted = 0;
+  for (const auto& r : net.log[0].replies) accepted += r.code == ReplyCode::kAccepted;
+  EXPECT_EQ(accepted, static_cast<std::size_t>(n)) << "every reply to the holder arrived";
+  for (int k = 0; k < n; ++k)
+    EXPECT_EQ(net.log[0].results[static_cast<std::size_t>(k)].command_id,
+              static_cast<std::uint32_t>(100 + k));
+  const RemoteCounters& c = net.remote->counters();
+  EXPECT_EQ(c.outboxOverflow(kStation1), 0u) << "nothing for the holder was dropped";
+  EXPECT_GT(c.notices_coalesced, 0u);
+  // The holder still hears that station 2 asked (the coalesced notice).
+  std::size_t requested = 0;
+  for (const auto& a : net.log[0].authority)
+    requested += a.event == AuthorityEvent::kRequested && a.by == kStation2;
+  EXPECT_GE(requested, 1u);
+  EXPECT_LT(requested, asked);
+}
+
 }  // namespace
 }  // namespace gcmsc::uplink

@@ -66,6 +66,7 @@ sent=$(grep -oE '^sent [0-9]+' "$w/flood" | cut -d' ' -f2)
 rej=$(grep -oE 'station 1: [0-9]+ commands, [0-9]+ frames rejected' "$w/remote.log" | grep -oE '[0-9]+ frames' | cut -d' ' -f1)
 echo "forged datagrams: ${sent:-?} sent, ${rej:-?} rejected on station 1's link"
 check "every forged datagram rejected (bad_mac) and counted" "[ -n '$sent' ] && [ '$sent' -gt $((RATE * 5)) ] && [ '${rej:-0}' -ge '$sent' ]"
+check "the remote reports the messages it dropped: none" "grep -q 'station 1: .* 0 messages dropped (outbox full)' '$w/remote.log'"
 check "exactly the 2 legitimate primitives ran" "grep -q '2 primitives run' '$w/remote.log'"
 lines=$(grep -c 'rejected' "$w/remote.log")
 summed=$(grep -oE '(rejected datagram from .*: bad_mac|bad_mac [0-9]+)' "$w/remote.log" | sed -E 's/.*bad_mac ?//; s/^$/1/' | paste -sd+ | bc)
