@@ -85,9 +85,14 @@ void uplinkCommands(App* a) {
     if (n < 0) break;
     gcmsc_uplink_b_rx();
     std::uint8_t src = 0;
-    (void)u.remote->onDatagram(buf, static_cast<std::size_t>(n), now, src);
+    const uplink::DecodeStatus st =
+        u.remote->onDatagram(buf, static_cast<std::size_t>(n), now, src);
     gcmsc_uplink_e_rx();
     if (src != 0) u.port.learn(src, from);
+    std::uint8_t claimed = 0;
+    if (st == uplink::DecodeStatus::kStaleEpoch &&
+        uplink::peekSource(buf, static_cast<std::size_t>(n), claimed))
+      u.port.challengeTo(claimed, from);
   }
   gcmsc_uplink_b_tick();
   u.remote->tick(now, u.host, u.port);
@@ -103,8 +108,9 @@ struct DiscardPort final : uplink::DatagramPort {
 // tasks), on a throwaway instance in the service instance's storage: a start and a queue of the
 // all-sources parameter set from the home posture, status, a stop that flushes. So first-touch
 // page faults and, under qemu, the translation of that code do not land in a frame.
+constexpr std::uint64_t kWarmUpEpoch = 1;  // the throwaway instance's (its frames are local)
 void warmUpUplink(App& a, UplinkSite& u, const uplink::RemoteConfig& rc) {
-  auto* rs = new (u.storage) uplink::RemoteSite(u.mac1, u.mac2, rc, 1);
+  auto* rs = new (u.storage) uplink::RemoteSite(u.mac1, u.mac2, rc, kWarmUpEpoch, 1);
   uplink::GcmscHost host(a.prim);
   host.setMeasuredJoints(puma560::homeQ());
   DiscardPort port;
@@ -130,6 +136,7 @@ void warmUpUplink(App& a, UplinkSite& u, const uplink::RemoteConfig& rc) {
     h.payload_len = static_cast<std::uint16_t>(prim ? n_cmd : sizeof simple);
     h.packet = ++k;
     h.seq = k;
+    h.epoch = kWarmUpEpoch;
     const std::size_t n =
         uplink::encodeFrame(h, prim ? payload : simple, u.mac1, frame, sizeof frame);
     std::uint8_t src = 0;
@@ -181,7 +188,11 @@ bool openUplink(App& a, UplinkSite& u) {
                                      static_cast<std::uint64_t>(rt.tv_nsec / 1000);
   static const gcmsc::uplink::RemoteConfig rc{};
   warmUpUplink(a, u, rc);
-  u.remote = new (u.storage) gcmsc::uplink::RemoteSite(u.mac1, u.mac2, rc, first_packet);
+  // A fresh session epoch at every start (docs/uplink.md, "Sessions"): what was captured
+  // before is of another epoch and rejected.
+  const std::uint64_t epoch = uplink::randomEpoch();
+  u.remote = new (u.storage) gcmsc::uplink::RemoteSite(u.mac1, u.mac2, rc, epoch, first_packet);
+  std::printf("uplink: session epoch %016llx\n", static_cast<unsigned long long>(epoch));
   gcmsc::uplink::RemoteSite& remote = *u.remote;
   u.t0_ns = a.clock.nowNs();
   a.q = puma560::homeQ();

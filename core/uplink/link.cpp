@@ -9,10 +9,17 @@
 namespace gcmsc::uplink {
 
 Link::Link(std::uint8_t self, std::uint8_t peer, const MacPort& mac, const LinkConfig& cfg,
-           std::uint64_t first_packet)
-    : self_(self), peer_(peer), mac_(mac), cfg_(cfg), next_packet_(first_packet) {
+           std::uint64_t first_packet, std::uint64_t epoch)
+    : self_(self),
+      peer_(peer),
+      mac_(mac),
+      cfg_(cfg),
+      next_packet_(first_packet),
+      epoch_(epoch),
+      session_first_packet_(first_packet) {
   GCMSC_ASSERT(first_packet > 0);
   GCMSC_ASSERT(self != peer);
+  GCMSC_ASSERT(self != kRemote || epoch != 0);
 }
 
 void Link::transmit(MsgType t, std::uint32_t seq, const std::uint8_t* payload, std::size_t len,
@@ -26,6 +33,7 @@ void Link::transmit(MsgType t, std::uint32_t seq, const std::uint8_t* payload, s
   h.seq = seq;
   h.ack = contiguous_;
   h.sack = sackBits();
+  h.epoch = epoch_;
   const std::size_t n = encodeFrame(h, payload, mac_, frame_.data(), frame_.size());
   GCMSC_ASSERT(n > 0);  // lengths were checked by the callers
   port.send(peer_, frame_.data(), n);
@@ -123,8 +131,13 @@ std::uint32_t Link::sackBits() const {
 DecodeStatus Link::onDatagram(const std::uint8_t* data, std::size_t len, double now, Message& out,
                               bool& got_unreliable) {
   got_unreliable = false;
-  DecodeStatus st = decodeFrame(data, len, self_, peer_, mac_, replay_, out);
-  if (st == DecodeStatus::kOk) {
+  DecodeStatus st = decodeFrame(data, len, self_, peer_, mac_, epoch_, replay_, out);
+  if (st == DecodeStatus::kStaleEpoch) st = onStale(out, now);
+  if (st == DecodeStatus::kOk && out.header.type == MsgType::kSession) {
+    // The current epoch's challenge (a copy, or one answering an earlier frame): heard, no more.
+    heard_ = true;
+    last_rx_ = now;
+  } else if (st == DecodeStatus::kOk) {
     heard_ = true;
     last_rx_ = now;
     onAck(out.header.ack, out.header.sack, now);
@@ -154,6 +167,60 @@ DecodeStatus Link::onDatagram(const std::uint8_t* data, std::size_t len, double 
   }
   counters_.rx.count(st);
   return st;
+}
+
+// An authentic frame of another epoch. The remote: owe the station a challenge. A station: a
+// kSession frame answering one of its packets of this session is the remote's new epoch.
+DecodeStatus Link::onStale(const Message& m, double now) {
+  if (self_ == kRemote) {
+    challenge_due_ = true;
+    challenge_packet_ = m.header.packet;
+    return DecodeStatus::kStaleEpoch;
+  }
+  if (m.header.type != MsgType::kSession) return DecodeStatus::kStaleEpoch;
+  ByteReader r(m.payload.data(), kSessionPayloadSize);
+  const std::uint64_t answered = r.u64();
+  if (answered < session_first_packet_ || answered >= next_packet_)
+    return DecodeStatus::kStaleEpoch;  // an old challenge replayed
+  adopt(m.header.epoch, now);
+  replay_.mark(m.header.packet);
+  return DecodeStatus::kOk;
+}
+
+void Link::adopt(std::uint64_t epoch, double now) {
+  const bool restart = epoch_ != 0;
+  epoch_ = epoch;
+  session_first_packet_ = next_packet_;
+  replay_ = ReplayWindow{};
+  heard_ = true;
+  last_rx_ = now;
+  // The remote's stream starts again at 1.
+  contiguous_ = 0;
+  released_ = 0;
+  for (RxSlot& r : rx_) r.used = false;
+  ack_pending_ = false;
+  if (!restart) {
+    // Nothing was accepted under epoch 0: everything outstanding goes again at once.
+    for (TxSlot& t : tx_) t.last_tx = -1e300;
+    return;
+  }
+  ++restarts_;
+  for (TxSlot& t : tx_) {
+    if (t.used) ++dropped_at_restart_;
+    t.used = false;
+  }
+  next_seq_ = 1;
+  peer_acked_ = 0;
+}
+
+bool Link::sendChallenge(double now, DatagramPort& port) {
+  if (!challenge_due_) return false;
+  challenge_due_ = false;
+  std::uint8_t p[kSessionPayloadSize];
+  ByteWriter w(p, sizeof p);
+  w.u64(challenge_packet_);
+  transmit(MsgType::kSession, 0, p, sizeof p, now, port);
+  return true;
 }
 
 bool Link::peekDelivered(MsgType& type) const {

@@ -8,6 +8,15 @@
 //  * the receiver buffers out-of-order messages (up to kWindow ahead), releases them strictly in
 //    sequence (popDelivered) and drops anything already received (kDuplicate, re-acked);
 //  * every accepted frame passed the MAC and the replay window first.
+// Sessions (docs/uplink.md, "Sessions"): every frame carries the remote's epoch, bound into the
+// MAC. The remote's links have its own epoch, fixed; a station frame of another epoch is
+// rejected (kStaleEpoch) and answered, at the next sendChallenge(), by a kSession frame with
+// the remote's epoch and the rejected frame's packet number. A station's link starts with epoch
+// 0 and adopts the epoch of a kSession frame that answers one of its own packets sent since its
+// last adoption (a replayed challenge answers an older one): on the first adoption what it sent
+// goes out again under the new epoch (nobody accepted it), on a later one (the remote
+// restarted) its streams start again empty: what was unacknowledged is dropped, and the
+// caller (the station) decides what to send again (restarts()).
 // Link loss: alive() is false when no authenticated frame arrived for `link_timeout` seconds.
 // No heap, no clock: `now` [s] is a parameter of every call, from any monotonic time base.
 #pragma once
@@ -59,8 +68,10 @@ class Link {
   /// @param mac the key shared with peer (outlives the Link)
   /// @param first_packet first packet number to send (> 0); a restarted sender must continue
   ///   above everything it sent before, or the peer's replay window rejects it.
+  /// @param epoch the remote's session epoch (self == kRemote: nonzero and fixed; a station: 0
+  ///   until it learns one)
   Link(std::uint8_t self, std::uint8_t peer, const MacPort& mac, const LinkConfig& cfg,
-       std::uint64_t first_packet = 1);
+       std::uint64_t first_packet = 1, std::uint64_t epoch = 0);
 
   /// Queues and sends a reliable message. kWindowFull: nothing happened.
   [[nodiscard]] SendStatus sendReliable(MsgType t, const std::uint8_t* payload, std::size_t len,
@@ -85,6 +96,16 @@ class Link {
   /// most max_frames datagrams (each one MAC), oldest retransmission first; what does not fit
   /// waits for the next poll. Returns the datagrams sent.
   std::size_t poll(double now, DatagramPort& port, std::size_t max_frames = kWindow + 2);
+
+  /// The remote's side: a kSession frame answering the last frame rejected as kStaleEpoch, if
+  /// one is due (one datagram, one MAC); returns whether one was sent.
+  bool sendChallenge(double now, DatagramPort& port);
+  /// The session epoch (a station: 0 before its first kSession).
+  [[nodiscard]] std::uint64_t epoch() const { return epoch_; }
+  /// A station's side: how often it adopted a new epoch after having one (the remote restarted),
+  /// and the reliable messages unacknowledged at those times (dropped, not sent again).
+  [[nodiscard]] std::uint32_t restarts() const { return restarts_; }
+  [[nodiscard]] std::uint32_t droppedAtRestart() const { return dropped_at_restart_; }
 
   [[nodiscard]] bool alive(double now) const;
   [[nodiscard]] bool everHeard() const { return heard_; }
@@ -122,12 +143,20 @@ class Link {
   void onAck(std::uint32_t ack, std::uint32_t sack, double now);
   void release(TxSlot& s, double now);
   [[nodiscard]] std::uint32_t sackBits() const;
+  DecodeStatus onStale(const Message& m, double now);
+  void adopt(std::uint64_t epoch, double now);
 
   std::uint8_t self_;
   std::uint8_t peer_;
   const MacPort& mac_;
   LinkConfig cfg_;
   std::uint64_t next_packet_;
+  std::uint64_t epoch_;
+  std::uint64_t session_first_packet_;  ///< first packet sent under the current epoch
+  bool challenge_due_ = false;          ///< the remote's side: a kSession frame to send
+  std::uint64_t challenge_packet_ = 0;  ///< ... answering this station packet
+  std::uint32_t restarts_ = 0;
+  std::uint32_t dropped_at_restart_ = 0;
   ReplayWindow replay_;
   // sender
   std::uint32_t next_seq_ = 1;

@@ -13,10 +13,10 @@ static_assert(kAuthorityNoticeSize <= RemoteSite::kMaxOutPayload, "outbox too sm
 static_assert(kPrimitiveCommandSize <= kMaxPayload, "parameter set does not fit a frame");
 
 RemoteSite::RemoteSite(const MacPort& key1, const MacPort& key2, const RemoteConfig& cfg,
-                       std::uint64_t first_packet)
+                       std::uint64_t epoch, std::uint64_t first_packet)
     : cfg_(cfg),
-      links_{Link(kRemote, kStation1, key1, cfg.link, first_packet),
-             Link(kRemote, kStation2, key2, cfg.link, first_packet)} {}
+      links_{Link(kRemote, kStation1, key1, cfg.link, first_packet, epoch),
+             Link(kRemote, kStation2, key2, cfg.link, first_packet, epoch)} {}
 
 const Link& RemoteSite::link(std::uint8_t station) const {
   GCMSC_ASSERT(station >= 1 && station <= kMaxStations);
@@ -243,6 +243,9 @@ void RemoteSite::sendFrames(std::uint8_t station, double now, const PrimitiveHos
     --budget;
   }
   if (budget > 0 && l.everHeard()) (void)l.poll(now, port, budget);
+  // A station frame of another epoch is answered with this epoch (one short frame, beside the
+  // budget: a flood of stale frames cannot hold up replies and results).
+  (void)l.sendChallenge(now, port);
 }
 
 // An authority notice goes to every station heard from. One caused by the other station

@@ -142,8 +142,11 @@ class RemoteSite {
   static constexpr std::size_t kMaxOutPayload = kResultReportSize;
 
   /// @param key1 key shared with station 1, @param key2 with station 2 (both outlive this)
-  RemoteSite(const MacPort& key1, const MacPort& key2, const RemoteConfig& cfg,
+  /// @param epoch this run's session epoch: nonzero, never used before under these keys (a
+  ///   random 64-bit value at every start: docs/uplink.md, "Sessions")
+  RemoteSite(const MacPort& key1, const MacPort& key2, const RemoteConfig& cfg, std::uint64_t epoch,
              std::uint64_t first_packet = 1);
+  [[nodiscard]] std::uint64_t epoch() const { return links_[0].epoch(); }
 
   /// One datagram from the network (link layer only: one MAC verify, nothing sent, no command
   /// handled; see the top of this file); src is reported (0 if unusable) for the transport to

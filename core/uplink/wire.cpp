@@ -12,11 +12,13 @@ bool stationToRemote(MsgType t) {
 
 bool remoteToStation(MsgType t) {
   const auto v = static_cast<std::uint8_t>(t);
-  return (v >= 16 && v <= 19) || t == MsgType::kHeartbeat || t == MsgType::kAck;
+  return (v >= 16 && v <= 19) || t == MsgType::kHeartbeat || t == MsgType::kAck ||
+         t == MsgType::kSession;
 }
 
 bool reliableType(MsgType t) {
-  return t != MsgType::kStatus && t != MsgType::kHeartbeat && t != MsgType::kAck;
+  return t != MsgType::kStatus && t != MsgType::kHeartbeat && t != MsgType::kAck &&
+         t != MsgType::kSession;
 }
 
 std::uint32_t DecodeCounters::rejected() const {
@@ -122,6 +124,7 @@ std::size_t encodeFrame(const Header& h, const std::uint8_t* payload, const MacP
   w.u32(h.seq);
   w.u32(h.ack);
   w.u32(h.sack);
+  w.u64(h.epoch);
   if (!w.ok() || w.size() != kHeaderSize) return 0;
   if (n > 0) std::memcpy(out + kHeaderSize, payload, n);
   mac.compute(out, kHeaderSize + n, out + kHeaderSize + n);
@@ -135,8 +138,8 @@ bool peekSource(const std::uint8_t* data, std::size_t len, std::uint8_t& src) {
 }
 
 DecodeStatus decodeFrame(const std::uint8_t* data, std::size_t len, std::uint8_t self,
-                         std::uint8_t peer, const MacPort& mac, ReplayWindow& replay,
-                         Message& out) {
+                         std::uint8_t peer, const MacPort& mac, std::uint64_t epoch,
+                         ReplayWindow& replay, Message& out) {
   if (len < kHeaderSize + kMacSize) return DecodeStatus::kTooShort;
   if (len > kMaxFrame) return DecodeStatus::kTooLong;
   ByteReader r(data, kHeaderSize);
@@ -168,10 +171,17 @@ DecodeStatus decodeFrame(const std::uint8_t* data, std::size_t len, std::uint8_t
   h.seq = r.u32();
   h.ack = r.u32();
   h.sack = r.u32();
+  h.epoch = r.u64();
   if (!r.ok()) return DecodeStatus::kTooShort;  // cannot happen: length checked above
   if (reliableType(t) ? h.seq == 0 : h.seq != 0) return DecodeStatus::kBadSeq;
   if ((t == MsgType::kHeartbeat || t == MsgType::kAck) && n != 0) return DecodeStatus::kBadPayload;
+  if (t == MsgType::kSession && n != kSessionPayloadSize) return DecodeStatus::kBadPayload;
   if (n > kMaxPayload) return DecodeStatus::kTooLong;  // cannot happen: len <= kMaxFrame
+  if (h.epoch != epoch) {
+    out.header = h;
+    if (n > 0) std::memcpy(out.payload.data(), data + kHeaderSize, n);
+    return DecodeStatus::kStaleEpoch;
+  }
   const DecodeStatus rs = replay.check(h.packet);
   if (rs != DecodeStatus::kOk) return rs;
   replay.mark(h.packet);

@@ -12,8 +12,12 @@
 //       16    4 stream seq: reliable messages 1, 2, 3 ... per direction; 0 for unreliable ones
 //       20    4 ack: highest reliable seq of the reverse stream received in order
 //       24    4 sack: bit i set = reverse-stream seq ack+2+i received (selective ack)
-//       28    n payload (layouts in messages.hpp)
-//     28+n   32 MAC: HMAC-SHA512-256 (libsodium crypto_auth) over bytes [0, 28+n)
+//       28    8 epoch: the remote's session epoch (random, fresh every start of the remote). A
+//               remote -> station frame carries the remote's; a station -> remote frame the
+//               one the station learned from the remote's kSession challenge (0 before that).
+//               Bound into the MAC: a frame of an earlier epoch is rejected (kStaleEpoch).
+//       36    n payload (layouts in messages.hpp)
+//     36+n   32 MAC: HMAC-SHA512-256 (libsodium crypto_auth) over bytes [0, 36+n)
 // Every integer and double is little-endian; doubles are IEEE 754 binary64 bit patterns.
 //
 // Core rules: no heap, no clock (time arrives as a parameter), the MAC through MacPort.
@@ -29,13 +33,15 @@ namespace gcmsc::uplink {
 
 inline constexpr std::uint8_t kMagic0 = 0x47;  // 'G'
 inline constexpr std::uint8_t kMagic1 = 0x55;  // 'U'
-inline constexpr std::uint8_t kVersion = 1;
-inline constexpr std::size_t kHeaderSize = 28;
+inline constexpr std::uint8_t kVersion = 2;
+inline constexpr std::size_t kHeaderSize = 36;
 inline constexpr std::size_t kMacSize = 32;  ///< crypto_auth_BYTES
 inline constexpr std::size_t kKeySize = 32;  ///< crypto_auth_KEYBYTES
 /// Largest payload (a start command with a full parameter set is ~1.9 kB).
 inline constexpr std::size_t kMaxPayload = 2048;
 inline constexpr std::size_t kMaxFrame = kHeaderSize + kMaxPayload + kMacSize;
+/// kSession's payload: u64, the packet number of the station frame it answers.
+inline constexpr std::size_t kSessionPayloadSize = 8;
 /// Packet numbers older than the highest seen by this many are rejected (kTooOld).
 inline constexpr std::uint64_t kReplayWindow = 64;
 
@@ -46,29 +52,32 @@ inline constexpr std::uint8_t kStation2 = 2;
 inline constexpr int kMaxStations = 2;
 
 /// Message types with their wire values and stable names.
-#define GCMSC_MSG_TYPES(X)                                                                     \
-  /* local site -> remote site, reliable */                                                    \
-  X(kStart, 1, "start") /* start a primitive now (remote idle, queue empty); clears a hold */  \
-  X(kQueue, 2, "queue") /* append a primitive to the queue */                                  \
-  /* operator stop of the running primitive; flush the queue; hold */                          \
-  X(kStop, 3, "stop")                                                                          \
-  /* abort the running primitive (kAborted); flush the queue; hold */                          \
-  X(kAbort, 4, "abort")                                                                        \
-  X(kStatusRequest, 5, "status_request")       /* answer with one status report now */         \
-  X(kAuthorityRequest, 6, "authority_request") /* ask for control authority */                 \
-  /* give it up, optionally handing it over to the other station */                            \
-  X(kAuthorityRelease, 7, "authority_release")                                                 \
-  /* remote site -> local site */                                                              \
-  /* reliable: accepted or refused (with its code) for every command */                        \
-  X(kCommandReply, 16, "command_reply")                                                        \
-  /* reliable: how a queued primitive ended (or that it was flushed) */                        \
-  X(kResult, 17, "result")                                                                     \
-  X(kStatus, 18, "status") /* unreliable, decimated status report */                           \
-  /* reliable: who holds control authority now, and why it changed */                          \
-  X(kAuthority, 19, "authority")                                                               \
-  /* both directions, unreliable */                                                            \
-  X(kHeartbeat, 32, "heartbeat") /* keeps the link alive when there is nothing else to send */ \
-  X(kAck, 33, "ack")             /* carries ack/sack only */
+#define GCMSC_MSG_TYPES(X)                                                                        \
+  /* local site -> remote site, reliable */                                                       \
+  X(kStart, 1, "start") /* start a primitive now (remote idle, queue empty); clears a hold */     \
+  X(kQueue, 2, "queue") /* append a primitive to the queue */                                     \
+  /* operator stop of the running primitive; flush the queue; hold */                             \
+  X(kStop, 3, "stop")                                                                             \
+  /* abort the running primitive (kAborted); flush the queue; hold */                             \
+  X(kAbort, 4, "abort")                                                                           \
+  X(kStatusRequest, 5, "status_request")       /* answer with one status report now */            \
+  X(kAuthorityRequest, 6, "authority_request") /* ask for control authority */                    \
+  /* give it up, optionally handing it over to the other station */                               \
+  X(kAuthorityRelease, 7, "authority_release")                                                    \
+  /* remote site -> local site */                                                                 \
+  /* reliable: accepted or refused (with its code) for every command */                           \
+  X(kCommandReply, 16, "command_reply")                                                           \
+  /* reliable: how a queued primitive ended (or that it was flushed) */                           \
+  X(kResult, 17, "result")                                                                        \
+  X(kStatus, 18, "status") /* unreliable, decimated status report */                              \
+  /* reliable: who holds control authority now, and why it changed */                             \
+  X(kAuthority, 19, "authority")                                                                  \
+  /* both directions, unreliable */                                                               \
+  X(kHeartbeat, 32, "heartbeat") /* keeps the link alive when there is nothing else to send */    \
+  X(kAck, 33, "ack")             /* carries ack/sack only */                                      \
+  /* remote -> local site, unreliable: the remote's epoch, answering a station frame of */        \
+  /* another epoch; payload u64: that frame's packet number (the station's proof of freshness) */ \
+  X(kSession, 34, "session")
 
 enum class MsgType : std::uint8_t { GCMSC_MSG_TYPES(GCMSC_ENUMERATOR_AT) };
 GCMSC_ENUM_NAMES_AT(MsgType, GCMSC_MSG_TYPES)
@@ -98,7 +107,9 @@ GCMSC_ENUM_NAMES_AT(MsgType, GCMSC_MSG_TYPES)
   /* type not allowed from this src (e.g. a station sending kResult) */                          \
   X(kWrongDirection, "wrong_direction")                                                          \
   X(kWrongDestination, "wrong_destination") /* dst is not this endpoint */                       \
-  X(kBadSeq, "bad_seq")         /* reliable type with seq 0, or unreliable with seq != 0 */      \
+  X(kBadSeq, "bad_seq") /* reliable type with seq 0, or unreliable with seq != 0 */              \
+  /* authentic, but of another session epoch (an earlier run of the remote, or a replay) */      \
+  X(kStaleEpoch, "stale_epoch")                                                                  \
   X(kZeroPacket, "zero_packet") /* packet number 0 is reserved */                                \
   X(kReplayed, "replayed")      /* packet number already seen (replay or network duplicate) */   \
   X(kTooOld, "too_old")         /* packet number below the replay window */                      \
@@ -129,6 +140,7 @@ struct Header {
   std::uint32_t seq = 0;
   std::uint32_t ack = 0;
   std::uint32_t sack = 0;
+  std::uint64_t epoch = 0;
 };
 
 /// A received or queued message: header plus its payload bytes.
@@ -229,11 +241,12 @@ class ByteReader {
 [[nodiscard]] bool peekSource(const std::uint8_t* data, std::size_t len, std::uint8_t& src);
 
 /// Structural and cryptographic checks of one datagram addressed to `self` from the peer whose
-/// key is `mac` and id `peer`, then the replay window (checked, and marked on success).
-/// On kOk, out holds header and payload. Stream-level checks (kDuplicate, kSeqOutOfWindow) and
-/// payload contents are the caller's (Link, messages.hpp).
+/// key is `mac` and id `peer`, the session epoch (`epoch`), then the replay window (checked,
+/// and marked on success). On kOk, out holds header and payload; on kStaleEpoch (authentic, of
+/// another epoch, the replay window untouched) out holds the header. Stream-level checks
+/// (kDuplicate, kSeqOutOfWindow) and payload contents are the caller's (Link, messages.hpp).
 [[nodiscard]] DecodeStatus decodeFrame(const std::uint8_t* data, std::size_t len, std::uint8_t self,
-                                       std::uint8_t peer, const MacPort& mac, ReplayWindow& replay,
-                                       Message& out);
+                                       std::uint8_t peer, const MacPort& mac, std::uint64_t epoch,
+                                       ReplayWindow& replay, Message& out);
 
 }  // namespace gcmsc::uplink

@@ -88,6 +88,12 @@ Key randomKey() noexcept {
   return k;
 }
 
+std::uint64_t randomEpoch() noexcept {
+  std::uint64_t e = 0;
+  while (e == 0) randombytes_buf(&e, sizeof e);
+  return e;
+}
+
 const char* toString(KeyStatus s) noexcept {
   const auto i = static_cast<std::size_t>(s);
   return i < sizeof kKeyStatusText / sizeof kKeyStatusText[0] ? kKeyStatusText[i] : "?";

@@ -19,6 +19,8 @@ using Key = std::array<std::uint8_t, kKeySize>;
 [[nodiscard]] bool sodiumInit() noexcept;
 /// A fresh random key (crypto_auth_keygen).
 [[nodiscard]] Key randomKey() noexcept;
+/// A fresh random session epoch for a remote site (randombytes_buf; never 0).
+[[nodiscard]] std::uint64_t randomEpoch() noexcept;
 
 enum class KeyStatus : std::uint8_t {
   kOk,

@@ -110,12 +110,26 @@ void UdpRemotePort::learn(std::uint8_t station, const sockaddr_in& from) noexcep
   n_held_[s] = 0;
 }
 
+void UdpRemotePort::challengeTo(std::uint8_t station, const sockaddr_in& from) noexcept {
+  if (station < 1 || station > kMaxStations) return;
+  challenge_[station - 1u] = from;
+  challenge_known_[station - 1u] = true;
+}
+
 void UdpRemotePort::send(std::uint8_t dst, const std::uint8_t* data, std::size_t len) {
   if (dst < 1 || dst > kMaxStations) {
     ++unroutable_;
     return;
   }
   const std::size_t s = dst - 1u;
+  // A kSession challenge (the header's type byte) answers the frame it was made for.
+  if (len > 3 && data[3] == static_cast<std::uint8_t>(MsgType::kSession)) {
+    if (challenge_known_[s])
+      (void)s_.sendTo(challenge_[s], data, len);
+    else
+      ++unroutable_;
+    return;
+  }
   if (known_[s]) {
     (void)s_.sendTo(addr_[s], data, len);
     return;

@@ -84,6 +84,9 @@ class UdpRemotePort final : public DatagramPort {
   static constexpr std::size_t kHeld = 4;
   explicit UdpRemotePort(UdpSocket& s) : s_(s) {}
   void learn(std::uint8_t station, const sockaddr_in& from) noexcept;
+  /// The address an authentic frame of another epoch came from: the station's kSession
+  /// challenge goes there (and only it: the learned address is not changed).
+  void challengeTo(std::uint8_t station, const sockaddr_in& from) noexcept;
   void send(std::uint8_t dst, const std::uint8_t* data, std::size_t len) override;
   [[nodiscard]] std::uint32_t unroutable() const noexcept { return unroutable_; }
 
@@ -95,6 +98,8 @@ class UdpRemotePort final : public DatagramPort {
   UdpSocket& s_;
   sockaddr_in addr_[kMaxStations] = {};
   bool known_[kMaxStations] = {};
+  sockaddr_in challenge_[kMaxStations] = {};
+  bool challenge_known_[kMaxStations] = {};
   Held held_[kMaxStations][kHeld];
   std::size_t n_held_[kMaxStations] = {};
   std::uint32_t unroutable_ = 0;

@@ -80,7 +80,8 @@ bool RemoteTransport::open(const RemoteTransportConfig& c, std::string& err) {
       static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::microseconds>(
                                      std::chrono::system_clock::now().time_since_epoch())
                                      .count());
-  site_ = std::make_unique<RemoteSite>(*impl_->m1, *impl_->m2, c.remote, first_packet);
+  site_ =
+      std::make_unique<RemoteSite>(*impl_->m1, *impl_->m2, c.remote, randomEpoch(), first_packet);
   impl_->rport.emplace(impl_->sock);
   impl_->port.emplace(*impl_->rport);
   if (linkemu::impairs(c.emu)) {
@@ -109,6 +110,11 @@ bool RemoteTransport::receive(double now, double timeout_wall) {
   impl_->port->now = now;
   const DecodeStatus s = site_->onDatagram(impl_->buf, static_cast<std::size_t>(n), now, src);
   if (src) impl_->rport->learn(src, from);
+  // An authentic frame of another epoch: the challenge goes back where it came from.
+  std::uint8_t claimed = 0;
+  if (s == DecodeStatus::kStaleEpoch &&
+      peekSource(impl_->buf, static_cast<std::size_t>(n), claimed))
+    impl_->rport->challengeTo(claimed, from);
   if (s != DecodeStatus::kOk && s != DecodeStatus::kDuplicate)
     printLine(impl_->rejects.add(now, s, toString(from)));
   return true;

@@ -24,7 +24,8 @@ def addr(text):
 
 def forged_start(packet):
     n = 1909  # a PrimitiveCommand (docs/uplink.md)
-    head = struct.pack("<BBBBBBHQIII", 0x47, 0x55, 1, 1, 1, 0, n, packet, 1, 0, 0)
+    # magic, version 2, start, station 1 -> remote, length, packet, seq, ack, sack, epoch
+    head = struct.pack("<BBBBBBHQIIIQ", 0x47, 0x55, 2, 1, 1, 0, n, packet, 1, 0, 0, 0)
     return head + os.urandom(n) + os.urandom(32)
 
 

@@ -61,6 +61,7 @@ class Console {
       if (const std::optional<int> code = endOfQuit(t)) return *code;
       sl_.exchange(t, 0.002, [&](const Message& m) { dispatchMessage(t, m, *this); });
       sl_.poll(t);
+      (void)sl_.takeRestart();  // says so; the operator decides what to send again
     }
   }
 

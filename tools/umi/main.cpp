@@ -10,8 +10,10 @@
 //   gcmsc-umi send SEQ.toml --remote HOST:PORT --key KEYFILE [--station 1|2] [--log FILE]
 //             [--delay S] [--jitter S] [--loss P] [--dup P] [--reorder P] [--seed N]
 //             [--outage START:LENGTH] [--timeout S] [--reconnect-wait S] [--bind HOST:PORT]
-//             [--quiet] [--time-scale K] [--handover 1|2]
+//             [--quiet] [--time-scale K] [--handover 1|2] [--resend-after-restart]
 //             (--handover N: hand control authority over to station N at the end;
+//             --resend-after-restart: if the remote restarts (new session epoch), take
+//             authority again and re-send from the step cut short; without it: exit 5;
 //             --reconnect-wait S: after a link loss, give up (exit 4) unless the remote's
 //             stream resumes within S, default the link timeout, max(20 s, 3 round trips))
 //             [--predict [--scene TASK.toml | --world W.toml] [--direct] [--out DIR]]   simulate
@@ -64,7 +66,7 @@ int usage(const char* msg = nullptr) {
       "                 [--log FILE] [--delay S] [--jitter S] [--loss P] [--dup P]\n"
       "                 [--reorder P] [--seed N] [--outage START:LENGTH] [--timeout S]\n"
       "                 [--reconnect-wait S] [--bind HOST:PORT] [--quiet]\n"
-      "                 [--time-scale K] [--handover 1|2]\n"
+      "                 [--time-scale K] [--handover 1|2] [--resend-after-restart]\n"
       "                 [--predict [--scene TASK.toml | --world WORLD.toml] [--direct] [--out "
       "DIR]]\n"
       "       gcmsc-umi resend LOG --remote HOST:PORT --key KEYFILE [--all] [send options]\n"
@@ -232,6 +234,8 @@ int parseSendArgs(const std::string& cmd, int argc, char** argv, SendArgs& s) {
       if (!(v = val("--handover"))) return 2;
       if (!number(v, x) || (x != 1 && x != 2)) return usage("--handover is 1 or 2");
       s.opt.handover = static_cast<std::uint8_t>(x);
+    } else if (a == "--resend-after-restart") {
+      s.opt.resend_after_restart = true;
     } else if (a == "--all" && cmd == "resend") {
       s.resend_all = true;
     } else if (a == "--predict" && cmd == "send") {

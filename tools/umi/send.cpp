@@ -38,6 +38,8 @@ class SendSession {
     while (true) {
       const double t = sl_.now();
       if (const std::optional<int> code = endEarly(t)) return *code;
+      if (sl_.takeRestart())
+        if (const std::optional<int> code = onRestart(t)) return *code;
       probeIfDue();
       sendSteps();
       sendReleases();
@@ -119,6 +121,40 @@ class SendSession {
     return std::nullopt;
   }
 
+  // The remote restarted mid-sequence (docs/uplink.md, "Sessions"): the step whose result is
+  // due next was running or queued and is cut short; those after it never ran. Nothing is
+  // re-sent unless --resend-after-restart: then authority is asked for again and the sequence
+  // goes on from the step cut short (a start, as on an idle remote).
+  std::optional<int> onRestart(double t) {
+    const std::size_t cut = results_;
+    std::string what = "nothing was running";
+    if (granted_ && cut < next_step_)
+      what = "step #" + std::to_string(kFirstStepId + cut) + " " + seq_.steps[cut].label +
+             " was cut short (sent, no result)";
+    else if (cut < seq_.steps.size())
+      what = "no step was running; " + std::to_string(seq_.steps.size() - cut) +
+             " step(s) not run yet";
+    if (failed_step_ || cut >= seq_.steps.size() || !opt_.resend_after_restart) {
+      say(t, "restart", "\"resend\":false",
+          "remote restarted: " + what + "; not re-sent (--resend-after-restart re-sends it)");
+      return sl_.sayEnd(
+          5, "the remote restarted: " + what + "; nothing re-sent (--resend-after-restart)");
+    }
+    say(t, "restart", "\"resend\":true",
+        "remote restarted: " + what +
+            "; --resend-after-restart: asking for authority again and "
+            "re-sending from step #" +
+            std::to_string(kFirstStepId + cut));
+    granted_ = false;
+    next_step_ = cut;
+    first_of_grant_ = true;
+    idle_since_ = -1;
+    SimpleCommand req{kAuthId, 0};
+    if (!sendCommand(MsgType::kAuthorityRequest, kAuthId, nullptr, &req))
+      return sl_.sayEnd(2, "the remote restarted and the authority request could not be sent");
+    return std::nullopt;
+  }
+
   void probeIfDue() {
     if (!sl_.probeDue()) return;
     // The remote is heard again: a status request that a live remote answers (its reply
@@ -139,9 +175,10 @@ class SendSession {
       pc.command_id = kFirstStepId + static_cast<std::uint32_t>(next_step_);
       pc.accept_mask = seq_.steps[next_step_].accept_mask;
       pc.params = seq_.steps[next_step_].task.params;
-      if (!sendCommand(next_step_ == 0 ? MsgType::kStart : MsgType::kQueue, pc.command_id, &pc,
+      if (!sendCommand(first_of_grant_ ? MsgType::kStart : MsgType::kQueue, pc.command_id, &pc,
                        nullptr))
         break;
+      first_of_grant_ = false;
       ++next_step_;
     }
   }
@@ -272,6 +309,7 @@ class SendSession {
   // stream does not resynchronise, docs/uplink.md Known limit) never will.
   double idle_since_ = -1;
   std::size_t next_step_ = 0;
+  bool first_of_grant_ = true;  ///< the next step sent is a start (the first, or after a restart)
   bool granted_ = false, refused_ = false, released_ = false, release_sent_ = false;
   bool plain_release_due_ = false;
   std::size_t results_ = 0;

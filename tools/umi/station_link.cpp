@@ -180,6 +180,27 @@ void StationLink::poll(double t) {
   }
 }
 
+bool StationLink::takeRestart() {
+  const Link& l = st_->link();
+  if (l.restarts() == restarts_seen_) return false;
+  restarts_seen_ = l.restarts();
+  char epoch[24];
+  std::snprintf(epoch, sizeof epoch, "%016llx", static_cast<unsigned long long>(l.epoch()));
+  const double t = now();
+  say(t, "restart",
+      std::string("\"epoch\":\"") + epoch +
+          "\",\"dropped\":" + std::to_string(l.droppedAtRestart()),
+      std::string("remote restarted: new session epoch ") + epoch + "; " +
+          std::to_string(l.droppedAtRestart()) +
+          " unacknowledged command(s) dropped, not re-sent; a restarted remote holds nothing: "
+          "no authority, no queue, nothing running");
+  // The link is up again: the remote is heard in its new session.
+  lost_ = false;
+  down_since_ = -1;
+  probe_due_ = false;
+  return true;
+}
+
 std::string StationLink::downText(double t) const {
   if (down_since_ < 0) return "link up";
   const Link& l = st_->link();

@@ -90,6 +90,9 @@ class StationLink {
   /// Why the link is down, for the end record ("link lost at 39.2 s and not back within ...").
   [[nodiscard]] std::string downText(double t) const;
   [[nodiscard]] bool probeDue() const { return probe_due_; }
+  /// The remote restarted (the station adopted a new session epoch) since the last call: true
+  /// once per restart, after a "restart" record.
+  bool takeRestart();
   void probed() { probe_due_ = false; }
   [[nodiscard]] double linkTimeout() const { return link_timeout_; }
   [[nodiscard]] double reconnectWait() const { return reconnect_wait_; }
@@ -124,6 +127,7 @@ class StationLink {
   double down_since_ = -1;            ///< when the link was lost (down until resumed), or -1
   std::uint32_t delivered_mark_ = 0;  ///< the link's delivered count when it was lost
   bool probe_due_ = false;
+  std::uint32_t restarts_seen_ = 0;
   double t0_ = 0;
   std::vector<std::uint8_t> b_;
 };

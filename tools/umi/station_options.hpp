@@ -31,6 +31,10 @@ struct SendOptions {
   /// send only: at the end hand control authority over to this station (0: release it). If
   /// that station is not there (bad_handover_target) the authority is released instead.
   std::uint8_t handover = 0;
+  /// send only: when the remote restarts mid-sequence (a new session epoch), take authority
+  /// again and send the sequence again from the step cut short. Without it the session ends
+  /// (exit 5) and nothing is re-sent: the operator decides.
+  bool resend_after_restart = false;
 };
 
 /// Parses one option both `send` and `monitor` take (--remote --bind --key --log --station

@@ -58,6 +58,9 @@ GCMSC_UA_MARKS(GCMSC_UA_DEFINE)
 
 namespace {
 
+// The remote site's session epoch here (the frames are made for it).
+constexpr std::uint64_t kEpoch = 0x5e55;
+
 using namespace gcmsc;
 using namespace gcmsc::uplink;
 namespace scenario = gcmsc::board::scenario;
@@ -85,6 +88,7 @@ std::size_t frameOf(MsgType t, std::uint8_t src, std::uint64_t pkt, std::uint32_
   h.payload_len = static_cast<std::uint16_t>(n);
   h.packet = pkt;
   h.seq = seq;
+  h.epoch = kEpoch;
   return encodeFrame(h, p, mac, out, kMaxFrame);
 }
 
@@ -104,7 +108,7 @@ void encodeAndMac(const Msg& m, MsgType t, std::uint64_t pkt) {
 
 // The remote-site sequence (see the top of the file); false if it did not go as planned.
 bool remoteSequence(Gcmsc& prim) {
-  auto* rs = new (g_rs_storage) RemoteSite(g_mac1, g_mac2, RemoteConfig{});
+  auto* rs = new (g_rs_storage) RemoteSite(g_mac1, g_mac2, RemoteConfig{}, kEpoch);
   GcmscHost host(prim);
   host.setMeasuredJoints(scenario::startQ());
   CountPort port;
@@ -191,7 +195,7 @@ int main() {
     gcmsc_ua_e_verify();
     ReplayWindow w;
     gcmsc_ua_b_decodeframe();
-    const DecodeStatus st = decodeFrame(g_frame, n, kRemote, kStation1, g_mac1, w, g_msg);
+    const DecodeStatus st = decodeFrame(g_frame, n, kRemote, kStation1, g_mac1, kEpoch, w, g_msg);
     gcmsc_ua_e_decodeframe();
     gcmsc_ua_b_decodecmd();
     const bool dec = decode(g_msg, g_cmd);

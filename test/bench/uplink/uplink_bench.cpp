@@ -42,6 +42,9 @@
 
 namespace {
 
+// The remote site's session epoch here (the frames are made for it).
+constexpr std::uint64_t kEpoch = 0x5e55;
+
 using namespace gcmsc;
 using namespace gcmsc::uplink;
 
@@ -86,6 +89,7 @@ struct Fixture {
     h.dst = kRemote;
     h.payload_len = static_cast<std::uint16_t>(n);
     h.packet = pkt;
+    h.epoch = kEpoch;
     h.seq = seq;
     std::vector<std::uint8_t> f(kMaxFrame);
     f.resize(encodeFrame(h, p, mac1, f.data(), f.size()));
@@ -140,7 +144,8 @@ void BM_DecodeFrame(benchmark::State& state) {
   Message m;
   for (auto _ : state) {
     ReplayWindow w;
-    benchmark::DoNotOptimize(decodeFrame(f.data(), f.size(), kRemote, kStation1, fx().mac1, w, m));
+    benchmark::DoNotOptimize(
+        decodeFrame(f.data(), f.size(), kRemote, kStation1, fx().mac1, kEpoch, w, m));
   }
 }
 BENCHMARK(BM_DecodeFrame);
@@ -149,7 +154,8 @@ void BM_DecodeCommand(benchmark::State& state) {
   const auto f = fx().startFrame(1, 1);
   Message m;
   ReplayWindow w;
-  if (decodeFrame(f.data(), f.size(), kRemote, kStation1, fx().mac1, w, m) != DecodeStatus::kOk) {
+  if (decodeFrame(f.data(), f.size(), kRemote, kStation1, fx().mac1, kEpoch, w, m) !=
+      DecodeStatus::kOk) {
     state.SkipWithError("frame");
     return;
   }
@@ -186,6 +192,7 @@ void encodeAndMac(benchmark::State& state, const Msg& msg, MsgType t) {
   h.type = t;
   h.src = kRemote;
   h.dst = kStation1;
+  h.epoch = kEpoch;
   h.seq = t == MsgType::kStatus ? 0 : 1;
   for (auto _ : state) {
     const std::size_t n = encode(msg, p, sizeof p);
@@ -225,7 +232,7 @@ struct Remote {
   double now = 0.0;
   Remote() {
     host.setMeasuredJoints(puma560::homeQ());
-    rs = std::make_unique<RemoteSite>(fx().mac1, fx().mac2, RemoteConfig{});
+    rs = std::make_unique<RemoteSite>(fx().mac1, fx().mac2, RemoteConfig{}, kEpoch);
     const std::uint8_t grant[kSimpleCommandSize] = {9, 0, 0, 0, 0};
     const auto f = fx().frame(MsgType::kAuthorityRequest, 1, 1, grant, sizeof grant);
     std::uint8_t src = 0;
@@ -316,6 +323,7 @@ void BM_RemoteStopFlushTick(benchmark::State& state) {
     h.dst = kRemote;
     h.payload_len = kSimpleCommandSize;
     h.packet = 1;
+    h.epoch = kEpoch;
     h.seq = 1;
     std::vector<std::uint8_t> f2(kMaxFrame);
     f2.resize(encodeFrame(h, status_req, fx().mac2, f2.data(), f2.size()));

@@ -126,5 +126,106 @@ TEST(UplinkAttackTest, TheOtherStationCannotStarveTheHolder) {
   EXPECT_LT(requested, asked);
 }
 
+bool hasReply(const SimNet& net, int i, std::uint32_t id, ReplyCode code) {
+  for (const auto& r : net.log[i].replies)
+    if (r.command_id == id && r.code == code) return true;
+  return false;
+}
+
+// An eavesdropper records a whole session (authority, a start, its stop); the remote restarts;
+// every recorded frame replayed to it is stale and does nothing; the station learns the new
+// epoch, says the remote restarted, and the operator's next real commands run, once each.
+TEST(UplinkAttackTest, FramesCapturedBeforeARestartDoNothingAfterIt) {
+  linkemu::LinkEmuConfig e;
+  e.delay = 0.05;
+  e.seed = 5;
+  SimNet net(e);
+  net.capture = true;
+  ASSERT_TRUE(net.grant(0));
+  ASSERT_EQ(
+      net.st1->sendPrimitive(MsgType::kStart, taggedCommand(10, 0), net.now, net.stationPort(0)),
+      SendStatus::kOk);
+  ASSERT_TRUE(net.runUntil([&] { return net.log[0].results.size() == 1; }, 10));
+  net.run(1);
+  net.capture = false;
+  const auto recorded = net.captured[0];
+  ASSERT_GT(recorded.size(), 4u);
+  const std::uint64_t old_epoch = net.remote->epoch();
+  ASSERT_EQ(net.host.started.size(), 1u);
+
+  net.restartRemote(old_epoch ^ 0x9e3779b97f4a7c15ull);
+  for (const auto& f : recorded) {
+    std::uint8_t src = 0;
+    EXPECT_EQ(net.remote->onDatagram(f.data(), f.size(), net.now, src), DecodeStatus::kStaleEpoch);
+    EXPECT_EQ(src, 0) << "a stale frame teaches no address";
+    net.step(0.01);
+  }
+  net.run(1);
+  EXPECT_EQ(net.host.started.size(), 1u) << "nothing replayed ran";
+  EXPECT_EQ(net.remote->authority(), 0) << "nothing replayed took authority";
+  EXPECT_EQ(net.remote->counters().commands, 0u);
+  EXPECT_GE(net.remote->link(kStation1).counters().rx[DecodeStatus::kStaleEpoch], recorded.size());
+
+  // The station sees the restart (from the remote's challenges or its own next frame).
+  ASSERT_TRUE(net.runUntil([&] { return net.st1->link().restarts() == 1; }, 5));
+  EXPECT_EQ(net.st1->link().epoch(), net.remote->epoch());
+  // The operator's next commands: not dropped as duplicates, run once.
+  ASSERT_EQ(net.st1->sendSimple(MsgType::kAuthorityRequest, SimpleCommand{20, 0}, net.now,
+                                net.stationPort(0)),
+            SendStatus::kOk);
+  ASSERT_EQ(
+      net.st1->sendPrimitive(MsgType::kStart, taggedCommand(21, 1), net.now, net.stationPort(0)),
+      SendStatus::kOk);
+  ASSERT_TRUE(net.runUntil([&] { return net.log[0].results.size() == 2; }, 10));
+  EXPECT_TRUE(hasReply(net, 0, 20, ReplyCode::kAuthorityGranted));
+  EXPECT_TRUE(hasReply(net, 0, 21, ReplyCode::kAccepted));
+  EXPECT_EQ(net.log[0].results[1].command_id, 21u);
+  ASSERT_EQ(net.host.started.size(), 2u);
+  EXPECT_EQ(testing::tagOf(net.host.started[1]), 1);
+  EXPECT_EQ(net.remote->link(kStation1).counters().rx[DecodeStatus::kDuplicate], 0u);
+
+  // And the recorded frames replayed once more, now that the new session runs: still nothing.
+  for (const auto& f : recorded) {
+    std::uint8_t src = 0;
+    EXPECT_EQ(net.remote->onDatagram(f.data(), f.size(), net.now, src), DecodeStatus::kStaleEpoch);
+  }
+  net.run(1);
+  EXPECT_EQ(net.host.started.size(), 2u);
+  EXPECT_EQ(net.st1->link().restarts(), 1u) << "a replayed frame's challenge is no restart";
+  EXPECT_EQ(net.remote->authority(), kStation1);
+}
+
+// A station learns the epoch from the remote's challenge, one round trip, before its first
+// command is accepted; a challenge recorded earlier and replayed to it is refused.
+TEST(UplinkAttackTest, AnOldChallengeReplayedToTheStationIsRefused) {
+  linkemu::LinkEmuConfig e;
+  e.delay = 0.05;
+  SimNet net(e);
+  std::vector<std::vector<std::uint8_t>> challenges;
+  ASSERT_TRUE(net.grant(0));
+  EXPECT_NE(net.st1->link().epoch(), 0u);
+  EXPECT_EQ(net.st1->link().epoch(), net.remote->epoch());
+  EXPECT_EQ(net.st1->link().restarts(), 0u);
+  EXPECT_GE(net.remote->link(kStation1).counters().rx[DecodeStatus::kStaleEpoch], 1u)
+      << "the first request (epoch 0) was stale";
+  // A challenge of this remote answering a packet from before the station's session: made by
+  // hand with the remote's key, as a recording of an earlier session would be.
+  Header h;
+  h.type = MsgType::kSession;
+  h.src = kRemote;
+  h.dst = kStation1;
+  h.payload_len = kSessionPayloadSize;
+  h.packet = 1u << 30;
+  h.epoch = 0x1234;
+  std::uint8_t p[kSessionPayloadSize] = {1, 0, 0, 0, 0, 0, 0, 0};  // packet 1: long ago
+  std::vector<std::uint8_t> f(kMaxFrame);
+  f.resize(encodeFrame(h, p, net.mac1_, f.data(), f.size()));
+  Message m;
+  bool got = false;
+  EXPECT_EQ(net.st1->onDatagram(f.data(), f.size(), net.now, m, got), DecodeStatus::kStaleEpoch);
+  EXPECT_EQ(net.st1->link().epoch(), net.remote->epoch());
+  EXPECT_EQ(net.st1->link().restarts(), 0u);
+}
+
 }  // namespace
 }  // namespace gcmsc::uplink

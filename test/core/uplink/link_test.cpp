@@ -37,8 +37,8 @@ Outcome exchange(const linkemu::LinkEmuConfig& emu, int count, double limit, dou
   linkemu::LinkEmuConfig back = emu;
   back.seed = emu.seed + 1000;
   Pipe ab(emu, &now), ba(back, &now);
-  auto a = std::make_unique<Link>(kStation1, kRemote, mac, cfg);
-  auto b = std::make_unique<Link>(kRemote, kStation1, mac, cfg);
+  auto a = std::make_unique<Link>(kStation1, kRemote, mac, cfg, 1, 7);
+  auto b = std::make_unique<Link>(kRemote, kStation1, mac, cfg, 1, 7);
   Outcome o;
   std::uint32_t next = 0;
   Message m;
@@ -160,8 +160,8 @@ TEST(LinkTest, LinkLossAfterTimeoutAndHeartbeatsKeepItAlive) {
   linkemu::LinkEmuConfig e;
   e.delay = 0.5;
   Pipe ab(e, &now);
-  Link a(kStation1, kRemote, mac, cfg);
-  Link b(kRemote, kStation1, mac, cfg);
+  Link a(kStation1, kRemote, mac, cfg, 1, 7);
+  Link b(kRemote, kStation1, mac, cfg, 1, 7);
   Message m;
   bool got = false;
   std::vector<std::uint8_t> buf;

@@ -71,7 +71,8 @@ class RemoteBoundTest : public ::testing::Test {
  protected:
   CountingMac rk1{fixedKey(1)}, rk2{fixedKey(2)};  // the remote's ends
   SodiumMac sk1{fixedKey(1)}, sk2{fixedKey(2)};    // the stations' ends
-  std::unique_ptr<RemoteSite> remote = std::make_unique<RemoteSite>(rk1, rk2, RemoteConfig{});
+  std::unique_ptr<RemoteSite> remote =
+      std::make_unique<RemoteSite>(rk1, rk2, RemoteConfig{}, 0x5e55);
   std::unique_ptr<Station> st[2] = {std::make_unique<Station>(kStation1, sk1, LinkConfig{}),
                                     std::make_unique<Station>(kStation2, sk2, LinkConfig{})};
   CountingHost host;

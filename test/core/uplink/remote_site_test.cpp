@@ -163,8 +163,10 @@ TEST(RemoteSiteTest, StatusReportsAreDecimated) {
   ASSERT_TRUE(net.grant(0));
   net.run(10);
   const std::size_t idle = net.log[0].status.size();
-  EXPECT_GE(idle, 5u);  // ~10 s idle at 2 s
-  EXPECT_LE(idle, 7u);
+  // ~10 s idle at 2 s: 4 to 6 by the phase of the period (the one before the station's
+  // session began went to nobody)
+  EXPECT_GE(idle, 4u);
+  EXPECT_LE(idle, 6u);
   PrimitiveCommand c = taggedCommand(1, 0);
   c.params.trajectory.timeVelVal = 10;
   ASSERT_EQ(net.st1->sendPrimitive(MsgType::kStart, c, net.now, net.stationPort(0)),
@@ -372,7 +374,7 @@ struct Capture final : DatagramPort {
 class HostileTest : public ::testing::Test {
  protected:
   SodiumMac k1{testing::fixedKey(1)}, k2{testing::fixedKey(2)}, wrong{testing::fixedKey(3)};
-  std::unique_ptr<RemoteSite> remote = std::make_unique<RemoteSite>(k1, k2, RemoteConfig{});
+  std::unique_ptr<RemoteSite> remote = std::make_unique<RemoteSite>(k1, k2, RemoteConfig{}, 0x5e55);
   std::unique_ptr<Station> st = std::make_unique<Station>(kStation1, k1, LinkConfig{});
   testing::FakeHost host;
   Capture to_remote, to_station;
@@ -392,6 +394,16 @@ class HostileTest : public ::testing::Test {
   void SetUp() override {
     ASSERT_EQ(st->sendSimple(MsgType::kAuthorityRequest, SimpleCommand{1, 0}, now, to_remote),
               SendStatus::kOk);
+    // The session: the station's first frame (epoch 0) is stale and answered with the epoch.
+    ASSERT_EQ(feed(to_remote.frames.back()), DecodeStatus::kStaleEpoch);
+    ASSERT_EQ(remote->authority(), 0);
+    ASSERT_FALSE(to_station.frames.empty());
+    Message m;
+    bool got = false;
+    const auto& ch = to_station.frames.back();
+    ASSERT_EQ(st->onDatagram(ch.data(), ch.size(), now, m, got), DecodeStatus::kOk);
+    ASSERT_EQ(st->link().epoch(), remote->epoch());
+    st->poll(now, to_remote);  // the request again, under the epoch
     ASSERT_EQ(feed(to_remote.frames.back()), DecodeStatus::kOk);
     ASSERT_EQ(remote->authority(), kStation1);
   }
@@ -478,6 +490,7 @@ TEST_F(HostileTest, UnknownSourceAndOutOfWindowSeq) {
   h.dst = kRemote;
   h.payload_len = kSimpleCommandSize;
   h.packet = 200000;
+  h.epoch = remote->epoch();
   h.seq = 2 + Link::kWindow + 5;
   std::vector<std::uint8_t> fr(kMaxFrame);
   fr.resize(encodeFrame(h, p, k1, fr.data(), fr.size()));

@@ -96,7 +96,7 @@ class SimNet {
                   const LinkConfig& scfg = LinkConfig{})
       : mac1_(fixedKey(1)),
         mac2_(fixedKey(2)),
-        remote(std::make_unique<RemoteSite>(mac1_, mac2_, rcfg)),
+        remote(std::make_unique<RemoteSite>(mac1_, mac2_, rcfg, 0x5e55)),
         st1(std::make_unique<Station>(kStation1, mac1_, scfg)),
         st2(std::make_unique<Station>(kStation2, mac2_, scfg)) {
     for (int i = 0; i < 2; ++i) {
@@ -173,6 +173,14 @@ class SimNet {
   StationLog log[2];
   bool mute[2] = {false, false};  ///< a muted station sends nothing (its link is cut)
   DecodeStatus last_remote_rx = DecodeStatus::kOk;
+  bool capture = false;  ///< record every station datagram in captured[i] (an eavesdropper)
+  std::vector<std::vector<std::uint8_t>> captured[2];
+  /// The remote starts again: a new RemoteSite with a new epoch (nothing kept) and the plant
+  /// at rest.
+  void restartRemote(std::uint64_t epoch, const RemoteConfig& rcfg = RemoteConfig{}) {
+    remote = std::make_unique<RemoteSite>(mac1_, mac2_, rcfg, epoch);
+    host.abort(GcmscResult::kAborted);
+  }
 
  private:
   void record(int i, const Message& m) {
@@ -209,6 +217,7 @@ class SimNet {
     SimNet* net = nullptr;
     int i = 0;
     void send(std::uint8_t, const std::uint8_t* d, std::size_t n) override {
+      if (net->capture) net->captured[i].emplace_back(d, d + n);
       if (!net->mute[i]) net->up[i]->push(net->now, d, n);
     }
   };

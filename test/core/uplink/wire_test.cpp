@@ -40,13 +40,15 @@ class WireTest : public ::testing::Test {
   std::uint8_t payload[kSimpleCommandSize] = {7, 0, 0, 0, 0};
   ReplayWindow rw;
   Message m;
+  std::uint64_t epoch = 0;
   DecodeStatus dec(const std::vector<std::uint8_t>& f) {
-    return decodeFrame(f.data(), f.size(), kRemote, kStation1, mac, rw, m);
+    return decodeFrame(f.data(), f.size(), kRemote, kStation1, mac, epoch, rw, m);
   }
 };
 
 TEST_F(WireTest, HeaderLayoutIsLittleEndianAndRoundTrips) {
   Header h = statusHeader(0x0102030405060708ull);
+  h.epoch = 0xE8E7E6E5E4E3E2E1ull;
   h.ack = 0xA1A2A3A4u;
   h.sack = 0x5u;
   const auto f = frame(h, payload, mac);
@@ -64,13 +66,32 @@ TEST_F(WireTest, HeaderLayoutIsLittleEndianAndRoundTrips) {
   EXPECT_EQ(f[16], 1);  // seq
   EXPECT_EQ(f[20], 0xA4);
   EXPECT_EQ(f[24], 0x05);
-  EXPECT_EQ(f[28], 7);  // payload
+  EXPECT_EQ(f[28], 0xE1);  // epoch, least significant byte first
+  EXPECT_EQ(f[35], 0xE8);
+  EXPECT_EQ(f[36], 7);  // payload
+  epoch = h.epoch;
   ASSERT_EQ(dec(f), DecodeStatus::kOk);
   EXPECT_EQ(m.header.packet, h.packet);
   EXPECT_EQ(m.header.ack, h.ack);
   EXPECT_EQ(m.header.sack, h.sack);
+  EXPECT_EQ(m.header.epoch, h.epoch);
   EXPECT_EQ(m.header.seq, 1u);
   EXPECT_EQ(m.payload[0], 7);
+}
+
+TEST_F(WireTest, AnAuthenticFrameOfAnotherEpochIsStaleAndMovesNothing) {
+  Header h = statusHeader(7);
+  h.epoch = 41;
+  const auto f = frame(h, payload, mac);
+  epoch = 42;
+  EXPECT_EQ(dec(f), DecodeStatus::kStaleEpoch);
+  EXPECT_EQ(m.header.packet, 7u) << "the header is reported (for the challenge)";
+  EXPECT_EQ(rw.highest(), 0u) << "the replay window did not move";
+  auto g = f;
+  g[28] ^= 3;  // the epoch is under the MAC: 41 -> 42 is a forgery
+  EXPECT_EQ(dec(g), DecodeStatus::kBadMac);
+  epoch = 41;
+  EXPECT_EQ(dec(f), DecodeStatus::kOk);
 }
 
 TEST_F(WireTest, MacIsHmacSha512_256OfHeaderAndPayload) {
@@ -110,7 +131,7 @@ TEST_F(WireTest, ReasonsAreSpecific) {
   g[0] = 'X';
   EXPECT_EQ(dec(g), DecodeStatus::kBadMagic);
   g = good;
-  g[2] = 2;
+  g[2] = 1;  // the version without the epoch
   EXPECT_EQ(dec(g), DecodeStatus::kBadVersion);
   g = good;
   g.push_back(0);

@@ -31,7 +31,7 @@ TEST(UdpLoopbackTest, CommandsRunOnceInOrderOverRealSockets) {
   RemoteConfig rc;
   rc.link = lc;
   rc.status_period = 0.05;
-  auto remote = std::make_unique<RemoteSite>(k1, k2, rc);
+  auto remote = std::make_unique<RemoteSite>(k1, k2, rc, 0x5e55);
   auto st = std::make_unique<Station>(kStation1, k1, lc);
   testing::FakeHost host;
   // The station's outgoing datagrams cross a lossy, duplicating, reordering emulated link.

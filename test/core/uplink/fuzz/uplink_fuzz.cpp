@@ -90,7 +90,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   Null port;
   double now = 0;
   if (mode == 0 || mode == 1) {
-    auto remote = std::make_unique<RemoteSite>(k1, k2, RemoteConfig{});
+    auto remote = std::make_unique<RemoteSite>(k1, k2, RemoteConfig{}, 0x5e55);
     CheckingHost host;
     host.allow_start = mode == 1;
     for (const auto& p : parts) {
