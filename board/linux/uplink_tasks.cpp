@@ -88,11 +88,7 @@ void uplinkCommands(App* a) {
     const uplink::DecodeStatus st =
         u.remote->onDatagram(buf, static_cast<std::size_t>(n), now, src);
     gcmsc_uplink_e_rx();
-    if (src != 0) u.port.learn(src, from);
-    std::uint8_t claimed = 0;
-    if (st == uplink::DecodeStatus::kStaleEpoch &&
-        uplink::peekSource(buf, static_cast<std::size_t>(n), claimed))
-      u.port.challengeTo(claimed, from);
+    u.port.received(st, src, buf, static_cast<std::size_t>(n), from);
   }
   gcmsc_uplink_b_tick();
   u.remote->tick(now, u.host, u.port);

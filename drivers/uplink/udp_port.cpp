@@ -110,6 +110,13 @@ void UdpRemotePort::learn(std::uint8_t station, const sockaddr_in& from) noexcep
   n_held_[s] = 0;
 }
 
+void UdpRemotePort::received(DecodeStatus st, std::uint8_t src, const std::uint8_t* data,
+                             std::size_t len, const sockaddr_in& from) noexcept {
+  if (src != 0) learn(src, from);
+  std::uint8_t claimed = 0;
+  if (st == DecodeStatus::kStaleEpoch && peekSource(data, len, claimed)) challengeTo(claimed, from);
+}
+
 void UdpRemotePort::challengeTo(std::uint8_t station, const sockaddr_in& from) noexcept {
   if (station < 1 || station > kMaxStations) return;
   challenge_[station - 1u] = from;

@@ -84,6 +84,11 @@ class UdpRemotePort final : public DatagramPort {
   static constexpr std::size_t kHeld = 4;
   explicit UdpRemotePort(UdpSocket& s) : s_(s) {}
   void learn(std::uint8_t station, const sockaddr_in& from) noexcept;
+  /// After RemoteSite::onDatagram(data, len, ..., src) returned st for a datagram from `from`:
+  /// learns the station's address (src != 0: it authenticated) or, for kStaleEpoch, where the
+  /// station's kSession challenge goes (challengeTo).
+  void received(DecodeStatus st, std::uint8_t src, const std::uint8_t* data, std::size_t len,
+                const sockaddr_in& from) noexcept;
   /// The address an authentic frame of another epoch came from: the station's kSession
   /// challenge goes there (and only it: the learned address is not changed).
   void challengeTo(std::uint8_t station, const sockaddr_in& from) noexcept;

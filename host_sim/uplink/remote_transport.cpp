@@ -109,12 +109,7 @@ bool RemoteTransport::receive(double now, double timeout_wall) {
   std::uint8_t src = 0;
   impl_->port->now = now;
   const DecodeStatus s = site_->onDatagram(impl_->buf, static_cast<std::size_t>(n), now, src);
-  if (src) impl_->rport->learn(src, from);
-  // An authentic frame of another epoch: the challenge goes back where it came from.
-  std::uint8_t claimed = 0;
-  if (s == DecodeStatus::kStaleEpoch &&
-      peekSource(impl_->buf, static_cast<std::size_t>(n), claimed))
-    impl_->rport->challengeTo(claimed, from);
+  impl_->rport->received(s, src, impl_->buf, static_cast<std::size_t>(n), from);
   if (s != DecodeStatus::kOk && s != DecodeStatus::kDuplicate)
     printLine(impl_->rejects.add(now, s, toString(from)));
   return true;

@@ -65,8 +65,8 @@ TEST(UdpLoopbackTest, CommandsRunOnceInOrderOverRealSockets) {
       while (up.pop(now(), b)) sport.send(kRemote, b.data(), b.size());
       for (long n; (n = rs.receive(buf, sizeof buf, from, 0)) >= 0;) {
         std::uint8_t src = 0;
-        (void)remote->onDatagram(buf, static_cast<std::size_t>(n), now(), src);
-        if (src) rport.learn(src, from);
+        const DecodeStatus ds = remote->onDatagram(buf, static_cast<std::size_t>(n), now(), src);
+        rport.received(ds, src, buf, static_cast<std::size_t>(n), from);
       }
       for (long n; (n = ss.receive(buf, sizeof buf, from, 0.001)) >= 0;) {
         Message m;
