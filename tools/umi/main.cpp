@@ -13,7 +13,7 @@
 //             [--quiet] [--time-scale K] [--handover 1|2] [--resend-after-restart]
 //             (--handover N: hand control authority over to station N at the end;
 //             --resend-after-restart: if the remote restarts (new session epoch), take
-//             authority again and re-send from the step cut short; without it: exit 5;
+//             authority again and re-send from the step cut short; without it: exit 6;
 //             --reconnect-wait S: after a link loss, give up (exit 4) unless the remote's
 //             stream resumes within S, default the link timeout, max(20 s, 3 round trips))
 //             [--predict [--scene TASK.toml | --world W.toml] [--direct] [--out DIR]]   simulate

@@ -138,7 +138,7 @@ class SendSession {
       say(t, "restart", "\"resend\":false",
           "remote restarted: " + what + "; not re-sent (--resend-after-restart re-sends it)");
       return sl_.sayEnd(
-          5, "the remote restarted: " + what + "; nothing re-sent (--resend-after-restart)");
+          6, "the remote restarted: " + what + "; nothing re-sent (--resend-after-restart)");
     }
     say(t, "restart", "\"resend\":true",
         "remote restarted: " + what +

@@ -33,7 +33,7 @@ struct SendOptions {
   std::uint8_t handover = 0;
   /// send only: when the remote restarts mid-sequence (a new session epoch), take authority
   /// again and send the sequence again from the step cut short. Without it the session ends
-  /// (exit 5) and nothing is re-sent: the operator decides.
+  /// (exit 6) and nothing is re-sent: the operator decides.
   bool resend_after_restart = false;
 };
 

@@ -5,7 +5,7 @@
 #     all rejected as stale_epoch, nothing runs, no authority taken;
 #  3. the operator's next real session runs as predicted (not dropped as duplicates);
 #  4. a remote restarted mid-primitive: gcmsc-umi send reports the step cut short and ends with
-#     exit 5, re-sending nothing; with --resend-after-restart it re-sends from that step.
+#     exit 6, re-sending nothing; with --resend-after-restart it re-sends from that step.
 # Wall time: about 15 s.
 set -u
 . "$(dirname "$0")/../../lib/uplink.sh"
@@ -84,7 +84,7 @@ for mode in refuse resend; do
   wait "$spid"; rc=$?
   stopRemote
   if [ $mode = refuse ]; then
-    check "restart mid-primitive: reported, the step cut short named, exit 5" \
+    check "restart mid-primitive: reported, the step cut short named, exit 6" \
       "[ $rc = 5 ] && grep -q 'remote restarted: step #2 .* was cut short' '$w/o3-refuse'"
     check "... nothing re-sent to the restarted remote" "grep -q '0 primitives run' '$w/r4-refuse.log'"
   else

@@ -11,12 +11,10 @@
 #  B. the link does not come back: the remote is killed mid-opening; send reports the loss and
 #     exits 4 after the default reconnect wait (link timeout + retransmission timeout + a round
 #     trip = 44.3 s here), its log ended;
-#  C. a restarted remote (docs/uplink.md, Known limit: the streams do not resynchronise),
-#     killed and started again on the same port at once: the station never sees a loss, but
-#     the remote reports it is idle while the results are due: exit 4 after --reconnect-wait
-#     15, saying so; C2. restarted after the station declared the loss: the station hears it
-#     again (link back) but its reliable stream does not resume: exit 4 after
-#     --reconnect-wait 30, saying so;
+#  C. a restarted remote (docs/uplink.md, Sessions: a new epoch), killed and started again on
+#     the same port at once: the station sees the restart, names the step cut short and ends
+#     with exit 6, re-sending nothing; C2. the same restarted after the station declared the
+#     loss;
 #  D. monitor through an outage: reports the loss, keeps monitoring, the stream resumes, quit
 #     ends it with 0;
 #  E. monitor --reconnect-wait 10 with the remote gone: exit 4 with an end record.
@@ -193,13 +191,13 @@ kill -KILL "$rc2"; wait "$rc2" 2>/dev/null
 waitfor "$w/c2.jsonl" '"event":"link","alive":false'
 remote $pc2 "$w/rc2.2.log"; rc2=$rp
 wait "$cpid"; crc=$?
-check "C: remote restarted at once: it reports idle, the results never come, exit 4 after --reconnect-wait 15" \
-  "[ $crc = 4 ] && ! grep -q '\"event\":\"result\"' '$w/c.jsonl' && tail -1 '$w/c.jsonl' | grep -q 'the remote reports it runs and queues nothing since .* 2 step result(s) never arrived'"
-check "C: log complete, replay --verify accepts it" "logcheck '$w/c.jsonl' 4 && { $umi replay '$w/c.jsonl' --verify >/dev/null 2>&1; [ \$? = 4 ]; }"
+check "C: remote restarted at once: seen, the step cut short named, exit 6, nothing re-sent" \
+  "[ $crc = 6 ] && ! grep -q '\"event\":\"result\"' '$w/c.jsonl' && tail -1 '$w/c.jsonl' | grep -q 'the remote restarted: step #2 .* was cut short' && grep -q '0 primitives run' <(kill -TERM $rc_; wait $rc_ 2>/dev/null; cat '$w/rc.2.log')"
+check "C: log complete, replay --verify accepts it" "logcheck '$w/c.jsonl' 6 && { $umi replay '$w/c.jsonl' --verify >/dev/null 2>&1; [ \$? = 6 ]; }"
 wait "$c2pid"; c2rc=$?
-check "C2: remote restarted after the loss: heard again, stream not resumed, exit 4 after --reconnect-wait 30" \
-  "[ $c2rc = 4 ] && grep -q 'link back: the remote is heard again' '$w/c2.jsonl' && ! grep -q '\"resumed\":true' '$w/c2.jsonl' && tail -1 '$w/c2.jsonl' | grep -q 'heard again but its reliable stream did not resume within'"
-check "C2: log complete, replay --verify accepts it" "logcheck '$w/c2.jsonl' 4 && { $umi replay '$w/c2.jsonl' --verify >/dev/null 2>&1; [ \$? = 4 ]; }"
+check "C2: remote restarted after the loss: seen, the step cut short named, exit 6" \
+  "[ $c2rc = 6 ] && grep -q '\"event\":\"link\",\"alive\":false' '$w/c2.jsonl' && tail -1 '$w/c2.jsonl' | grep -q 'the remote restarted: step #2 .* was cut short'"
+check "C2: log complete, replay --verify accepts it" "logcheck '$w/c2.jsonl' 6 && { $umi replay '$w/c2.jsonl' --verify >/dev/null 2>&1; [ \$? = 6 ]; }"
 kill -TERM "$rc_" "$rc2"; wait "$rc_" "$rc2" 2>/dev/null
 
 echo "--- A"; grep -v '^\[.*status ' "$w/a.out"
