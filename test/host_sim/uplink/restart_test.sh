@@ -85,7 +85,7 @@ for mode in refuse resend; do
   stopRemote
   if [ $mode = refuse ]; then
     check "restart mid-primitive: reported, the step cut short named, exit 6" \
-      "[ $rc = 5 ] && grep -q 'remote restarted: step #2 .* was cut short' '$w/o3-refuse'"
+      "[ $rc = 6 ] && grep -q 'remote restarted: step #2 .* was cut short' '$w/o3-refuse'"
     check "... nothing re-sent to the restarted remote" "grep -q '0 primitives run' '$w/r4-refuse.log'"
   else
     check "--resend-after-restart: re-sent from the step cut short, both steps end" \
