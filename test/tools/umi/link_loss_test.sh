@@ -3,7 +3,7 @@
 # code; docs/uplink.md "Link loss"), on real UDP loopback to `gcmsc-sim SCENE.toml --remote`
 # (the MuJoCo door) over the emulated 8 s round trip (--delay 4, jitter, 5 % loss):
 #  A. the link comes back: send's emulated link (no random loss here) has an outage
-#     (--outage 10:34, station s) in the middle of the opening; the remote (--link-timeout 4)
+#     (--outage 18:34, station s: one round trip after the session began, since a session opens with the remote's epoch) in the middle of the opening; the remote (--link-timeout 4)
 #     ends it with link_loss, flushes the queued close and holds (a remote lagging the station's
 #     clock on a loaded machine may end the close instead); the station reports "link lost",
 #     keeps its stream alive, and when the link returns receives the link_loss result (and the
@@ -90,7 +90,7 @@ for f in ra rb rd re; do waitfor "$w/$f.log" listening; done
 # opening runs from about 12 s for 14 s and the remote hears nothing sent after 10 s (its
 # link_loss about 18 s, 8 s before the opening would end); loss is the other tests' business.
 timeout 60 $umi send "$w/door.toml" --remote 127.0.0.1:$pa --key "$w/k1" --delay 4 --jitter 0.2 \
-  --time-scale $SPEED --outage 10:34 --log "$w/a.jsonl" --quiet >"$w/a.out" 2>&1 &
+  --time-scale $SPEED --outage 18:34 --log "$w/a.jsonl" --quiet >"$w/a.out" 2>&1 &
 apid=$!; pids="$pids $apid"
 timeout 60 $umi send "$w/door.toml" --remote 127.0.0.1:$pb --key "$w/k1" $link --seed 6 \
   --log "$w/b.jsonl" --quiet >"$w/b.out" 2>&1 &
