@@ -13,10 +13,10 @@ static_assert(kAuthorityNoticeSize <= RemoteSite::kMaxOutPayload, "outbox too sm
 static_assert(kPrimitiveCommandSize <= kMaxPayload, "parameter set does not fit a frame");
 
 RemoteSite::RemoteSite(const MacPort& key1, const MacPort& key2, const RemoteConfig& cfg,
-                       std::uint64_t first_packet)
+                       std::uint64_t epoch, std::uint64_t first_packet)
     : cfg_(cfg),
-      links_{Link(kRemote, kStation1, key1, cfg.link, first_packet),
-             Link(kRemote, kStation2, key2, cfg.link, first_packet)} {}
+      links_{Link(kRemote, kStation1, key1, cfg.link, first_packet, epoch),
+             Link(kRemote, kStation2, key2, cfg.link, first_packet, epoch)} {}
 
 const Link& RemoteSite::link(std::uint8_t station) const {
   GCMSC_ASSERT(station >= 1 && station <= kMaxStations);
@@ -40,11 +40,15 @@ DecodeStatus RemoteSite::onDatagram(const std::uint8_t* data, std::size_t len, d
     counters_.unrouted.count(DecodeStatus::kUnknownSource);
     return DecodeStatus::kUnknownSource;
   }
-  // Conservative: every long datagram counts as a full MAC verify, whatever its outcome.
-  if (len > kHeavyFrame) heavy_rx_ = true;
   bool unreliable = false;
   const DecodeStatus st = linkOf(s).onDatagram(data, len, now, scratch_, unreliable);
-  if (st == DecodeStatus::kOk || st == DecodeStatus::kDuplicate) src = s;
+  // Only an authenticated, fresh datagram changes what the next tick does: a long one makes it
+  // skip its parameter-set job. A forged, replayed or stale one costs its verify in this call
+  // and nothing more (its verify plus the worst tick stays within the card's budget).
+  if (st == DecodeStatus::kOk || st == DecodeStatus::kDuplicate) {
+    src = s;
+    if (len > kHeavyFrame) heavy_rx_ = true;
+  }
   // The commands wait in the link's receive window; tick() handles them in stream order.
   return st;
 }
@@ -202,6 +206,7 @@ void RemoteSite::post(std::uint8_t station, MsgType t, const std::uint8_t* p, st
   Outbox& ob = outbox_[station - 1];
   if (ob.count >= kOutboxDepth) {
     ++counters_.outbox_overflow;
+    ++counters_.station_outbox_overflow[station - 1u];
     return;
   }
   OutMsg& o = ob.items[(ob.head + ob.count) % kOutboxDepth];
@@ -238,15 +243,44 @@ void RemoteSite::sendFrames(std::uint8_t station, double now, const PrimitiveHos
     --budget;
   }
   if (budget > 0 && l.everHeard()) (void)l.poll(now, port, budget);
+  // A station frame of another epoch is answered with this epoch (one short frame, beside the
+  // budget: a flood of stale frames cannot hold up replies and results).
+  (void)l.sendChallenge(now, port);
 }
 
+// An authority notice goes to every station heard from. One caused by the other station
+// replaces that station's notice still waiting in the outbox (the newest state wins), so the
+// other station's requests and releases take at most one slot of a station's outbox and never
+// push out its replies and results.
 void RemoteSite::notifyAuthority(AuthorityEvent ev, std::uint8_t by) {
   AuthorityNotice a;
   a.holder = authority_;
   a.event = ev;
   a.by = by;
   const std::size_t n = encode(a, enc_.data(), enc_.size());
-  postAll(MsgType::kAuthority, enc_.data(), n);
+  for (std::uint8_t s = 1; s <= kMaxStations; ++s) {
+    if (!linkOf(s).everHeard()) continue;
+    if (by != s && coalesceNotice(s, by, enc_.data(), n)) {
+      ++counters_.notices_coalesced;
+      continue;
+    }
+    post(s, MsgType::kAuthority, enc_.data(), n);
+  }
+}
+
+bool RemoteSite::coalesceNotice(std::uint8_t station, std::uint8_t by, const std::uint8_t* p,
+                                std::size_t n) {
+  Outbox& ob = outbox_[station - 1];
+  for (std::size_t i = 0; i < ob.count; ++i) {
+    OutMsg& o = ob.items[(ob.head + i) % kOutboxDepth];
+    // AuthorityNotice: holder, event, by (messages.hpp).
+    if (o.type != MsgType::kAuthority || o.len != kAuthorityNoticeSize || o.payload[2] != by)
+      continue;
+    std::memcpy(o.payload.data(), p, n);
+    o.len = static_cast<std::uint16_t>(n);
+    return true;
+  }
+  return false;
 }
 
 void RemoteSite::sendStatus(std::uint8_t station, const PrimitiveHost& host, double now,

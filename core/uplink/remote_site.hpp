@@ -36,6 +36,9 @@
 //    decoded, one a tick, before the next primitive starts (at most 16 ticks: the link window). A
 //    flush (stop, abort, link loss, unaccepted result) still encodes its <= kQueueDepth results in
 //    one tick (no MAC).
+// Only a datagram that authenticated and is fresh (kOk, kDuplicate) counts as the heavy verify:
+// a forged or replayed one changes nothing the remote does, so a frame's work is at most one
+// verify (whatever its outcome) plus a tick with one heavy job.
 // With one datagram per tick (the card), a tick's work is at most one heavy job plus light work.
 // Backlogs are bounded (link windows, kOutboxDepth), so everything goes out a few ticks later.
 #pragma once
@@ -100,13 +103,23 @@ struct RemoteCounters {
   std::uint32_t link_loss_stops = 0;
   std::uint32_t status_reports = 0;
   std::uint32_t outbox_overflow = 0;  ///< reliable messages dropped: outbox full (never expected)
-  DecodeCounters unrouted;            ///< datagrams with no usable src (too short, unknown src)
+  /// ... per station: [s - 1] counts those meant for station s (outbox_overflow == the sum)
+  std::array<std::uint32_t, kMaxStations> station_outbox_overflow{};
+  /// Authority notices caused by the other station merged into one still waiting in a
+  /// station's outbox (the newest state replaces it): each station's share of the other's
+  /// outbox is one notice.
+  std::uint32_t notices_coalesced = 0;
+  DecodeCounters unrouted;  ///< datagrams with no usable src (too short, unknown src)
   [[nodiscard]] std::uint32_t reply(ReplyCode c) const {
     return replies[static_cast<std::size_t>(c)];
   }
   /// Replies with code c sent to station s (kStation1/kStation2; 0 for any other s).
   [[nodiscard]] std::uint32_t replyTo(std::uint8_t s, ReplyCode c) const {
     return s >= 1 && s <= kMaxStations ? station_replies[s - 1u][static_cast<std::size_t>(c)] : 0u;
+  }
+  /// Reliable messages for station s dropped because its outbox was full (0 for any other s).
+  [[nodiscard]] std::uint32_t outboxOverflow(std::uint8_t s) const {
+    return s >= 1 && s <= kMaxStations ? station_outbox_overflow[s - 1u] : 0u;
   }
   /// Commands delivered from station s (kStation1/kStation2; 0 for any other s).
   [[nodiscard]] std::uint32_t commandsFrom(std::uint8_t s) const {
@@ -129,8 +142,11 @@ class RemoteSite {
   static constexpr std::size_t kMaxOutPayload = kResultReportSize;
 
   /// @param key1 key shared with station 1, @param key2 with station 2 (both outlive this)
-  RemoteSite(const MacPort& key1, const MacPort& key2, const RemoteConfig& cfg,
+  /// @param epoch this run's session epoch: nonzero, never used before under these keys (a
+  ///   random 64-bit value at every start: docs/uplink.md, "Sessions")
+  RemoteSite(const MacPort& key1, const MacPort& key2, const RemoteConfig& cfg, std::uint64_t epoch,
              std::uint64_t first_packet = 1);
+  [[nodiscard]] std::uint64_t epoch() const { return links_[0].epoch(); }
 
   /// One datagram from the network (link layer only: one MAC verify, nothing sent, no command
   /// handled; see the top of this file); src is reported (0 if unusable) for the transport to
@@ -185,6 +201,9 @@ class RemoteSite {
              const ValidationError& e = ValidationError{});
   void post(std::uint8_t station, MsgType t, const std::uint8_t* p, std::size_t n);
   void postAll(MsgType t, const std::uint8_t* p, std::size_t n);
+  /// Replaces an unsent authority notice in station's outbox caused by `by` (not station);
+  /// false if there is none.
+  bool coalesceNotice(std::uint8_t station, std::uint8_t by, const std::uint8_t* p, std::size_t n);
   void notifyAuthority(AuthorityEvent ev, std::uint8_t by);
   void sendStatus(std::uint8_t station, const PrimitiveHost& host, double now, DatagramPort& port);
   void finishCurrent(const PrimitiveHost& host);
@@ -204,7 +223,7 @@ class RemoteSite {
   double last_status_ = -1e300;
   bool status_due_[kMaxStations] = {false, false};  ///< a status report waits for the budget
   std::uint8_t next_station_ = 1;  ///< the station whose command is looked at first (fairness)
-  bool heavy_rx_ = false;          ///< a heavy datagram was verified since the last tick
+  bool heavy_rx_ = false;          ///< a heavy datagram authenticated since the last tick
   RemoteCounters counters_;
   Message scratch_;
   PrimitiveCommand cmd_;

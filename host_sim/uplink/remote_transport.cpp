@@ -8,6 +8,7 @@
 #include "drivers/uplink/sodium_mac.hpp"
 #include "drivers/uplink/udp_port.hpp"
 #include "host_sim/uplink/port_text.hpp"
+#include "host_sim/uplink/reject_log.hpp"
 
 namespace gcmsc::uplink::host {
 namespace {
@@ -15,6 +16,12 @@ namespace {
 volatile std::sig_atomic_t g_stop = 0;
 void onSignal(int) {
   g_stop = 1;
+}
+
+void printLine(const std::string& line) {
+  if (line.empty()) return;
+  std::printf("%s\n", line.c_str());
+  std::fflush(stdout);
 }
 
 /// Downlink: to the stations directly, or through a link emulator per station.
@@ -42,6 +49,7 @@ struct RemoteTransport::Impl {
   std::optional<linkemu::LinkEmu> emu[kMaxStations];
   std::uint8_t buf[kMaxFrame + 64] = {};
   std::vector<std::uint8_t> out;
+  RejectLog rejects;
 };
 
 RemoteTransport::RemoteTransport() : impl_(std::make_unique<Impl>()) {}
@@ -72,7 +80,8 @@ bool RemoteTransport::open(const RemoteTransportConfig& c, std::string& err) {
       static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::microseconds>(
                                      std::chrono::system_clock::now().time_since_epoch())
                                      .count());
-  site_ = std::make_unique<RemoteSite>(*impl_->m1, *impl_->m2, c.remote, first_packet);
+  site_ =
+      std::make_unique<RemoteSite>(*impl_->m1, *impl_->m2, c.remote, randomEpoch(), first_packet);
   impl_->rport.emplace(impl_->sock);
   impl_->port.emplace(*impl_->rport);
   if (linkemu::impairs(c.emu)) {
@@ -100,15 +109,15 @@ bool RemoteTransport::receive(double now, double timeout_wall) {
   std::uint8_t src = 0;
   impl_->port->now = now;
   const DecodeStatus s = site_->onDatagram(impl_->buf, static_cast<std::size_t>(n), now, src);
-  if (src) impl_->rport->learn(src, from);
+  impl_->rport->received(s, src, impl_->buf, static_cast<std::size_t>(n), from);
   if (s != DecodeStatus::kOk && s != DecodeStatus::kDuplicate)
-    std::printf("[%8.2f s] rejected datagram from %s: %s\n", now, toString(from).c_str(),
-                toString(s));
+    printLine(impl_->rejects.add(now, s, toString(from)));
   return true;
 }
 
 void RemoteTransport::flush(double now) {
   impl_->port->now = now;
+  printLine(impl_->rejects.due(now));
   for (int i = 0; i < kMaxStations; ++i) {
     if (!impl_->emu[i]) continue;
     while (impl_->emu[i]->pop(now, impl_->out))
@@ -116,14 +125,20 @@ void RemoteTransport::flush(double now) {
   }
 }
 
+void RemoteTransport::flushRejectLog() {
+  printLine(impl_->rejects.due(impl_->port->now, true));
+}
+
 std::string RemoteTransport::stationSummary() const {
   std::string s;
   for (std::uint8_t st = kStation1; st <= kStation2; ++st) {
     const auto& c = site_->link(st).counters();
-    char b[160];
-    std::snprintf(b, sizeof b, "%sstation %u: %u commands, %u frames rejected, %u retransmissions",
+    char b[200];
+    std::snprintf(b, sizeof b,
+                  "%sstation %u: %u commands, %u frames rejected, %u retransmissions, %u messages "
+                  "dropped (outbox full)",
                   s.empty() ? "" : "; ", unsigned(st), site_->counters().commandsFrom(st),
-                  c.rx.rejected(), c.retransmissions);
+                  c.rx.rejected(), c.retransmissions, site_->counters().outboxOverflow(st));
     s += b;
   }
   return s;
