@@ -28,7 +28,8 @@ $(foreach s,$(A64_CORE_SUITES),$(eval $(call a64_test,$(A64)/test/core_$(s)_test
 # (test/core/uplink/fuzz_brief_test.sh); make fuzz-uplink [UPLINK_FUZZ_TIME=600] runs long.
 UPLINK_FUZZ := $(HOST)/fuzz/uplink_fuzz
 UPLINK_FUZZ_SRCS := test/core/uplink/fuzz/uplink_fuzz.cpp $(sort $(wildcard core/uplink/*.cpp)) \
-  core/gcmsc/validate.cpp core/geometry/geometry.cpp drivers/uplink/sodium_mac.cpp \
+  core/gcmsc/validate.cpp core/gcmsc/monitors.cpp core/geometry/geometry.cpp \
+  drivers/uplink/sodium_mac.cpp \
   host_sim/port/assert_host.cpp
 $(UPLINK_FUZZ): $(UPLINK_FUZZ_SRCS) $(wildcard core/uplink/*.hpp) core/gcmsc/params.hpp
 	@mkdir -p $(@D)
