@@ -423,4 +423,63 @@ bool decode(const Message& m, AuthorityNotice& a) {
   return true;
 }
 
+std::size_t encode(const GripperOrder& g, std::uint8_t* buf, std::size_t cap) {
+  ByteWriter w(buf, cap);
+  w.u32(g.command_id);
+  w.u32(g.accept_mask);
+  w.u8(static_cast<std::uint8_t>(g.op));
+  w.f64(g.width_m);
+  w.f64(g.force_limit_n);
+  w.f64(g.speed_m_s);
+  w.f64(g.timeout_s);
+  return finish(w, kGripperOrderSize);
+}
+
+bool decode(const Message& m, GripperOrder& g) {
+  if (m.header.type != MsgType::kGripper || !shaped(m, kGripperOrderSize)) return false;
+  ByteReader r(m.payload.data(), m.size());
+  GripperOrder tmp;
+  tmp.command_id = r.u32();
+  tmp.accept_mask = r.u32();
+  const std::uint8_t op = r.u8();
+  tmp.width_m = r.f64();
+  tmp.force_limit_n = r.f64();
+  tmp.speed_m_s = r.f64();
+  tmp.timeout_s = r.f64();
+  // Only end results may be accepted (none, running and the bits above are reserved).
+  const std::uint32_t ends = (gripperResultBit(kLastGripperResult) << 1) -
+                             gripperResultBit(GripperResultCode::kReachedWidth);
+  if (!r.ok() || !enumDeclared<GripperOp>(op) || (tmp.accept_mask & ~ends) != 0) return false;
+  tmp.op = static_cast<GripperOp>(op);
+  g = tmp;
+  return true;
+}
+
+std::size_t encode(const GripperReport& g, std::uint8_t* buf, std::size_t cap) {
+  ByteWriter w(buf, cap);
+  w.u32(g.command_id);
+  w.u8(static_cast<std::uint8_t>(g.result));
+  w.u32(g.faults);
+  w.f64(g.width_m);
+  w.f64(g.force_n);
+  w.f64(g.elapsed_s);
+  return finish(w, kGripperReportSize);
+}
+
+bool decode(const Message& m, GripperReport& g) {
+  if (m.header.type != MsgType::kGripperResult || !shaped(m, kGripperReportSize)) return false;
+  ByteReader r(m.payload.data(), m.size());
+  GripperReport tmp;
+  tmp.command_id = r.u32();
+  const std::uint8_t res = r.u8();
+  tmp.faults = r.u32();
+  tmp.width_m = r.f64();
+  tmp.force_n = r.f64();
+  tmp.elapsed_s = r.f64();
+  if (!r.ok() || !enumDeclared<GripperResultCode>(res)) return false;
+  tmp.result = static_cast<GripperResultCode>(res);
+  g = tmp;
+  return true;
+}
+
 }  // namespace gcmsc::uplink

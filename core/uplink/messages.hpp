@@ -63,7 +63,13 @@ inline constexpr std::size_t kSimpleCommandSize = 5;
   X(kAuthorityReleased, "authority_released")                                                  \
   X(kNotHolder, "not_holder") /* release from a station that does not hold authority */        \
   /* handover to an unknown, silent or the same station */                                     \
-  X(kBadHandoverTarget, "bad_handover_target")
+  X(kBadHandoverTarget, "bad_handover_target")                                                 \
+  /* kGripper refusals (nothing moved): no gripper fitted, then the field the check named */   \
+  X(kNoGripper, "no_gripper")                                                                  \
+  X(kBadGripperWidth, "bad_gripper_width")                                                     \
+  X(kBadGripperForceLimit, "bad_gripper_force_limit")                                          \
+  X(kBadGripperSpeed, "bad_gripper_speed")                                                     \
+  X(kBadGripperTimeout, "bad_gripper_timeout")
 
 /// kCount is the number of codes (counter arrays), not a code.
 enum class ReplyCode : std::uint8_t { GCMSC_REPLY_CODES(GCMSC_ENUMERATOR) kCount };
@@ -150,5 +156,57 @@ struct AuthorityNotice {
 inline constexpr std::size_t kAuthorityNoticeSize = 3;
 [[nodiscard]] std::size_t encode(const AuthorityNotice& a, std::uint8_t* buf, std::size_t cap);
 [[nodiscard]] bool decode(const Message& m, AuthorityNotice& a);
+
+/// kGripper: a gripper command (executive/gripper_command.hpp runs it on the remote). SI units;
+/// the remote's gripper checks the values (ranges of the device) before anything moves.
+#define GCMSC_GRIPPER_OPS(X) X(kOpen, "open") X(kClose, "close") X(kMoveTo, "move_to")
+enum class GripperOp : std::uint8_t { GCMSC_GRIPPER_OPS(GCMSC_ENUMERATOR) };
+GCMSC_ENUM_NAMES(GripperOp, GCMSC_GRIPPER_OPS)
+
+/// How a gripper command ended (same values and names as board::GripperResult).
+#define GCMSC_GRIPPER_RESULTS(X)         \
+  X(kNone, "none")                       \
+  X(kRunning, "running")                 \
+  X(kReachedWidth, "reached_width")      \
+  X(kClosedOnObject, "closed_on_object") \
+  X(kClosedEmpty, "closed_empty")        \
+  X(kBlocked, "blocked")                 \
+  X(kTimeout, "gripper_timeout")         \
+  X(kFault, "gripper_fault")             \
+  X(kAborted, "gripper_aborted")
+enum class GripperResultCode : std::uint8_t { GCMSC_GRIPPER_RESULTS(GCMSC_ENUMERATOR) };
+GCMSC_ENUM_NAMES(GripperResultCode, GCMSC_GRIPPER_RESULTS)
+inline constexpr GripperResultCode kLastGripperResult = GripperResultCode::kAborted;
+[[nodiscard]] constexpr std::uint32_t gripperResultBit(GripperResultCode r) {
+  return std::uint32_t{1} << static_cast<unsigned>(r);
+}
+
+struct GripperOrder {
+  std::uint32_t command_id = 0;
+  /// Bit r (gripperResultBit): results that let the station's sequence go on; any other result
+  /// makes the remote hold (as a primitive's unaccepted result does).
+  std::uint32_t accept_mask = 0;
+  GripperOp op = GripperOp::kOpen;
+  double width_m = 0.0;        ///< open / move_to: target width (open with 0: fully open) [m]
+  double force_limit_n = 0.0;  ///< close: grasp force; open / move_to: force cap [N]
+  double speed_m_s = 0.02;     ///< finger speed [m/s]
+  double timeout_s = 5.0;      ///< [s]
+};
+inline constexpr std::size_t kGripperOrderSize = 4 + 4 + 1 + 4 * 8;
+[[nodiscard]] std::size_t encode(const GripperOrder& g, std::uint8_t* buf, std::size_t cap);
+[[nodiscard]] bool decode(const Message& m, GripperOrder& g);
+
+/// kGripperResult: how a gripper command ended, sent to both stations.
+struct GripperReport {
+  std::uint32_t command_id = 0;
+  GripperResultCode result = GripperResultCode::kNone;
+  std::uint32_t faults = 0;  ///< can::GripperFaultBit set when it ended (kFault)
+  double width_m = 0.0;      ///< finger opening when it ended [m]
+  double force_n = 0.0;      ///< grip force when it ended [N]
+  double elapsed_s = 0.0;    ///< [s]
+};
+inline constexpr std::size_t kGripperReportSize = 4 + 1 + 4 + 3 * 8;
+[[nodiscard]] std::size_t encode(const GripperReport& g, std::uint8_t* buf, std::size_t cap);
+[[nodiscard]] bool decode(const Message& m, GripperReport& g);
 
 }  // namespace gcmsc::uplink

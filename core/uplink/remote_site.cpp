@@ -10,6 +10,7 @@ namespace gcmsc::uplink {
 static_assert(kCommandReplySize <= RemoteSite::kMaxOutPayload, "outbox too small");
 static_assert(kStatusReportSize <= RemoteSite::kMaxOutPayload, "status too large");
 static_assert(kAuthorityNoticeSize <= RemoteSite::kMaxOutPayload, "outbox too small");
+static_assert(kGripperReportSize <= RemoteSite::kMaxOutPayload, "outbox too small");
 static_assert(kPrimitiveCommandSize <= kMaxPayload, "parameter set does not fit a frame");
 
 RemoteSite::RemoteSite(const MacPort& key1, const MacPort& key2, const RemoteConfig& cfg,
@@ -24,7 +25,7 @@ const Link& RemoteSite::link(std::uint8_t station) const {
 }
 
 RemoteState RemoteSite::state() const {
-  if (active_) return RemoteState::kRunning;
+  if (active_ || grip_active_) return RemoteState::kRunning;
   return holding_ ? RemoteState::kHolding : RemoteState::kIdle;
 }
 
@@ -72,6 +73,10 @@ bool RemoteSite::handle(std::uint8_t src, const Message& m, double now, Primitiv
     handlePrimitive(src, id, m);
     return true;
   }
+  if (t == MsgType::kGripper) {
+    handleGripper(src, id, m);
+    return false;
+  }
   SimpleCommand c;
   if (!decode(m, c)) {
     linkOf(src).countBadPayload();
@@ -89,6 +94,7 @@ bool RemoteSite::handle(std::uint8_t src, const Message& m, double now, Primitiv
         host.abort(t == MsgType::kStop ? GcmscResult::kOperatorStop : GcmscResult::kAborted);
         if (host.status().result != GcmscResult::kRunning) finishCurrent(host);
       }
+      abortGripper();
       reply(src, id, t, ReplyCode::kAccepted);
       flushAndHold();
       return false;
@@ -125,7 +131,7 @@ void RemoteSite::handlePrimitive(std::uint8_t src, std::uint32_t id, const Messa
     reply(src, id, t, ReplyCode::kInvalidParameters, e);
     return;
   }
-  if (t == MsgType::kStart && (active_ || q_count_ > 0)) {
+  if (t == MsgType::kStart && (active_ || grip_active_ || q_count_ > 0)) {
     reply(src, id, t, ReplyCode::kBusy);
     return;
   }
@@ -145,6 +151,63 @@ void RemoteSite::handlePrimitive(std::uint8_t src, std::uint32_t id, const Messa
   q.params = cmd_.params;
   ++q_count_;
   reply(src, id, t, ReplyCode::kAccepted);
+}
+
+// kGripper: decoded, authorised, then checked whole and started by the gripper (like a start:
+// the remote idle with an empty queue; clears a hold). Primitives queued while it runs start
+// after it ends with an accepted result.
+void RemoteSite::handleGripper(std::uint8_t src, std::uint32_t id, const Message& m) {
+  const MsgType t = m.header.type;
+  GripperOrder o;
+  if (!decode(m, o)) {
+    linkOf(src).countBadPayload();
+    reply(src, id, t, ReplyCode::kBadPayload);
+    return;
+  }
+  if (authority_ != src) {
+    reply(src, id, t, ReplyCode::kNoAuthority);
+    return;
+  }
+  if (gripper_ == nullptr) {
+    reply(src, id, t, ReplyCode::kNoGripper);
+    return;
+  }
+  if (active_ || grip_active_ || q_count_ > 0) {
+    reply(src, id, t, ReplyCode::kBusy);
+    return;
+  }
+  const ReplyCode c = gripper_->start(o);
+  if (c != ReplyCode::kAccepted) {
+    reply(src, id, t, c);
+    return;
+  }
+  holding_ = false;
+  grip_active_ = true;
+  grip_.command_id = o.command_id;
+  grip_.accept_mask = o.accept_mask;
+  grip_.station = src;
+  ++counters_.gripper_started;
+  last_status_ = -1e300;
+  reply(src, id, t, ReplyCode::kAccepted);
+}
+
+void RemoteSite::finishGripper() {
+  if (!grip_active_ || gripper_ == nullptr) return;
+  GripperReport g = gripper_->report();
+  if (g.result == GripperResultCode::kRunning || g.result == GripperResultCode::kNone) return;
+  g.command_id = grip_.command_id;
+  grip_active_ = false;
+  ++counters_.gripper_results;
+  const std::size_t n = encode(g, enc_.data(), enc_.size());
+  postAll(MsgType::kGripperResult, enc_.data(), n);
+  if ((grip_.accept_mask & gripperResultBit(g.result)) == 0) flushAndHold();
+  last_status_ = -1e300;
+}
+
+void RemoteSite::abortGripper() {
+  if (!grip_active_ || gripper_ == nullptr) return;
+  gripper_->abort();
+  finishGripper();
 }
 
 // kAuthorityRequest / kAuthorityRelease (release to nobody, or hand over to handover_to).
@@ -309,8 +372,9 @@ void RemoteSite::tick(double now, PrimitiveHost& host, DatagramPort& port) {
   checkLinkLoss(now, host);
   // The running primitive stopped by itself (or through stop/abort).
   if (active_ && host.status().result != GcmscResult::kRunning) finishCurrent(host);
-  // The next queued primitive, unless this tick already had its heavy job.
-  if (!heavy && !active_ && !holding_ && q_count_ > 0) startNext(host);
+  finishGripper();
+  // The next queued primitive (after a gripper command), unless this tick had its heavy job.
+  if (!heavy && !active_ && !grip_active_ && !holding_ && q_count_ > 0) startNext(host);
   // Decimated status to every station that is listening.
   const double period = active_ ? cfg_.status_period : cfg_.idle_status_period;
   if (now - last_status_ >= period) {
@@ -350,10 +414,16 @@ bool RemoteSite::takeCommand(double now, PrimitiveHost& host) {
 // Link loss of the supervising station: the primitive stops, the queue is flushed, the remote
 // holds and authority is withdrawn.
 void RemoteSite::checkLinkLoss(double now, PrimitiveHost& host) {
-  const std::uint8_t supervisor = authority_ != 0 ? authority_ : (active_ ? current_.station : 0);
+  const std::uint8_t runner =
+      active_ ? current_.station : (grip_active_ ? grip_.station : std::uint8_t{0});
+  const std::uint8_t supervisor = authority_ != 0 ? authority_ : runner;
   if (supervisor == 0 || linkOf(supervisor).alive(now)) return;
   if (active_ && host.status().result == GcmscResult::kRunning) {
     host.abort(GcmscResult::kLinkLoss);
+    ++counters_.link_loss_stops;
+  }
+  if (grip_active_) {
+    abortGripper();
     ++counters_.link_loss_stops;
   }
   if (active_ && host.status().result != GcmscResult::kRunning) finishCurrent(host);

@@ -78,6 +78,22 @@ class GcmscHost final : public PrimitiveHost {
   JointVec<6> q_ = JointVec<6>::Zero();
 };
 
+/// The remote's gripper (the executive's gripper command, a test double). Optional: a remote
+/// without one refuses kGripper with kNoGripper.
+class GripperHost {
+ public:
+  /// Checks the whole order and starts it: kAccepted, or the refusal that names the field
+  /// (kBadGripperWidth ...; kBusy if its gripper command runs); a refusal moves nothing.
+  [[nodiscard]] virtual ReplyCode start(const GripperOrder& o) = 0;
+  /// Ends a running gripper command with kAborted (a controlled stop: the gripper holds).
+  virtual void abort() = 0;
+  /// kRunning while it runs, then how it ended (command_id is not used).
+  [[nodiscard]] virtual GripperReport report() const = 0;
+
+ protected:
+  ~GripperHost() = default;
+};
+
 struct RemoteConfig {
   LinkConfig link;
   double status_period = 0.2;       ///< status report decimation while running [s]
@@ -99,6 +115,8 @@ struct RemoteCounters {
   std::uint32_t start_refused = 0;
   std::uint32_t link_loss_stops = 0;
   std::uint32_t status_reports = 0;
+  std::uint32_t gripper_started = 0;  ///< gripper commands started
+  std::uint32_t gripper_results = 0;  ///< kGripperResult reports
   std::uint32_t outbox_overflow = 0;  ///< reliable messages dropped: outbox full (never expected)
   DecodeCounters unrouted;            ///< datagrams with no usable src (too short, unknown src)
   [[nodiscard]] std::uint32_t reply(ReplyCode c) const {
@@ -146,10 +164,16 @@ class RemoteSite {
   /// Reliable messages waiting in the outbox for station (1 or 2).
   [[nodiscard]] std::size_t outboxDepth(std::uint8_t station) const;
 
+  /// The gripper kGripper commands drive (nullptr: none; it outlives this).
+  void setGripper(GripperHost* g) { gripper_ = g; }
+
   [[nodiscard]] RemoteState state() const;
   [[nodiscard]] std::uint8_t authority() const { return authority_; }
   [[nodiscard]] std::size_t queueDepth() const { return q_count_; }
-  [[nodiscard]] std::uint32_t currentCommand() const { return active_ ? current_.command_id : 0; }
+  /// The running primitive's or gripper command's id; 0 if none.
+  [[nodiscard]] std::uint32_t currentCommand() const {
+    return active_ ? current_.command_id : (grip_active_ ? grip_.command_id : 0);
+  }
   [[nodiscard]] const RemoteCounters& counters() const { return counters_; }
   [[nodiscard]] const Link& link(std::uint8_t station) const;
 
@@ -174,6 +198,7 @@ class RemoteSite {
   /// Handles one command; true if it was a start/queue (its parameter set decoded).
   bool handle(std::uint8_t src, const Message& m, double now, PrimitiveHost& host);
   void handlePrimitive(std::uint8_t src, std::uint32_t id, const Message& m);
+  void handleGripper(std::uint8_t src, std::uint32_t id, const Message& m);
   void handleAuthority(std::uint8_t src, std::uint32_t id, MsgType t, std::uint8_t handover_to,
                        double now);
   // The steps of tick(), in order.
@@ -188,6 +213,10 @@ class RemoteSite {
   void notifyAuthority(AuthorityEvent ev, std::uint8_t by);
   void sendStatus(std::uint8_t station, const PrimitiveHost& host, double now, DatagramPort& port);
   void finishCurrent(const PrimitiveHost& host);
+  /// Reports the gripper command if it ended (a result not accepted holds).
+  void finishGripper();
+  /// Stop, abort, link loss: a running gripper command ends with kAborted now.
+  void abortGripper();
   void flushAndHold();
   [[nodiscard]] Link& linkOf(std::uint8_t station) { return links_[station - 1]; }
 
@@ -200,6 +229,9 @@ class RemoteSite {
   bool active_ = false;
   Queued current_;  ///< params unused once started; id, mask, station matter
   bool holding_ = false;
+  GripperHost* gripper_ = nullptr;
+  bool grip_active_ = false;
+  Queued grip_;  ///< the running gripper command: id, mask, station (params unused)
   std::uint8_t authority_ = 0;
   double last_status_ = -1e300;
   bool status_due_[kMaxStations] = {false, false};  ///< a status report waits for the budget

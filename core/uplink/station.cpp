@@ -28,4 +28,11 @@ SendStatus Station::sendSimple(MsgType type, const SimpleCommand& c, double now,
   return link_.sendReliable(type, enc_.data(), n, now, port);
 }
 
+SendStatus Station::sendGripper(const GripperOrder& g, double now, DatagramPort& port) {
+  if (link_.windowFull()) return SendStatus::kWindowFull;
+  const std::size_t n = encode(g, enc_.data(), enc_.size());
+  if (n == 0) return SendStatus::kTooLarge;
+  return link_.sendReliable(MsgType::kGripper, enc_.data(), n, now, port);
+}
+
 }  // namespace gcmsc::uplink

@@ -24,6 +24,8 @@ class Station {
   /// kStop, kAbort, kStatusRequest, kAuthorityRequest, kAuthorityRelease.
   [[nodiscard]] SendStatus sendSimple(MsgType type, const SimpleCommand& c, double now,
                                       DatagramPort& port);
+  /// kGripper: a gripper command.
+  [[nodiscard]] SendStatus sendGripper(const GripperOrder& g, double now, DatagramPort& port);
 
   /// One datagram from the remote. A status report lands in `status` (got_status set);
   /// reliable messages wait for popDelivered().

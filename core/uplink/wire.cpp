@@ -7,12 +7,12 @@ namespace gcmsc::uplink {
 
 bool stationToRemote(MsgType t) {
   const auto v = static_cast<std::uint8_t>(t);
-  return (v >= 1 && v <= 7) || t == MsgType::kHeartbeat || t == MsgType::kAck;
+  return (v >= 1 && v <= 8) || t == MsgType::kHeartbeat || t == MsgType::kAck;
 }
 
 bool remoteToStation(MsgType t) {
   const auto v = static_cast<std::uint8_t>(t);
-  return (v >= 16 && v <= 19) || t == MsgType::kHeartbeat || t == MsgType::kAck;
+  return (v >= 16 && v <= 20) || t == MsgType::kHeartbeat || t == MsgType::kAck;
 }
 
 bool reliableType(MsgType t) {

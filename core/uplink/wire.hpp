@@ -58,6 +58,8 @@ inline constexpr int kMaxStations = 2;
   X(kAuthorityRequest, 6, "authority_request") /* ask for control authority */                 \
   /* give it up, optionally handing it over to the other station */                            \
   X(kAuthorityRelease, 7, "authority_release")                                                 \
+  /* a gripper command: open, close to a force limit, move to a width (remote idle) */         \
+  X(kGripper, 8, "gripper")                                                                    \
   /* remote site -> local site */                                                              \
   /* reliable: accepted or refused (with its code) for every command */                        \
   X(kCommandReply, 16, "command_reply")                                                        \
@@ -66,6 +68,8 @@ inline constexpr int kMaxStations = 2;
   X(kStatus, 18, "status") /* unreliable, decimated status report */                           \
   /* reliable: who holds control authority now, and why it changed */                          \
   X(kAuthority, 19, "authority")                                                               \
+  /* reliable: how a gripper command ended */                                                  \
+  X(kGripperResult, 20, "gripper_result")                                                      \
   /* both directions, unreliable */                                                            \
   X(kHeartbeat, 32, "heartbeat") /* keeps the link alive when there is nothing else to send */ \
   X(kAck, 33, "ack")             /* carries ack/sack only */

@@ -69,6 +69,48 @@ class FakeHost final : public PrimitiveHost {
   double duration_ = 0;
 };
 
+/// A gripper that checks an order like the executive's (width 0..0.1 m, close force > 0,
+/// speed (0, 0.1], timeout > 0), runs it for timeout/2 s and ends with `end` (kClosedOnObject
+/// by default). Records every started order.
+class FakeGripper final : public GripperHost {
+ public:
+  ReplyCode start(const GripperOrder& o) override {
+    if (!(o.width_m >= 0 && o.width_m <= 0.1)) return ReplyCode::kBadGripperWidth;
+    if (!(o.force_limit_n >= 0 && o.force_limit_n <= 200) ||
+        (o.op == GripperOp::kClose && !(o.force_limit_n > 0)))
+      return ReplyCode::kBadGripperForceLimit;
+    if (!(o.speed_m_s > 0 && o.speed_m_s <= 0.1)) return ReplyCode::kBadGripperSpeed;
+    if (!(o.timeout_s > 0 && o.timeout_s <= 600)) return ReplyCode::kBadGripperTimeout;
+    started.push_back(o);
+    rep_ = GripperReport{};
+    rep_.result = GripperResultCode::kRunning;
+    left_ = o.timeout_s / 2;
+    return ReplyCode::kAccepted;
+  }
+  void abort() override {
+    if (rep_.result == GripperResultCode::kRunning) rep_.result = GripperResultCode::kAborted;
+  }
+  GripperReport report() const override { return rep_; }
+  void step(double dt) {
+    if (rep_.result != GripperResultCode::kRunning) return;
+    rep_.elapsed_s += dt;
+    left_ -= dt;
+    if (left_ <= 1e-9) {
+      rep_.result = end;
+      rep_.width_m = 0.031;
+      rep_.force_n = 20.0;
+    }
+  }
+  bool running() const { return rep_.result == GripperResultCode::kRunning; }
+
+  std::vector<GripperOrder> started;
+  GripperResultCode end = GripperResultCode::kClosedOnObject;
+
+ private:
+  GripperReport rep_;
+  double left_ = 0;
+};
+
 /// A primitive command whose duration tags it (duration = 1 + 0.01 k).
 inline PrimitiveCommand taggedCommand(std::uint32_t id, int k) {
   PrimitiveCommand c;
@@ -87,6 +129,7 @@ struct StationLog {
   std::vector<ResultReport> results;
   std::vector<AuthorityNotice> authority;
   std::vector<StatusReport> status;
+  std::vector<GripperReport> gripper;
   std::uint32_t bad_payload = 0;
 };
 
@@ -137,6 +180,7 @@ class SimNet {
       step_prim(dt);
     else
       host.step(dt);
+    gripper.step(dt);
     remote->tick(now, *prim, rport_);
     if (!mute[0]) st1->poll(now, sport_[0]);
     if (!mute[1]) st2->poll(now, sport_[1]);
@@ -165,6 +209,7 @@ class SimNet {
   /// The primitive the remote drives: host (the FakeHost) unless a test points it elsewhere
   /// and sets step_prim (called once per step with dt).
   PrimitiveHost* prim = &host;
+  FakeGripper gripper;  ///< stepped each step; the remote uses it once a test sets it
   std::function<void(double)> step_prim;
   SodiumMac mac1_, mac2_;
   std::unique_ptr<RemoteSite> remote;
@@ -197,6 +242,14 @@ class SimNet {
         AuthorityNotice a;
         if (decode(m, a))
           log[i].authority.push_back(a);
+        else
+          ++log[i].bad_payload;
+        break;
+      }
+      case MsgType::kGripperResult: {
+        GripperReport g;
+        if (decode(m, g))
+          log[i].gripper.push_back(g);
         else
           ++log[i].bad_payload;
         break;
