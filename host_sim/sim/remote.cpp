@@ -59,6 +59,59 @@ class RunnerHost final : public PrimitiveHost {
   bool started_ = false;
 };
 
+/// The remote's GripperHost: the executive's gripper command on the live scene's CAN gripper
+/// (none on the direct path or in a scene without fingers: kNoGripper).
+class RunnerGripper final : public GripperHost {
+ public:
+  explicit RunnerGripper(WorldRunner& r) : r_(r) {}
+  [[nodiscard]] ReplyCode start(const GripperOrder& o) override {
+    SimRunner& s = r_.runner();
+    if (!s.gripperFitted()) return ReplyCode::kNoGripper;
+    board::GripperRequest q;
+    q.op = o.op == GripperOp::kClose    ? board::GripperOp::kClose
+           : o.op == GripperOp::kMoveTo ? board::GripperOp::kMoveTo
+                                        : board::GripperOp::kOpen;
+    q.width_m = o.width_m;
+    q.force_limit_n = o.force_limit_n;
+    q.speed_m_s = o.speed_m_s;
+    q.timeout_s = o.timeout_s;
+    switch (s.startGripper(q)) {
+      case board::GripperRequestError::kOk:
+        return ReplyCode::kAccepted;
+      case board::GripperRequestError::kWidth:
+        return ReplyCode::kBadGripperWidth;
+      case board::GripperRequestError::kForceLimit:
+        return ReplyCode::kBadGripperForceLimit;
+      case board::GripperRequestError::kSpeed:
+        return ReplyCode::kBadGripperSpeed;
+      case board::GripperRequestError::kTimeout:
+        return ReplyCode::kBadGripperTimeout;
+      case board::GripperRequestError::kBusy:
+        break;
+    }
+    return ReplyCode::kBusy;
+  }
+  void abort() override { r_.runner().abortGripper(); }
+  [[nodiscard]] GripperReport report() const override {
+    const board::GripperCommand& g = r_.runner().gripper();
+    GripperReport rep;
+    rep.result = static_cast<GripperResultCode>(g.result());  // same values (static_assert)
+    rep.faults = g.faults();
+    rep.width_m = g.finalWidth();
+    rep.force_n = g.finalForce();
+    rep.elapsed_s = g.elapsed();
+    return rep;
+  }
+
+ private:
+  WorldRunner& r_;
+};
+static_assert(static_cast<int>(board::GripperResult::kAborted) ==
+                      static_cast<int>(GripperResultCode::kAborted) &&
+                  static_cast<int>(board::GripperResult::kClosedOnObject) ==
+                      static_cast<int>(GripperResultCode::kClosedOnObject),
+              "the wire's gripper results follow board::GripperResult");
+
 int fail(const std::string& msg) {
   std::fprintf(stderr, "gcmsc-sim --remote: %s\n", msg.c_str());
   return 2;
@@ -143,6 +196,17 @@ class Serve {
                   running_id_, toString(st.result), st.time, unsigned(st.cycle), host_.endedEnv(),
                   host_.endedUnit().c_str());
     }
+    if (remote_.counters().gripper_started != grips_started_) {
+      grips_started_ = remote_.counters().gripper_started;
+      std::printf("[%8.2f s] gripper command #%u started\n", now, remote_.currentCommand());
+    }
+    if (remote_.counters().gripper_results != grips_seen_) {
+      grips_seen_ = remote_.counters().gripper_results;
+      const board::GripperCommand& g = runner_.runner().gripper();
+      std::printf("[%8.2f s] gripper result: %s after %.2f s, width %.1f mm, force %.1f N\n", now,
+                  board::toString(g.result()), g.elapsed(), 1000.0 * g.finalWidth(),
+                  g.finalForce());
+    }
     host_.clearStarted();
     if (const std::string c = host_.takeChange(); !c.empty())
       std::printf("[%8.2f s] world %s\n", now, c.c_str());
@@ -163,7 +227,7 @@ class Serve {
   const double sim0_ = runner_.time();
   const double wall0_ = wallNow();
   RemoteState last_state_ = RemoteState::kIdle;
-  std::uint32_t running_id_ = 0, results_seen_ = 0;
+  std::uint32_t running_id_ = 0, results_seen_ = 0, grips_started_ = 0, grips_seen_ = 0;
 };
 
 }  // namespace
@@ -188,6 +252,8 @@ int runRemote(const World& world, const RemoteOptions& o) {
     return 4;
   }
   RunnerHost host(runner);
+  RunnerGripper gripper(runner);
+  link.site().setGripper(&gripper);
   host::installStopSignals();
   printListening(world, link, o);
 

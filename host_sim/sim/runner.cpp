@@ -250,6 +250,18 @@ void SimRunner::setGripper(const std::string& action) {
 JointVec<6> SimRunner::armJoints() const {
   return impl_->plant->trueJoints();
 }
+bool SimRunner::gripperFitted() const {
+  return impl_->grip_fitted;
+}
+board::GripperRequestError SimRunner::startGripper(const board::GripperRequest& r) {
+  return impl_->grip.start(r);
+}
+void SimRunner::abortGripper() {
+  impl_->grip.abort();
+}
+const board::GripperCommand& SimRunner::gripper() const {
+  return impl_->grip;
+}
 void SimRunner::abort(GcmscResult cause) {
   impl_->prim->abort(cause);
   impl_->res = impl_->prim->result();

@@ -21,6 +21,7 @@
 #include <string>
 
 #include "core/gcmsc/gcmsc.hpp"
+#include "executive/gripper_command.hpp"
 #include "host_sim/plant/arm_plant.hpp"
 #include "host_sim/sim/report.hpp"
 #include "host_sim/sim/sim_task.hpp"
@@ -118,6 +119,13 @@ class SimRunner {
   /// The gripper action ("none", "close", "open") of the primitives started from now on
   /// (TaskEnv::setGripper; the scene task's [task] gripper until then).
   void setGripper(const std::string& action);
+  /// A gripper command on the CAN gripper (a remote site's kGripper), beside the primitive:
+  /// checked whole first (an error moves nothing); kBusy while one runs. No gripper fitted
+  /// (direct path, a scene without fingers): false, nothing started.
+  [[nodiscard]] bool gripperFitted() const;
+  [[nodiscard]] board::GripperRequestError startGripper(const board::GripperRequest& r);
+  void abortGripper();
+  [[nodiscard]] const board::GripperCommand& gripper() const;
   /// The arm's joint angles now [rad] (the plant's true state: what a scene change carries
   /// over).
   [[nodiscard]] JointVec<6> armJoints() const;

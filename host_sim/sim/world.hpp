@@ -79,6 +79,8 @@ class WorldRunner {
   /// is set and the start is refused (kNone, kOutOfRange).
   [[nodiscard]] ValidationError start(const GcmscParams& p);
   void abort(GcmscResult cause);
+  /// The live scene's runner (its gripper: SimRunner::startGripper ...).
+  [[nodiscard]] SimRunner& runner() { return *r_; }
   bool tick();
   [[nodiscard]] bool running() const;
   [[nodiscard]] bool faulted() const;
