@@ -67,15 +67,7 @@ class RunnerGripper final : public GripperHost {
   [[nodiscard]] ReplyCode start(const GripperOrder& o) override {
     SimRunner& s = r_.runner();
     if (!s.gripperFitted()) return ReplyCode::kNoGripper;
-    board::GripperRequest q;
-    q.op = o.op == GripperOp::kClose    ? board::GripperOp::kClose
-           : o.op == GripperOp::kMoveTo ? board::GripperOp::kMoveTo
-                                        : board::GripperOp::kOpen;
-    q.width_m = o.width_m;
-    q.force_limit_n = o.force_limit_n;
-    q.speed_m_s = o.speed_m_s;
-    q.timeout_s = o.timeout_s;
-    switch (s.startGripper(q)) {
+    switch (s.startGripper(gripperRequestOf(o))) {
       case board::GripperRequestError::kOk:
         return ReplyCode::kAccepted;
       case board::GripperRequestError::kWidth:
@@ -95,7 +87,7 @@ class RunnerGripper final : public GripperHost {
   [[nodiscard]] GripperReport report() const override {
     const board::GripperCommand& g = r_.runner().gripper();
     GripperReport rep;
-    rep.result = static_cast<GripperResultCode>(g.result());  // same values (static_assert)
+    rep.result = gripperResultCodeOf(g.result());
     rep.faults = g.faults();
     rep.width_m = g.finalWidth();
     rep.force_n = g.finalForce();
@@ -106,11 +98,6 @@ class RunnerGripper final : public GripperHost {
  private:
   WorldRunner& r_;
 };
-static_assert(static_cast<int>(board::GripperResult::kAborted) ==
-                      static_cast<int>(GripperResultCode::kAborted) &&
-                  static_cast<int>(board::GripperResult::kClosedOnObject) ==
-                      static_cast<int>(GripperResultCode::kClosedOnObject),
-              "the wire's gripper results follow board::GripperResult");
 
 int fail(const std::string& msg) {
   std::fprintf(stderr, "gcmsc-sim --remote: %s\n", msg.c_str());

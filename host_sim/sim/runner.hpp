@@ -21,6 +21,7 @@
 #include <string>
 
 #include "core/gcmsc/gcmsc.hpp"
+#include "core/uplink/messages.hpp"
 #include "executive/gripper_command.hpp"
 #include "host_sim/plant/arm_plant.hpp"
 #include "host_sim/sim/report.hpp"
@@ -95,6 +96,34 @@ struct RunResult {
 /// primitives may run one after the other on the same plant (gcmsc-sim --remote, gcmsc-umi
 /// simulate); between them the servo holds the last setpoint. runTask() is setup(), start(),
 /// tick() until !running(), finish().
+/// The executive's gripper request of an uplink gripper order (same SI fields).
+inline board::GripperRequest gripperRequestOf(const uplink::GripperOrder& o) {
+  board::GripperRequest q;
+  q.op = o.op == uplink::GripperOp::kClose    ? board::GripperOp::kClose
+         : o.op == uplink::GripperOp::kMoveTo ? board::GripperOp::kMoveTo
+                                              : board::GripperOp::kOpen;
+  q.width_m = o.width_m;
+  q.force_limit_n = o.force_limit_n;
+  q.speed_m_s = o.speed_m_s;
+  q.timeout_s = o.timeout_s;
+  return q;
+}
+/// The uplink's gripper result of the executive's (the same values, in the same order).
+inline uplink::GripperResultCode gripperResultCodeOf(board::GripperResult r) {
+  static_assert(static_cast<int>(board::GripperResult::kNone) == 0 &&
+                    static_cast<int>(board::GripperResult::kRunning) == 1 &&
+                    static_cast<int>(board::GripperResult::kReachedWidth) == 2 &&
+                    static_cast<int>(board::GripperResult::kClosedOnObject) == 3 &&
+                    static_cast<int>(board::GripperResult::kClosedEmpty) == 4 &&
+                    static_cast<int>(board::GripperResult::kBlocked) == 5 &&
+                    static_cast<int>(board::GripperResult::kTimeout) == 6 &&
+                    static_cast<int>(board::GripperResult::kFault) == 7 &&
+                    static_cast<int>(board::GripperResult::kAborted) ==
+                        static_cast<int>(uplink::kLastGripperResult),
+                "the uplink's gripper results follow board::GripperResult");
+  return static_cast<uplink::GripperResultCode>(r);
+}
+
 class SimRunner {
  public:
   /// scene: the task file whose scene (env, [scene], gripper and [operator] script) the plant

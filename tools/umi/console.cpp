@@ -243,6 +243,15 @@ class Console {
     if (holder_known_ && holder_ != opt_.station)
       note(t, "console: note: " + me_ + " does not hold control authority (holder " +
                   holderText(holder_) + "); sending anyway, the remote decides");
+    for (const Step& s : r.sequence.steps) {
+      if (s.is_gripper) {
+        // Not done: the console queues primitives only; gripper steps go by `gcmsc-umi send`.
+        note(t, "console: " + arg + ": step '" + s.label +
+                    "' is a gripper step; the console does not send gripper steps (use "
+                    "`gcmsc-umi send`); nothing sent");
+        return;
+      }
+    }
     for (std::size_t i = 0; i < r.sequence.steps.size(); ++i) {
       Pending p;
       p.primitive = true;
@@ -329,6 +338,14 @@ class Console {
       txt += toString(rr.kind);
     }
     say(t, "result", resultJson(rr), txt);
+  }
+
+  void onGripperResult(double t, const GripperReport& g) {
+    char l[160];
+    std::snprintf(l, sizeof l, "gripper result #%u: %s after %.2f s, width %.1f mm, force %.1f N",
+                  unsigned(g.command_id), toString(g.result), g.elapsed_s, 1e3 * g.width_m,
+                  g.force_n);
+    say(t, "gripper_result", gripperResultJson(g), l);
   }
 
   void onAuthority(double t, const AuthorityNotice& an) {

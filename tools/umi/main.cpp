@@ -102,6 +102,14 @@ void printSequence(const umi::Sequence& seq) {
               seq.steps.size());
   int i = 0;
   for (const auto& s : seq.steps) {
+    if (s.is_gripper) {
+      std::printf(
+          "  %2d %-32s gripper %s width=%.1f mm force=%.1f N speed=%.1f mm/s "
+          "timeout=%.0f ms  accept=%s\n",
+          ++i, s.label.c_str(), toString(s.grip.op), 1e3 * s.grip.width_m, s.grip.force_limit_n,
+          1e3 * s.grip.speed_m_s, 1e3 * s.grip.timeout_s, umi::stepAcceptNames(s).c_str());
+      continue;
+    }
     std::printf("  %2d %-32s %s  env=%s  accept=%s\n", ++i, s.label.c_str(), s.task_path.c_str(),
                 s.scene.env.c_str(), umi::acceptNames(s.accept_mask).c_str());
     for (const auto& o : s.overrides) std::printf("       override %s\n", o.c_str());

@@ -67,15 +67,19 @@ std::optional<sim::World> loadWorldFor(const Sequence& seq, const std::string& f
     std::fprintf(stderr, "%sgcmsc-umi: --world: invalid world file\n", w.errorText().c_str());
     return std::nullopt;
   }
+  // Gripper steps are not primitives: the world's parts count primitives only.
+  std::size_t k = 0;
   for (std::size_t i = 0; i < seq.steps.size(); ++i) {
-    if (seq.steps[i].scene.env != w.world->envAt(i)) {
+    if (seq.steps[i].is_gripper) continue;
+    if (seq.steps[i].scene.env != w.world->envAt(k)) {
       std::fprintf(stderr,
                    "gcmsc-umi: step %zu (%s) is a task of env '%s', but the world (%s) has scene "
                    "'%s' live for primitive %zu: the sequence does not fit this remote's world\n",
                    i + 1, seq.steps[i].label.c_str(), seq.steps[i].scene.env.c_str(), file.c_str(),
-                   w.world->envAt(i).c_str(), i + 1);
+                   w.world->envAt(k).c_str(), k + 1);
       return std::nullopt;
     }
+    ++k;
   }
   return std::move(w.world);
 }
@@ -95,10 +99,20 @@ std::optional<sim::World> worldFor(const Sequence& seq, const PredictOptions& op
     }
     scene = sim::simTaskOf(r);
   } else {
-    scene = sim::SimTask{seq.steps.front().task, seq.steps.front().scene};
+    const Step* first = nullptr;
+    for (const Step& s : seq.steps)
+      if (!first && !s.is_gripper) first = &s;
+    if (!first) {
+      std::fprintf(stderr,
+                   "gcmsc-umi simulate: only gripper steps: give the remote's scene (--scene or "
+                   "--world)\n");
+      return std::nullopt;
+    }
+    scene = sim::SimTask{first->task, first->scene};
   }
   // A remote site started with SCENE.toml has one scene: every step must be a task of it.
   for (std::size_t i = 0; i < seq.steps.size(); ++i) {
+    if (seq.steps[i].is_gripper) continue;
     if (seq.steps[i].scene.env != scene->scene.env) {
       std::fprintf(stderr,
                    "gcmsc-umi simulate: step %zu (%s) is a task of env '%s', the scene is '%s' "
@@ -132,8 +146,45 @@ enum class StepEnd { kNext, kStop, kFail };
 /// Runs step i (0-based) on the runner, its Cartesian cycles to f (times since t0); prints its
 /// prediction. kStop: the remote would flush the rest; kFail: the plant diverged or a scene
 /// could not be built.
+/// A gripper step: the executive's gripper command on the live scene's CAN gripper, as the
+/// remote runs it (host_sim/sim/remote.cpp), until it ends; kStop when its result is not
+/// accepted or the scene has no gripper.
+StepEnd predictGripper(sim::WorldRunner& runner, const Step& s, std::size_t i) {
+  sim::SimRunner& r = runner.runner();
+  if (!r.gripperFitted()) {
+    std::printf(
+        "predict %zu %s: refused (no_gripper: the scene has no CAN gripper); the rest "
+        "would be flushed\n",
+        i + 1, s.label.c_str());
+    return StepEnd::kStop;
+  }
+  if (const board::GripperRequestError e = r.startGripper(sim::gripperRequestOf(s.grip));
+      e != board::GripperRequestError::kOk) {
+    std::printf("predict %zu %s: refused (%s)\n", i + 1, s.label.c_str(), board::toString(e));
+    return StepEnd::kStop;
+  }
+  while (r.gripper().running() && !runner.faulted()) (void)runner.tick();
+  if (runner.faulted()) {
+    std::printf("predict %zu %s: %s\n", i + 1, s.label.c_str(), runner.faultText().c_str());
+    return StepEnd::kFail;
+  }
+  const board::GripperCommand& g = r.gripper();
+  std::printf("predict %zu %s: gripper %s after %.2f s, width %.1f mm, force %.1f N\n", i + 1,
+              s.label.c_str(), board::toString(g.result()), g.elapsed(), 1e3 * g.finalWidth(),
+              g.finalForce());
+  if (!(s.grip.accept_mask & uplink::gripperResultBit(sim::gripperResultCodeOf(g.result())))) {
+    std::printf(
+        "predict: step %zu's result is not accepted: the remote would flush the rest and "
+        "hold\n",
+        i + 1);
+    return StepEnd::kStop;
+  }
+  return StepEnd::kNext;
+}
+
 StepEnd predictStep(sim::WorldRunner& runner, const Step& s, std::size_t i, double t0,
                     std::ofstream& f) {
+  if (s.is_gripper) return predictGripper(runner, s, i);
   const ValidationError e = runner.start(s.task.params);
   if (!runner.lastChange().empty()) std::printf("predict: world %s\n", runner.lastChange().c_str());
   if (runner.faulted()) {

@@ -14,6 +14,12 @@ int simulateKinematic(const Sequence& seq) {
   int i = 0;
   for (const auto& s : seq.steps) {
     ++i;
+    if (s.is_gripper) {
+      // The kinematic plant has no gripper: the MuJoCo prediction (simulate) runs gripper steps.
+      std::printf("predict %d %s: gripper %s not simulated by the kinematic plant\n", i,
+                  s.label.c_str(), toString(s.grip.op));
+      continue;
+    }
     const ValidationError e = plant.host().start(s.task.params);
     if (!e.ok()) {
       std::printf("predict %d %s: start refused (%s: %s); the rest would be flushed\n", i,

@@ -131,14 +131,30 @@ class SendSession {
       --next_probe_id_;  // window full: the unacknowledged commands probe already
   }
 
-  // Queue the steps as the window allows (after the authority was granted).
+  // Queue the steps as the window allows (after the authority was granted). A gripper step
+  // waits until every step before it has its result (the remote takes a gripper command only
+  // when idle); the primitives after it are queued behind it (they start once it succeeded).
   void sendSteps() {
     while (granted_ && !failed_step_ && next_step_ < seq_.steps.size() &&
            !st_.link().windowFull()) {
+      const Step& step = seq_.steps[next_step_];
+      if (step.is_gripper) {
+        if (results_ < next_step_) break;
+        GripperOrder g = step.grip;
+        g.command_id = kFirstStepId + static_cast<std::uint32_t>(next_step_);
+        const double tx = sl_.now();
+        if (st_.sendGripper(g, tx, sl_.port(tx)) != SendStatus::kOk) break;
+        say(tx, "tx", gripperTxFields(g, step.label),
+            "tx gripper #" + std::to_string(g.command_id) + " " + step.label + " (" +
+                toString(g.op) + ", accept " + stepAcceptNames(step) + ")");
+        ++next_step_;
+        continue;
+      }
       PrimitiveCommand pc;
       pc.command_id = kFirstStepId + static_cast<std::uint32_t>(next_step_);
       pc.accept_mask = seq_.steps[next_step_].accept_mask;
       pc.params = seq_.steps[next_step_].task.params;
+      // A start begins the sequence; after a gripper step the remote runs it, so a queue.
       if (!sendCommand(next_step_ == 0 ? MsgType::kStart : MsgType::kQueue, pc.command_id, &pc,
                        nullptr))
         break;
@@ -245,6 +261,30 @@ class SendSession {
     if (rr.command_id >= kFirstStepId && rr.command_id < release_id_) ++results_;
     if (failed_step_ && next_step_ < seq_.steps.size()) {
       // Steps never sent count as not run.
+      results_ += seq_.steps.size() - next_step_;
+      next_step_ = seq_.steps.size();
+    }
+  }
+
+  void onGripperResult(double t, const GripperReport& g) {
+    char l[160];
+    std::snprintf(l, sizeof l, "%s after %.2f s, width %.1f mm, force %.1f N", toString(g.result),
+                  g.elapsed_s, 1e3 * g.width_m, g.force_n);
+    std::string txt =
+        "gripper result #" + std::to_string(g.command_id) + " " + stepName(g.command_id) + ": " + l;
+    const std::uint32_t idx = g.command_id - kFirstStepId;
+    const bool mine = g.command_id >= kFirstStepId && g.command_id < release_id_;
+    if (mine && !(seq_.steps[idx].grip.accept_mask & gripperResultBit(g.result))) {
+      txt += " -- not accepted: the remote flushed the rest and holds";
+      if (fail_why_.empty())
+        fail_why_ = "step " + stepName(g.command_id) + " ended with " + toString(g.result) +
+                    ", not accepted: the remote flushed the rest and holds";
+      stepFailed();
+    }
+    say(t, "gripper_result", gripperResultJson(g), txt);
+    idle_since_ = -1;
+    if (mine) ++results_;
+    if (failed_step_ && next_step_ < seq_.steps.size()) {
       results_ += seq_.steps.size() - next_step_;
       next_step_ = seq_.steps.size();
     }

@@ -3,12 +3,14 @@
 
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
 #include <toml++/toml.h>
 
 #include "core/uplink/messages.hpp"
+#include "host_sim/sim/runner.hpp"
 #include "host_sim/taskfile/toml_errors.hpp"
 
 namespace gcmsc::umi {
@@ -45,6 +47,19 @@ std::string acceptNames(std::uint32_t mask) {
     }
   }
   return s;
+}
+
+std::string stepAcceptNames(const Step& s) {
+  if (!s.is_gripper) return acceptNames(s.accept_mask);
+  std::string out;
+  for (int r = 0; r <= static_cast<int>(uplink::kLastGripperResult); ++r) {
+    const auto g = static_cast<uplink::GripperResultCode>(r);
+    if (s.grip.accept_mask & uplink::gripperResultBit(g)) {
+      if (!out.empty()) out += ",";
+      out += toString(g);
+    }
+  }
+  return out;
 }
 
 namespace {
@@ -130,8 +145,101 @@ class Loader : public taskfile::TomlFileErrors {
     return ok;
   }
 
+  /// A number key in the file's units, converted by `scale` to SI; false (and an error naming
+  /// the key) if present and not a number.
+  bool number(const toml::table& t, const char* key, double scale, double& out) {
+    const toml::node* n = t.get(key);
+    if (!n) return true;
+    const std::optional<double> v = n->value<double>();
+    if (!v) {
+      error(*n, std::string(key) + ": must be a number");
+      return false;
+    }
+    out = *v * scale;
+    return true;
+  }
+
+  /// `gripper = "open" | "close" | "move_to"` with width_mm, force_n, speed_mm_s, timeout_ms
+  /// (the paper's units, converted here) and accept (gripper result names). Checked with the
+  /// executive's own GripperCommand::check, the error naming the step's key.
+  void buildGripperStep(const RawStep& rs, Sequence& seq) {
+    const toml::table& t = *rs.t;
+    if (!checkKeys(t,
+                   {"gripper", "name", "accept", "width_mm", "force_n", "speed_mm_s", "timeout_ms"},
+                   "gripper step"))
+      return;
+    if (rs.outer_override) error(*rs.outer_override, "gripper step: `override` does not apply");
+    const auto* op = t.get_as<std::string>("gripper");
+    Step s;
+    s.is_gripper = true;
+    uplink::GripperOrder& g = s.grip;
+    if (!op || !enumFromName(op->get(), g.op)) {
+      error(*t.get("gripper"), "gripper: must be \"open\", \"close\" or \"move_to\"");
+      return;
+    }
+    const auto* name = t.get_as<std::string>("name");
+    const std::string base = name ? name->get() : "gripper_" + op->get();
+    const std::string& group = rs.outer_name.empty() ? rs.macro : rs.outer_name;
+    s.label = group.empty() ? base : group + "/" + base;
+    if (g.op == uplink::GripperOp::kMoveTo && !t.get("width_mm")) {
+      error(t, "gripper step '" + s.label + "': move_to needs width_mm");
+      return;
+    }
+    if (g.op == uplink::GripperOp::kClose && !t.get("force_n")) {
+      error(t, "gripper step '" + s.label + "': close needs force_n (the grasp force)");
+      return;
+    }
+    g.speed_m_s = 0.02;
+    g.timeout_s = 5.0;
+    if (!number(t, "width_mm", 1e-3, g.width_m) || !number(t, "force_n", 1.0, g.force_limit_n) ||
+        !number(t, "speed_mm_s", 1e-3, g.speed_m_s) || !number(t, "timeout_ms", 1e-3, g.timeout_s))
+      return;
+    const board::GripperRequestError e = board::GripperCommand::check(sim::gripperRequestOf(g));
+    if (e != board::GripperRequestError::kOk) {
+      static const std::map<std::string, const char*> keys = {{"width", "width_mm"},
+                                                              {"force_limit", "force_n"},
+                                                              {"speed", "speed_mm_s"},
+                                                              {"timeout", "timeout_ms"}};
+      const auto k = keys.find(board::fieldOf(e));
+      const char* key = k == keys.end() ? "gripper" : k->second;
+      const toml::node* n = t.get(key);
+      error(n ? *n : t, "gripper step '" + s.label + "': " + key + ": " + board::toString(e));
+      return;
+    }
+    g.accept_mask = uplink::gripperResultBit(g.op == uplink::GripperOp::kClose
+                                                 ? uplink::GripperResultCode::kClosedOnObject
+                                                 : uplink::GripperResultCode::kReachedWidth);
+    const toml::array* acc = rs.outer_accept ? rs.outer_accept : t.get_as<toml::array>("accept");
+    if (acc) {
+      g.accept_mask = 0;
+      for (auto&& n : *acc) {
+        uplink::GripperResultCode r{};
+        const auto* str = n.as_string();
+        if (!str || !enumFromName(str->get(), r) ||
+            static_cast<int>(r) < static_cast<int>(uplink::GripperResultCode::kReachedWidth)) {
+          error(n,
+                "accept: not a gripper result name (e.g. \"closed_on_object\", "
+                "\"reached_width\", \"closed_empty\", \"blocked\")");
+          return;
+        }
+        g.accept_mask |= uplink::gripperResultBit(r);
+      }
+      if (g.accept_mask == 0) {
+        error(*acc, "accept: empty list (the sequence could never continue)");
+        return;
+      }
+    }
+    s.accept_mask = 0;
+    seq.steps.push_back(std::move(s));
+  }
+
   void buildStep(const RawStep& rs, const fs::path& task_dir, Sequence& seq) {
     const toml::table& t = *rs.t;
+    if (t.get("gripper")) {
+      if (t.get("task")) error(t, "step: `gripper` and `task` are exclusive");
+      buildGripperStep(rs, seq);
+      return;
+    }
     if (!checkKeys(t, {"task", "name", "accept", "override", "use"}, "step")) return;
     const auto* task = t.get_as<std::string>("task");
     if (!task) {

@@ -12,12 +12,16 @@
 #include <vector>
 
 #include "core/gcmsc/gcmsc.hpp"
+#include "core/uplink/messages.hpp"
 #include "host_sim/taskfile/taskfile.hpp"
 
 namespace gcmsc::umi {
 
+/// A step is a primitive (a task file) or a gripper command (`gripper = "close"`, ...).
 struct Step {
   std::string label;                   ///< "macro/step name" or the step's name
+  bool is_gripper = false;             ///< a gripper step: grip is set, task and scene are not
+  uplink::GripperOrder grip;           ///< SI units, checked like the remote's gripper does
   std::string task_path;               ///< resolved path of the task file
   std::vector<std::string> overrides;  ///< "dotted.key = value" as written, for display and logs
   std::uint32_t accept_mask = 0;       ///< results that let the sequence continue
@@ -44,6 +48,8 @@ std::uint32_t defaultAcceptMask();
 /// "pos_threshold" -> kPosThreshold; false if the name is not a stopping result.
 bool resultFromName(const std::string& name, GcmscResult& out);
 std::string acceptNames(std::uint32_t mask);
+/// A step's accept list as text: result names of its primitive or of its gripper command.
+std::string stepAcceptNames(const Step& s);
 
 SequenceResult loadSequence(const std::string& path);
 

@@ -91,6 +91,25 @@ std::string resultJson(const ResultReport& r) {
   return e.str();
 }
 
+std::string gripperResultJson(const GripperReport& g) {
+  std::ostringstream e;
+  e << "\"command_id\":" << g.command_id << ",\"kind\":\"gripper\",\"code\":\""
+    << toString(g.result) << "\",\"width_mm\":" << 1e3 * g.width_m << ",\"force_n\":" << g.force_n
+    << ",\"elapsed_ms\":" << 1e3 * g.elapsed_s << ",\"faults\":" << g.faults;
+  return e.str();
+}
+
+std::string gripperTxFields(const GripperOrder& g, const std::string& name) {
+  std::uint8_t p[kGripperOrderSize];
+  const std::size_t n = encode(g, p, sizeof p);
+  std::ostringstream e;
+  e << "\"type\":\"gripper\",\"command_id\":" << g.command_id << ",\"step\":\"" << jsonEscape(name)
+    << "\",\"op\":\"" << toString(g.op) << "\",\"width_mm\":" << 1e3 * g.width_m
+    << ",\"force_n\":" << g.force_limit_n << ",\"speed_mm_s\":" << 1e3 * g.speed_m_s
+    << ",\"timeout_ms\":" << 1e3 * g.timeout_s << ",\"payload_hex\":\"" << hex(p, n) << "\"";
+  return e.str();
+}
+
 std::string authorityJson(const AuthorityNotice& a) {
   std::ostringstream e;
   e << "\"holder\":" << int(a.holder) << ",\"why\":\"" << toString(a.event)

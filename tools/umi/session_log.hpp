@@ -33,6 +33,10 @@ std::string statusJson(const uplink::StatusBlock& s);
 std::string statusReportJson(const uplink::StatusReport& r);
 std::string replyJson(const uplink::CommandReply& r);
 std::string resultJson(const uplink::ResultReport& r);
+/// A kGripperResult in the paper's units: width [mm], force [N], elapsed [ms].
+std::string gripperResultJson(const uplink::GripperReport& g);
+/// A sent kGripper: the order in the paper's units and its payload.
+std::string gripperTxFields(const uplink::GripperOrder& g, const std::string& name);
 std::string authorityJson(const uplink::AuthorityNotice& a);
 /// Lower-case hex digits of d[0, n).
 std::string hex(const std::uint8_t* d, std::size_t n);

@@ -34,6 +34,7 @@ void dispatchMessage(double t, const uplink::Message& m, Handler& h) {
   uplink::CommandReply cr;
   uplink::ResultReport rr;
   uplink::AuthorityNotice an;
+  uplink::GripperReport gr;
   if (m.header.type == uplink::MsgType::kStatus && uplink::decode(m, sr))
     h.onStatus(t, sr);
   else if (uplink::decode(m, cr))
@@ -42,6 +43,8 @@ void dispatchMessage(double t, const uplink::Message& m, Handler& h) {
     h.onResult(t, rr);
   else if (uplink::decode(m, an))
     h.onAuthority(t, an);
+  else if (uplink::decode(m, gr))
+    h.onGripperResult(t, gr);
 }
 
 /// One station's session transport: socket, station endpoint, link emulation, log.
