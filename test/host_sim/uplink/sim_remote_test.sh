@@ -71,10 +71,11 @@ check "send --predict: a step predicted not accepted: nothing sent (exit 1)" "[ 
 # 1.+2. for each sequence (file, scene, steps): the prediction on the MuJoCo plant with its plot,
 # then the same sequence over an 8 s round trip with 5 % loss to gcmsc-sim SCENE --remote
 port=$((21000 + $$ % 20000))
-# run_sequence SEQ SCENE|WORLD NSTEPS: SCENE a task file (gcmsc-sim SCENE --remote), or a world
-# file *.world.toml (gcmsc-sim --remote --world WORLD; the prediction with --world WORLD).
+# run_sequence SEQ SCENE|WORLD NSTEPS [NPRIM]: SCENE a task file (gcmsc-sim SCENE --remote), or
+# a world file *.world.toml (gcmsc-sim --remote --world WORLD; the prediction with --world WORLD);
+# NPRIM of the NSTEPS are primitives (default all; the others are gripper steps).
 run_sequence() {
-  local seq=$1 scene=$2 nsteps=$3 tag rscene pworld
+  local seq=$1 scene=$2 nsteps=$3 nprim=${4:-$3} tag rscene pworld
   tag=$(basename "$seq" .toml)
   rscene=$scene; pworld=""
   case $scene in *.world.toml) rscene="--world $scene"; pworld="--world $scene";; esac
@@ -82,7 +83,7 @@ run_sequence() {
   cat "$w/pred-$tag.txt"
   check "$tag prediction: $nsteps steps predicted" "grep -c '^predict [0-9]' '$w/pred-$tag.txt' | grep -qx $nsteps"
   check "$tag prediction: per-cycle csv and a PNG plot" "[ \$(wc -l <'$w/pred-$tag/predict.csv') -gt 500 ] && file '$w/pred-$tag/predict.png' | grep -q PNG"
-  sed -nE 's/^predict ([0-9]+) ([^:]+): ([a-z_]+) after .*/\2 \3/p' "$w/pred-$tag.txt" >"$w/p-$tag"
+  sed -nE 's/^predict ([0-9]+) ([^:]+): (gripper )?([a-z_]+) after .*/\2 \4/p' "$w/pred-$tag.txt" >"$w/p-$tag"
   port=$((port + 1))
   $sim $rscene --remote --listen 127.0.0.1:$port --key1 "$w/k" --speed $SPEED >"$w/remote-$tag.log" 2>&1 &
   rpid=$!
@@ -95,13 +96,13 @@ run_sequence() {
   wall=$(echo "$(date +%s.%N) - $start" | bc)
   kill -TERM "$rpid"; wait "$rpid" 2>/dev/null; rpid=""
   cat "$w/remote-$tag.log"
-  grep '"event":"result"' "$w/session-$tag.jsonl" | sed -E 's/.*"text":"result #[0-9]+ ([^:]+): ([a-z_]+) after .*/\1 \2/' >"$w/r-$tag"
+  grep -E '"event":"(gripper_)?result"' "$w/session-$tag.jsonl" | sed -E 's/.*"text":"(gripper )?result #[0-9]+ ([^:]+): ([a-z_]+) after .*/\2 \3/' >"$w/r-$tag"
   echo "predicted:"; cat "$w/p-$tag"; echo "remote:"; cat "$w/r-$tag"
   echo "$tag: send took ${wall} s wall at ${SPEED}x"
   check "$tag: send over 8 s RTT, 5 % loss ends with the predicted exit code ($prc)" "[ $src = $prc ]"
   check "$tag: send --predict predicted first, as simulate" "diff <(grep '^predict [0-9]' '$w/pred-$tag.txt') <(grep '^predict [0-9]' '$w/send-$tag.txt')"
   check "$tag: remote result codes equal the prediction" "[ -s '$w/p-$tag' ] && diff '$w/p-$tag' '$w/r-$tag'"
-  check "$tag: the remote ran every primitive on the MuJoCo plant" "grep -q 'MuJoCo plant' '$w/remote-$tag.log' && grep -q '$nsteps primitives run, $nsteps results' '$w/remote-$tag.log'"
+  check "$tag: the remote ran every primitive on the MuJoCo plant" "grep -q 'MuJoCo plant' '$w/remote-$tag.log' && grep -q '$nprim primitives run, $nprim results' '$w/remote-$tag.log'"
   local drops
   drops=$(sed -nE 's/.*"emu_dropped_up":([0-9]+),"emu_dropped_down":([0-9]+).*/\1 + \2/p' "$w/session-$tag.jsonl" | bc)
   echo "$tag: the link emulation dropped ${drops:-?} datagrams"
@@ -113,7 +114,11 @@ run_sequence tools/umi/examples/card.toml tasks/paper/card_slide.toml 3
 # 4. The remote's own world. env of each result, in order, from the remote's log.
 envs() { sed -nE 's/.*result #[0-9]+: [a-z_]+ after .*, env (-?[0-9.]+) mm.*/\1/p' "$1"; }
 within() { echo "$1 >= $2 && $1 <= $3" | bc | grep -qx 1; }
-run_sequence tools/umi/examples/oru_changeout.toml $owld 5
+run_sequence tools/umi/examples/oru_changeout.toml $owld 7 5
+check "change-out: the grasp and the ungrasp came over the link as gripper results" \
+  "grep -q '\"event\":\"gripper_result\".*grasp/close: closed_on_object' '$w/session-oru_changeout.jsonl' && grep -q '\"event\":\"gripper_result\".*ungrasp/open: reached_width' '$w/session-oru_changeout.jsonl'"
+check "change-out: the remote's CAN gripper ran both (closed on the lug at 20 N, then fully open)" \
+  "grep -q 'gripper result: closed_on_object after .*force 20.0 N' '$w/remote-oru_changeout.log' && grep -q 'gripper result: reached_width after .*width 100.0 mm' '$w/remote-oru_changeout.log'"
 mapfile -t e < <(envs "$w/remote-oru_changeout.log")
 echo "ORU change-out at the remote: env (mm) ${e[*]:-none}"
 check "change-out: two scene changes at the remote (parts 2 and 5, the arm carried over)" "grep -q 'world part 2 remove: new scene .oru.' '$w/remote-oru_changeout.log' && grep -q 'world part 5 ungrasp: new scene .grapple_lug.' '$w/remote-oru_changeout.log'"
