@@ -146,6 +146,15 @@ enum class StepEnd { kNext, kStop, kFail };
 /// Runs step i (0-based) on the runner, its Cartesian cycles to f (times since t0); prints its
 /// prediction. kStop: the remote would flush the rest; kFail: the plant diverged or a scene
 /// could not be built.
+/// kNext, or (saying so) kStop when step i's result is not accepted.
+StepEnd acceptedEnd(bool accepted, std::size_t i) {
+  if (accepted) return StepEnd::kNext;
+  std::printf(
+      "predict: step %zu's result is not accepted: the remote would flush the rest and hold\n",
+      i + 1);
+  return StepEnd::kStop;
+}
+
 /// A gripper step: the executive's gripper command on the live scene's CAN gripper, as the
 /// remote runs it (host_sim/sim/remote.cpp), until it ends; kStop when its result is not
 /// accepted or the scene has no gripper.
@@ -172,14 +181,9 @@ StepEnd predictGripper(sim::WorldRunner& runner, const Step& s, std::size_t i) {
   std::printf("predict %zu %s: gripper %s after %.2f s, width %.1f mm, force %.1f N\n", i + 1,
               s.label.c_str(), board::toString(g.result()), g.elapsed(), 1e3 * g.finalWidth(),
               g.finalForce());
-  if (!(s.grip.accept_mask & uplink::gripperResultBit(sim::gripperResultCodeOf(g.result())))) {
-    std::printf(
-        "predict: step %zu's result is not accepted: the remote would flush the rest and "
-        "hold\n",
-        i + 1);
-    return StepEnd::kStop;
-  }
-  return StepEnd::kNext;
+  return acceptedEnd(
+      (s.grip.accept_mask & uplink::gripperResultBit(sim::gripperResultCodeOf(g.result()))) != 0,
+      i);
 }
 
 StepEnd predictStep(sim::WorldRunner& runner, const Step& s, std::size_t i, double t0,
@@ -217,14 +221,7 @@ StepEnd predictStep(sim::WorldRunner& runner, const Step& s, std::size_t i, doub
   std::printf("predict %zu %s: %s after %.2f s (%u cycles), env %.3f %s\n", i + 1, s.label.c_str(),
               toString(st.result), st.time, unsigned(st.cycle), runner.progress().env_final,
               runner.progress().env_unit.c_str());
-  if (!(s.accept_mask & uplink::resultBit(st.result))) {
-    std::printf(
-        "predict: step %zu's result is not accepted: the remote would flush the rest and "
-        "hold\n",
-        i + 1);
-    return StepEnd::kStop;
-  }
-  return StepEnd::kNext;
+  return acceptedEnd((s.accept_mask & uplink::resultBit(st.result)) != 0, i);
 }
 
 }  // namespace

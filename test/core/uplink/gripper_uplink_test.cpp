@@ -11,6 +11,7 @@
 namespace gcmsc::uplink {
 namespace {
 
+using testing::asMessage;
 using testing::SimNet;
 using testing::taggedCommand;
 
@@ -25,14 +26,6 @@ GripperOrder closeOrder(std::uint32_t id) {
   return g;
 }
 
-Message wrap(MsgType t, const std::uint8_t* p, std::size_t n) {
-  Message m;
-  m.header.type = t;
-  m.header.payload_len = static_cast<std::uint16_t>(n);
-  std::memcpy(m.payload.data(), p, n);
-  return m;
-}
-
 bool lastReply(const SimNet& net, int station, std::uint32_t id) {
   const auto& r = net.log[station].replies;
   return !r.empty() && r.back().command_id == id;
@@ -45,7 +38,7 @@ TEST(GripperMessages, OrderAndReportRoundTrip) {
   g.width_m = 0.042;
   ASSERT_EQ(encode(g, b, sizeof b), kGripperOrderSize);
   GripperOrder d;
-  ASSERT_TRUE(decode(wrap(MsgType::kGripper, b, kGripperOrderSize), d));
+  ASSERT_TRUE(decode(asMessage(MsgType::kGripper, b, kGripperOrderSize), d));
   EXPECT_EQ(d.command_id, 77u);
   EXPECT_EQ(d.accept_mask, g.accept_mask);
   EXPECT_EQ(d.op, GripperOp::kMoveTo);
@@ -63,7 +56,7 @@ TEST(GripperMessages, OrderAndReportRoundTrip) {
   r.elapsed_s = 1.25;
   ASSERT_EQ(encode(r, b, sizeof b), kGripperReportSize);
   GripperReport e;
-  ASSERT_TRUE(decode(wrap(MsgType::kGripperResult, b, kGripperReportSize), e));
+  ASSERT_TRUE(decode(asMessage(MsgType::kGripperResult, b, kGripperReportSize), e));
   EXPECT_EQ(e.command_id, 9u);
   EXPECT_EQ(e.result, GripperResultCode::kFault);
   EXPECT_EQ(e.faults, 0x5u);
@@ -84,23 +77,23 @@ TEST(GripperMessages, MalformedPayloadsAreRefused) {
   GripperOrder d;
   d.command_id = 1234;
   // Wrong length, wrong type, an unknown op, an accept bit that is not an end result.
-  EXPECT_FALSE(decode(wrap(MsgType::kGripper, b, kGripperOrderSize - 1), d));
-  EXPECT_FALSE(decode(wrap(MsgType::kStart, b, kGripperOrderSize), d));
+  EXPECT_FALSE(decode(asMessage(MsgType::kGripper, b, kGripperOrderSize - 1), d));
+  EXPECT_FALSE(decode(asMessage(MsgType::kStart, b, kGripperOrderSize), d));
   std::uint8_t bad[64];
   std::memcpy(bad, b, sizeof b);
   bad[8] = 3;  // op
-  EXPECT_FALSE(decode(wrap(MsgType::kGripper, bad, kGripperOrderSize), d));
+  EXPECT_FALSE(decode(asMessage(MsgType::kGripper, bad, kGripperOrderSize), d));
   std::memcpy(bad, b, sizeof b);
   bad[4] = static_cast<std::uint8_t>(gripperResultBit(GripperResultCode::kRunning));
-  EXPECT_FALSE(decode(wrap(MsgType::kGripper, bad, kGripperOrderSize), d));
+  EXPECT_FALSE(decode(asMessage(MsgType::kGripper, bad, kGripperOrderSize), d));
   std::memcpy(bad, b, sizeof b);
   bad[5] = 0x02;  // bit 9: above kAborted
-  EXPECT_FALSE(decode(wrap(MsgType::kGripper, bad, kGripperOrderSize), d));
+  EXPECT_FALSE(decode(asMessage(MsgType::kGripper, bad, kGripperOrderSize), d));
   EXPECT_EQ(d.command_id, 1234u) << "a refused decode changes nothing";
   GripperReport r;
   ASSERT_EQ(encode(r, b, sizeof b), kGripperReportSize);
   b[4] = 9;  // result beyond kAborted
-  EXPECT_FALSE(decode(wrap(MsgType::kGripperResult, b, kGripperReportSize), r));
+  EXPECT_FALSE(decode(asMessage(MsgType::kGripperResult, b, kGripperReportSize), r));
 }
 
 TEST(GripperRemote, OnlyTheHolderCommandsAndBadOrdersNameTheirField) {

@@ -3,6 +3,7 @@
 // link emulators (one per direction and station) in lockstep.
 #pragma once
 
+#include <cstring>
 #include <functional>
 #include <map>
 #include <memory>
@@ -68,6 +69,15 @@ class FakeHost final : public PrimitiveHost {
   GcmscStatus st_;
   double duration_ = 0;
 };
+
+/// A message of type t with payload p[0..n) (what a link delivers).
+inline Message asMessage(MsgType t, const std::uint8_t* p, std::size_t n) {
+  Message m;
+  m.header.type = t;
+  m.header.payload_len = static_cast<std::uint16_t>(n);
+  std::memcpy(m.payload.data(), p, n);
+  return m;
+}
 
 /// A gripper that checks an order like the executive's (width 0..0.1 m, close force > 0,
 /// speed (0, 0.1], timeout > 0), runs it for timeout/2 s and ends with `end` (kClosedOnObject

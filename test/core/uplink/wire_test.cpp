@@ -13,6 +13,7 @@
 namespace gcmsc::uplink {
 namespace {
 
+using testing::asMessage;
 using testing::fixedKey;
 
 std::vector<std::uint8_t> frame(const Header& h, const std::uint8_t* payload, const MacPort& mac) {
@@ -307,14 +308,6 @@ TEST(ParamsCodecTest, LayoutIsFieldByFieldLittleEndian) {
   // 1.0 as binary64 little-endian: 00 00 00 00 00 00 f0 3f
   EXPECT_EQ(buf[9 * 8 + 7], 0x3f);
   EXPECT_EQ(buf[9 * 8 + 6], 0xf0);
-}
-
-Message asMessage(MsgType t, const std::uint8_t* p, std::size_t n) {
-  Message m;
-  m.header.type = t;
-  m.header.payload_len = static_cast<std::uint16_t>(n);
-  std::memcpy(m.payload.data(), p, n);
-  return m;
 }
 
 TEST(MessagesTest, CommandRoundTripAndStrictness) {
