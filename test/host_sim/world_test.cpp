@@ -1,6 +1,6 @@
 // World descriptions of the simulated remote site (host_sim/sim/world.hpp): the loader's checks,
 // and the WorldRunner's scene change (the arm carried over, a new plant around it) and per-part
-// operator script, on the direct path (fast).
+// operator script, on the direct path (fast) but for the change-out's grasp (the CAN gripper).
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -29,9 +29,15 @@ TEST(WorldFile, ChangeOutExampleHasTwoScenesOverFiveParts) {
   ASSERT_EQ(w.world->parts.size(), 5u);
   const char* envs[] = {"grapple_lug", "oru", "oru", "oru", "grapple_lug", "grapple_lug"};
   for (std::size_t k = 0; k < 6; ++k) EXPECT_EQ(w.world->envAt(k), envs[k]) << k;
-  EXPECT_EQ(w.world->parts[0].gripper, "close");  // compliant_grasp's [task] gripper
-  EXPECT_EQ(w.world->parts[2].gripper, "none");   // a part without a scene
-  EXPECT_EQ(w.world->parts[4].gripper, "open");
+  // The world's gripper = "none" overrides the scenes' [task] gripper (close, open): the
+  // stations' gripper steps close and open the fingers.
+  EXPECT_EQ(w.world->parts[0].gripper, "none");
+  EXPECT_EQ(w.world->parts[2].gripper, "none");  // a part without a scene
+  EXPECT_EQ(w.world->parts[4].gripper, "none");
+  // Without a gripper key a part takes its scene file's [task] gripper.
+  const auto d = loadWorld(writeWorld("w7.toml", "[[part]]\nscene = \"compliant_grasp.toml\"\n"));
+  ASSERT_TRUE(d.ok()) << d.errorText();
+  EXPECT_EQ(d.world->parts[0].gripper, "close");
 }
 
 TEST(WorldFile, BadFilesAreRefusedNamingThePlace) {
@@ -72,10 +78,20 @@ GcmscResult runToEnd(WorldRunner& r, const GcmscParams& p) {
 TEST(WorldRunner, SceneChangeCarriesTheArmIntoTheOruSceneAndTheRemovalPullsItOut) {
   const auto w = loadWorld("tools/umi/examples/oru_changeout.world.toml");
   ASSERT_TRUE(w.ok()) << w.errorText();
+  // CAN path: the world performs no gripper action; the fingers close by a gripper command on
+  // the CAN gripper, as the station's gripper step has the remote do.
   RunOptions o;
-  o.direct = true;
   WorldRunner r(*w.world, o);
   ASSERT_TRUE(r.setup()) << r.progress().error;
+  ASSERT_TRUE(r.runner().gripperFitted());
+  board::GripperRequest close;
+  close.op = board::GripperOp::kClose;
+  close.force_limit_n = 20.0;
+  close.timeout_s = 10.0;
+  ASSERT_EQ(r.runner().startGripper(close), board::GripperRequestError::kOk);
+  while (r.runner().gripper().running() && !r.faulted()) (void)r.tick();
+  EXPECT_EQ(r.runner().gripper().result(), board::GripperResult::kClosedOnObject);
+  EXPECT_EQ(r.started(), 0u) << "a gripper command is not a primitive";
   EXPECT_EQ(runToEnd(r, paperTask("compliant_grasp").task.params), GcmscResult::kEndConditionsMet);
   EXPECT_NEAR(r.envValue(), 0.0, 0.5);  // the lug centred
   EXPECT_EQ(r.sceneEnv(), "grapple_lug");
