@@ -14,7 +14,7 @@ static_assert(std::string_view(toString(GcmscResult::kHandControllerLost)) ==
               "hand_controller_lost");
 static_assert(enumCount<GcmscResult>() == static_cast<std::size_t>(kLastGcmscResult) + 1);
 static_assert(enumCount<ParamField>() == static_cast<std::size_t>(ParamField::kSafetyDistance) + 1);
-static_assert(enumDeclared<uplink::MsgType>(33) && !enumDeclared<uplink::MsgType>(8));
+static_assert(enumDeclared<uplink::MsgType>(33) && !enumDeclared<uplink::MsgType>(9));
 
 TEST(EnumNames, NamesAreTheStableStrings) {
   EXPECT_STREQ(toString(GcmscResult::kIdle), "idle");
@@ -43,7 +43,7 @@ TEST(EnumNames, RangeChecksFollowTheLists) {
     EXPECT_EQ(enumDeclared<ParamReason>(b), v <= static_cast<int>(ParamReason::kNothingSelected));
     EXPECT_EQ(enumDeclared<uplink::ReplyCode>(b), v < static_cast<int>(uplink::ReplyCode::kCount));
     EXPECT_EQ(uplink::knownType(b),
-              (v >= 1 && v <= 7) || (v >= 16 && v <= 19) || v == 32 || v == 33);
+              (v >= 1 && v <= 8) || (v >= 16 && v <= 20) || v == 32 || v == 33);
   }
 }
 
