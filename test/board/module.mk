@@ -20,7 +20,7 @@ $(call cm7_obj,board/firmware/door_selftest.cpp): $(CM7)/gen/door_recorded.inc
 # program in the emulated card's kernel (test/board/board_vcan_test.sh). No no-heap proof: it
 # is not card code.
 A64_EMU_BIN := $(A64)/bin/gcmsc-can-emu
-$(eval $(call a64_program,$(A64_EMU_BIN),$(sort $(wildcard test/board/emu/*.cpp)) board/linux/can_arm.cpp,devemu socketcan))
+$(eval $(call a64_program,$(A64_EMU_BIN),$(sort $(wildcard test/board/emu/*.cpp)) board/linux/can_arm.cpp,executive devemu socketcan))
 # A minimal uplink station beside the card for board_vcan_test.sh's uplink run (gcmsc-umi
 # cannot run in the emulated card).
 A64_STATION_BIN := $(A64)/bin/gcmsc-uplink-station
