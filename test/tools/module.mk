@@ -12,7 +12,7 @@ TEST_BINS += $(TOOLS_TEST_BIN)
 # sequences, and a session log, a replay input and a candump log made by the tools themselves
 # (test/fuzz/seeds, test/fuzz/README.md).
 $(eval $(call fuzz_program,sequence_fuzz,test/tools/fuzz/sequence_fuzz.cpp tools/umi/sequence.cpp,\
-  taskfile,,$(filter-out %.world.toml,$(sort $(wildcard tools/umi/examples/*.toml)))))
+  taskfile executive,,$(filter-out %.world.toml,$(sort $(wildcard tools/umi/examples/*.toml)))))
 $(eval $(call fuzz_program,session_log_fuzz,\
   test/tools/fuzz/session_log_fuzz.cpp tools/umi/session_log_read.cpp,taskfile,,\
   $(sort $(wildcard test/fuzz/seeds/session/*))))
