@@ -43,7 +43,7 @@ TEST(EnumNames, RangeChecksFollowTheLists) {
     EXPECT_EQ(enumDeclared<ParamReason>(b), v <= static_cast<int>(ParamReason::kNothingSelected));
     EXPECT_EQ(enumDeclared<uplink::ReplyCode>(b), v < static_cast<int>(uplink::ReplyCode::kCount));
     EXPECT_EQ(uplink::knownType(b),
-              (v >= 1 && v <= 8) || (v >= 16 && v <= 20) || v == 32 || v == 33);
+              (v >= 1 && v <= 8) || (v >= 16 && v <= 20) || v == 32 || v == 33 || v == 34);
   }
 }
 

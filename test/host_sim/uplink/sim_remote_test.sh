@@ -139,10 +139,11 @@ $umi simulate tools/umi/examples/card_teleop.toml --no-plot --out "$w/pred-noop"
 noop=$(sed -nE 's/^predict 1 .* env (-?[0-9.]+) mm/\1/p' "$w/pred-noop.txt")
 check "shared control: without the script the insertion leaves the card at 10 mm (${noop:-?})" "within ${noop:-0} 9 11"
 
-# 3. link loss in the middle of the opening. The start reaches the remote about 12 s into the
-# session (authority 8 s round trip, then 4 s); the opening's trajectory takes 10 s. The station
-# gives up (exit 4) 14 s into its session, taking its link emulator's frames in flight with it:
-# its last frames reach the remote at about 14 s, and 4 s of silence is link loss
+# 3. link loss in the middle of the opening. The start reaches the remote about 20 s into the
+# session (the session's epoch 8 s round trip, authority 8 s, then 4 s); the opening's trajectory
+# takes 10 s. The station gives up (exit 4) 22 s into its session, taking its link emulator's
+# frames in flight with it: its last frames reach the remote at about 22 s, and 4 s of silence
+# is link loss
 # (--link-timeout 4; the station's heartbeat is 1 s): about 6 s into the opening, between 4 and
 # 6 s even if the remote runs slower than the station's clock.
 port=$((port + 1))
@@ -150,7 +151,7 @@ $sim $scene --remote --listen 127.0.0.1:$port --key1 "$w/k" --speed $SPEED --lin
 rpid=$!
 waitfor "$w/remote2.log" listening
 timeout 60 $umi send $seq --remote 127.0.0.1:$port --key "$w/k" --delay 4 --time-scale $SPEED \
-  --timeout 14 --quiet; lrc=$?
+  --timeout 22 --quiet; lrc=$?
 waitfor "$w/remote2.log" "result #2"
 # 20 s of simulated time holding after it.
 sleep $(echo "20 / $SPEED" | bc -l)

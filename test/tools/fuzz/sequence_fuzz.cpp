@@ -10,6 +10,8 @@
 #include <string>
 
 #include "core/gcmsc/params.hpp"
+#include "executive/gripper_command.hpp"
+#include "host_sim/sim/runner.hpp"
 #include "test/lib/fuzz_scratch.hpp"
 #include "tools/umi/sequence.hpp"
 
@@ -27,6 +29,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   if (!r.errors.empty()) fail("accepted with errors", r.errorText());
   for (const auto& s : r.sequence.steps) {
+    if (s.is_gripper) {  // a gripper step: its order is checked as the remote checks it
+      if (s.label.empty() || s.grip.accept_mask == 0)
+        fail("a gripper step without label or accept mask", s.label);
+      if (board::GripperCommand::check(sim::gripperRequestOf(s.grip)) !=
+          board::GripperRequestError::kOk)
+        fail("a gripper step's order does not check", s.label);
+      continue;
+    }
     if (s.task_path.empty() || s.label.empty() || s.accept_mask == 0)
       fail("a step without task, label or accept mask", s.label);
     const ValidationError v = validate(s.task.params);

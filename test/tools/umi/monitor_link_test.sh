@@ -65,7 +65,9 @@ check "B (monitor, station 2) sees the remote through the emulated link" \
 timeout 90 $umi send "$w/open.toml" --remote 127.0.0.1:$port --key "$w/k1" --station 1 $link \
   --seed 5 --handover 2 --log "$w/a.jsonl" --quiet &
 apid=$!
-waitfor "$w/b.out" "authority: granted by station 1"
+# B asks while A's opening runs (its status reports say so; the reliable notice of the grant
+# may come later, after a retransmission over the lossy link).
+waitfor "$w/b.out" "status running #2 authority=station 1"
 echo request >&4
 waitfor "$w/b.out" "authority request: authority_held"
 check "B's request while A holds authority: authority_held" "grep -q 'reply #200002 authority request: authority_held' '$w/b.out'"
