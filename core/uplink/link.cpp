@@ -170,7 +170,7 @@ DecodeStatus Link::onDatagram(const std::uint8_t* data, std::size_t len, double 
 }
 
 // An authentic frame of another epoch. The remote: owe the station a challenge. A station: a
-// kSession frame answering one of its packets of this session is the remote's new epoch.
+// kSession frame answering one of its packets of this session gives the remote's current epoch.
 DecodeStatus Link::onStale(const Message& m, double now) {
   if (self_ == kRemote) {
     challenge_due_ = true;

@@ -14,7 +14,7 @@
 // the remote's epoch and the rejected frame's packet number. A station's link starts with epoch
 // 0 and adopts the epoch of a kSession frame that answers one of its own packets sent since its
 // last adoption (a replayed challenge answers an older one): on the first adoption what it sent
-// goes out again under the new epoch (nobody accepted it), on a later one (the remote
+// goes out again under the adopted epoch (nobody accepted it), on a later one (the remote
 // restarted) its streams start again empty: what was unacknowledged is dropped, and the
 // caller (the station) decides what to send again (restarts()).
 // Link loss: alive() is false when no authenticated frame arrived for `link_timeout` seconds.
@@ -102,7 +102,7 @@ class Link {
   bool sendChallenge(double now, DatagramPort& port);
   /// The session epoch (a station: 0 before its first kSession).
   [[nodiscard]] std::uint64_t epoch() const { return epoch_; }
-  /// A station's side: how often it adopted a new epoch after having one (the remote restarted),
+  /// A station's side: how often it adopted a different epoch after having one (the remote restarted),
   /// and the reliable messages unacknowledged at those times (dropped, not sent again).
   [[nodiscard]] std::uint32_t restarts() const { return restarts_; }
   [[nodiscard]] std::uint32_t droppedAtRestart() const { return dropped_at_restart_; }
