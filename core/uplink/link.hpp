@@ -102,8 +102,8 @@ class Link {
   bool sendChallenge(double now, DatagramPort& port);
   /// The session epoch (a station: 0 before its first kSession).
   [[nodiscard]] std::uint64_t epoch() const { return epoch_; }
-  /// A station's side: how often it adopted a different epoch after having one (the remote restarted),
-  /// and the reliable messages unacknowledged at those times (dropped, not sent again).
+  /// A station's side: how often it adopted a different epoch after having one (the remote
+  /// restarted), and the reliable messages unacknowledged at those times (dropped, not sent again).
   [[nodiscard]] std::uint32_t restarts() const { return restarts_; }
   [[nodiscard]] std::uint32_t droppedAtRestart() const { return dropped_at_restart_; }
 
