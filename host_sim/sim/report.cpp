@@ -1,6 +1,8 @@
 #include "host_sim/sim/report.hpp"
 
+#include <charconv>
 #include <cmath>
+#include <cstring>
 
 #include "core/geometry/geometry.hpp"
 #include "drivers/devices/fault_names.hpp"
@@ -12,11 +14,50 @@ namespace {
 
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 
-void writePose(std::FILE* f, const Transform& t) {
-  const Vec3 p = t.translation() * 1000.0;
-  const Vec3 r = rotationVector(t.linear()) * kRadToDeg;
-  std::fprintf(f, ",%.4f,%.4f,%.4f,%.5f,%.5f,%.5f", p.x(), p.y(), p.z(), r.x(), r.y(), r.z());
-}
+// One log.csv row, formatted with std::to_chars into a buffer and written with one fwrite:
+// std::to_chars with a precision gives exactly printf's "%.Nf" (C++17 [charconv.to.chars]),
+// at a fraction of printf's cost per value.
+class RowText {
+ public:
+  explicit RowText(std::FILE* f) : f_(f) {}
+  ~RowText() { flush(); }
+  RowText(const RowText&) = delete;
+  RowText& operator=(const RowText&) = delete;
+
+  /// "%.<prec>f" of v, after a comma unless first.
+  void num(double v, int prec, bool first = false) {
+    // The longest "%.5f" of a double is 316 characters.
+    if (end() - p_ < 400) flush();
+    if (!first) *p_++ = ',';
+    p_ = std::to_chars(p_, end(), v, std::chars_format::fixed, prec).ptr;
+  }
+  void text(const char* s) {
+    const std::size_t n = std::strlen(s);
+    if (static_cast<std::size_t>(end() - p_) < n + 1) flush();
+    if (n >= sizeof b_) {
+      std::fputs(s, f_);
+      return;
+    }
+    std::memcpy(p_, s, n);
+    p_ += n;
+  }
+  void pose(const Transform& t) {
+    const Vec3 p = t.translation() * 1000.0;
+    const Vec3 r = rotationVector(t.linear()) * kRadToDeg;
+    for (int i = 0; i < 3; ++i) num(p(i), 4);
+    for (int i = 0; i < 3; ++i) num(r(i), 5);
+  }
+  void flush() {
+    if (p_ != b_) std::fwrite(b_, 1, static_cast<std::size_t>(p_ - b_), f_);
+    p_ = b_;
+  }
+
+ private:
+  char* end() { return b_ + sizeof b_; }
+  std::FILE* f_;
+  char b_[2048];
+  char* p_ = b_;
+};
 
 }  // namespace
 
@@ -129,27 +170,32 @@ void CsvLog::row(const CycleRow& r) {
     nom0_ = nom_cmd;
   }
   if (!f_) return;
-  std::fprintf(f_, "%.4f,%s", r.t, toString(out.segment));
-  writePose(f_, out.trTn);
-  writePose(f_, r.tn_meas);
-  writePose(f_, out.trDel);
+  RowText line(f_);
+  line.num(r.t, 4, true);
+  line.text(",");
+  line.text(toString(out.segment));
+  line.pose(out.trTn);
+  line.pose(r.tn_meas);
+  line.pose(out.trDel);
   const Vec6& w = out.contact_force;
-  std::fprintf(f_, ",%.4f,%.4f,%.4f,%.3f,%.3f,%.3f", w(0), w(1), w(2), w(3) * 1000.0, w(4) * 1000.0,
-               w(5) * 1000.0);
-  for (int i = 0; i < 6; ++i) std::fprintf(f_, ",%.5f", r.q(i) * kRadToDeg);
+  for (int i = 0; i < 3; ++i) line.num(w(i), 4);
+  for (int i = 3; i < 6; ++i) line.num(w(i) * 1000.0, 3);
+  for (int i = 0; i < 6; ++i) line.num(r.q(i) * kRadToDeg, 5);
   const Vec3 dp =
       force0_.linear().transpose() * (force_meas.translation() - force0_.translation()) * 1000.0;
   const Mat3 rn = nom0_.linear().transpose() * nom_cmd.linear();
   const Mat3 rf = nom0_.linear().transpose() * (r.tn_meas * tr_nom_).linear();
-  std::fprintf(f_, ",%.4f,%.4f,%.4f,%.4f,%.4f,%.4f", r.env, dp.x(), dp.y(), dp.z(),
-               std::atan2(rn(1, 0), rn(0, 0)) * kRadToDeg,
-               std::atan2(rf(1, 0), rf(0, 0)) * kRadToDeg);
+  line.num(r.env, 4);
+  for (int i = 0; i < 3; ++i) line.num(dp(i), 4);
+  line.num(std::atan2(rn(1, 0), rn(0, 0)) * kRadToDeg, 4);
+  line.num(std::atan2(rf(1, 0), rf(0, 0)) * kRadToDeg, 4);
   if (field_ && r.status) {
     const Vec3 v = r.status->field_vel * 1000.0;
-    std::fprintf(f_, ",%.4f,%.4f,%.4f,%.4f,%.4f", r.status->obstacle_distance * 1000.0, v.x(),
-                 v.y(), v.z(), v.norm());
+    line.num(r.status->obstacle_distance * 1000.0, 4);
+    for (int i = 0; i < 3; ++i) line.num(v(i), 4);
+    line.num(v.norm(), 4);
   }
-  std::fputc('\n', f_);
+  line.text("\n");
 }
 
 }  // namespace gcmsc::sim

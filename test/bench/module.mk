@@ -14,3 +14,8 @@ BENCH_BINS += $(BENCH_PLANT)
 BENCH_UPLINK := $(HOST)/bench/gcmsc_uplink_bench
 $(eval $(call host_program,$(BENCH_UPLINK),test/bench/uplink/uplink_bench.cpp,taskfile uplinkport,$(BENCH_LIBS)))
 BENCH_BINS += $(BENCH_UPLINK)
+# make bench-hostsim: host_sim's own instructions against mj_step's on door_open_auto, both paths,
+# under callgrind (test/bench/plant/hostsim_cost.sh; report in $(O)/bench-hostsim/report.txt).
+.PHONY: bench-hostsim
+bench-hostsim: deps-check $(SIM_BIN)
+	@nice -n 10 bash test/bench/plant/hostsim_cost.sh $(SIM_BIN) $(O)/bench-hostsim
