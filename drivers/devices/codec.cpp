@@ -10,33 +10,49 @@ using protocol::Message;
 using protocol::Signal;
 
 // Little-endian (Intel) signals: bit i of the raw value is bit start_bit + i of the payload.
-// Works a byte at a time (at most 9 pieces for 64 bits); the same bits as bit by bit.
+// The signal's bytes (at most 9 for 64 bits) are gathered into one word, shifted and masked once;
+// the same bits as bit by bit, and only the signal's own bytes are read or written.
+namespace {
+struct RawSpan {
+  std::uint32_t first;   ///< first payload byte
+  std::uint32_t off;     ///< bit offset in it
+  std::uint32_t nbytes;  ///< bytes touched, 1..9
+  std::uint64_t mask;    ///< bit_len low bits set
+};
+RawSpan spanOf(const Signal& s) {
+  const std::uint32_t off = s.start_bit % 8u;
+  const std::uint32_t len = s.bit_len;
+  return RawSpan{s.start_bit / 8u, off, (off + len + 7u) / 8u,
+                 len < 64u ? (std::uint64_t{1} << len) - 1u : ~std::uint64_t{0}};
+}
+}  // namespace
+
 std::uint64_t extractRaw(const std::uint8_t* data, const Signal& s) noexcept {
-  std::uint64_t raw = 0;
-  std::uint32_t i = 0;
-  while (i < s.bit_len) {
-    const std::uint32_t bit = s.start_bit + i;
-    const std::uint32_t off = bit % 8u;
-    const std::uint32_t n = (8u - off) < (s.bit_len - i) ? (8u - off) : (s.bit_len - i);
-    const std::uint32_t piece =
-        (static_cast<std::uint32_t>(data[bit / 8u]) >> off) & ((1u << n) - 1u);
-    raw |= std::uint64_t{piece} << i;
-    i += n;
-  }
-  return raw;
+  if (s.bit_len == 0) return 0;
+  const RawSpan r = spanOf(s);
+  const std::uint32_t nb = r.nbytes < 8u ? r.nbytes : 8u;
+  std::uint64_t w = 0;
+  for (std::uint32_t b = 0; b < nb; ++b) w |= std::uint64_t{data[r.first + b]} << (8u * b);
+  std::uint64_t raw = w >> r.off;
+  if (r.nbytes == 9u) raw |= std::uint64_t{data[r.first + 8u]} << (64u - r.off);  // off > 0
+  return raw & r.mask;
 }
 
 void insertRaw(std::uint8_t* data, const Signal& s, std::uint64_t raw) noexcept {
-  std::uint32_t i = 0;
-  while (i < s.bit_len) {
-    const std::uint32_t bit = s.start_bit + i;
-    const std::uint32_t off = bit % 8u;
-    const std::uint32_t n = (8u - off) < (s.bit_len - i) ? (8u - off) : (s.bit_len - i);
-    const std::uint32_t mask = ((1u << n) - 1u) << off;
-    const auto piece = static_cast<std::uint32_t>((raw >> i) & ((std::uint64_t{1} << n) - 1u))
-                       << off;
-    data[bit / 8u] = static_cast<std::uint8_t>((data[bit / 8u] & ~mask) | piece);
-    i += n;
+  if (s.bit_len == 0) return;
+  const RawSpan r = spanOf(s);
+  const std::uint32_t nb = r.nbytes < 8u ? r.nbytes : 8u;
+  const std::uint64_t m = r.mask << r.off;
+  const std::uint64_t v = (raw & r.mask) << r.off;
+  for (std::uint32_t b = 0; b < nb; ++b) {
+    const auto mb = static_cast<std::uint8_t>(m >> (8u * b));
+    const auto vb = static_cast<std::uint8_t>(v >> (8u * b));
+    data[r.first + b] = static_cast<std::uint8_t>((data[r.first + b] & ~mb) | vb);
+  }
+  if (r.nbytes == 9u) {  // off > 0: the bits above 64 - off
+    const auto mb = static_cast<std::uint8_t>(r.mask >> (64u - r.off));
+    const auto vb = static_cast<std::uint8_t>((raw & r.mask) >> (64u - r.off));
+    data[r.first + 8u] = static_cast<std::uint8_t>((data[r.first + 8u] & ~mb) | vb);
   }
 }
 
