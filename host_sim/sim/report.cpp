@@ -1,11 +1,11 @@
 #include "host_sim/sim/report.hpp"
 
-#include <charconv>
 #include <cmath>
 #include <cstring>
 
 #include "core/geometry/geometry.hpp"
 #include "drivers/devices/fault_names.hpp"
+#include "host_sim/sim/fixed_text.hpp"
 #include "host_sim/sim/runner.hpp"
 
 namespace gcmsc::sim {
@@ -14,9 +14,8 @@ namespace {
 
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 
-// One log.csv row, formatted with std::to_chars into a buffer and written with one fwrite:
-// std::to_chars with a precision gives exactly printf's "%.Nf" (C++17 [charconv.to.chars]),
-// at a fraction of printf's cost per value.
+// One log.csv row, formatted into a buffer (fixedText: exactly printf's "%.Nf", at a fraction of
+// its cost per value) and written with one fwrite.
 class RowText {
  public:
   explicit RowText(std::FILE* f) : f_(f) {}
@@ -29,7 +28,7 @@ class RowText {
     // The longest "%.5f" of a double is 316 characters.
     if (end() - p_ < 400) flush();
     if (!first) *p_++ = ',';
-    p_ = std::to_chars(p_, end(), v, std::chars_format::fixed, prec).ptr;
+    p_ = fixedText(p_, end(), v, prec);
   }
   void text(const char* s) {
     const std::size_t n = std::strlen(s);
