@@ -96,8 +96,10 @@ void CanRig::runTo(std::int64_t t_ns) noexcept {
     for (const SimPort* port : device_ports_) rx_pending = rx_pending || port->rxPending() > 0;
     SimPort& grip_port = buses_[p::kGripperBus].port(kGripperPort);
     rx_pending = rx_pending || grip_port.rxPending() > 0;
+    // The nodes' earliest heartbeat: stepping a node moves only its own heartbeat, and later.
+    const std::int64_t hb_due = devices_.heartbeatDueNs();
     if (!rx_pending) {
-      std::int64_t wake = devices_.heartbeatDueNs();
+      std::int64_t wake = hb_due;
       if (gripper_emu_.heartbeatDueNs() < wake) wake = gripper_emu_.heartbeatDueNs();
       for (const auto& b : buses_) {
         const std::int64_t t = b.nextEventNs();
@@ -121,8 +123,9 @@ void CanRig::runTo(std::int64_t t_ns) noexcept {
     } else {
       // Only the nodes with a frame waiting or a heartbeat due: the others' steps do nothing
       // (same order among those stepped as in DeviceEmulators::step).
+      const bool any_hb = hb_due <= now_;
       for (int i = 0; i < DeviceEmulators::kNodes; ++i) {
-        if (device_ports_[i]->rxPending() > 0 || devices_.heartbeatDueNs(i) <= now_)
+        if (device_ports_[i]->rxPending() > 0 || (any_hb && devices_.heartbeatDueNs(i) <= now_))
           devices_.stepNode(i, now_, plant_);
       }
       if (grip_port.rxPending() > 0 || gripper_emu_.heartbeatDueNs() <= now_)

@@ -12,6 +12,10 @@ namespace {
 constexpr int kTecBusOff = 256;
 constexpr std::uint32_t kErrorTailBits = 6 + 8 + 3;  // error flag, delimiter, intermission
 constexpr int kMaxEventsPerAdvance = 1000000;        // bounds advanceTo(); ~1 s of full bus
+// The index of the lowest set bit of m (m != 0): ports in index order, as arbitration scans them.
+int lowestPort(std::uint32_t m) {
+  return __builtin_ctz(m);
+}
 }  // namespace
 
 // ---------------------------------------------------------------- SimPort
@@ -38,6 +42,7 @@ can::SendStatus SimPort::send(const Frame& frame) noexcept {
     bus_->consume(*r);
   }
   tx_[tx_count_++] = TxEntry{frame, ready};
+  bus_->tx_ports_ |= 1u << index_;
   return can::SendStatus::kOk;
 }
 
@@ -121,6 +126,7 @@ bool SimBus::addFault(const FaultRule& r) noexcept {
       p.bus_off_ = true;
       p.tec_ = kTecBusOff;
       p.tx_count_ = 0;
+      tx_ports_ &= ~(1u << r.port);
       ++p.counters_.bus_off_events;
     }
     return true;
@@ -143,8 +149,8 @@ std::int64_t SimBus::nextEventNs() const noexcept {
     const FaultRule& r = rules_[i];
     if (r.kind == FaultKind::kBabble && !ports_[r.port].bus_off_) return idle_since_;
   }
-  for (const auto& p : ports_) {
-    if (p.bus_off_) continue;
+  for (std::uint32_t m = tx_ports_; m != 0; m &= m - 1) {
+    const SimPort& p = ports_[lowestPort(m)];
     for (int i = 0; i < p.tx_count_; ++i) {
       const std::int64_t r = p.tx_[i].ready_ns < idle_since_ ? idle_since_ : p.tx_[i].ready_ns;
       if (r < t) t = r;
@@ -191,8 +197,8 @@ bool SimBus::startNext(std::int64_t limit_ns) noexcept {
     const FaultRule& r = rules_[i];
     if (r.kind == FaultKind::kBabble && !ports_[r.port].bus_off_) babble = &r;
   }
-  for (const auto& p : ports_) {
-    if (p.bus_off_) continue;
+  for (std::uint32_t m = tx_ports_; m != 0; m &= m - 1) {
+    const SimPort& p = ports_[lowestPort(m)];
     for (int i = 0; i < p.tx_count_; ++i) {
       const std::int64_t t = p.tx_[i].ready_ns < idle_since_ ? idle_since_ : p.tx_[i].ready_ns;
       if (!any || t < t_arb) t_arb = t;
@@ -207,8 +213,8 @@ bool SimBus::startNext(std::int64_t limit_ns) noexcept {
   // Arbitration among the frames ready at t_arb: lowest identifier wins.
   int best_port = -1, best_slot = -1;
   std::uint32_t best_id = 0xFFFFFFFFu;
-  for (const auto& p : ports_) {
-    if (p.bus_off_) continue;
+  for (std::uint32_t m = tx_ports_; m != 0; m &= m - 1) {
+    const SimPort& p = ports_[lowestPort(m)];
     for (int i = 0; i < p.tx_count_; ++i) {
       if (p.tx_[i].ready_ns <= t_arb && p.tx_[i].frame.id < best_id) {
         best_id = p.tx_[i].frame.id;
@@ -266,6 +272,7 @@ void SimBus::finish() noexcept {
     if (sender.tec_ >= kTecBusOff) {
       sender.bus_off_ = true;
       sender.tx_count_ = 0;
+      tx_ports_ &= ~(1u << current_port_);
       ++sender.counters_.bus_off_events;
     }
     return;  // the frame stays queued: automatic retransmission
@@ -280,7 +287,7 @@ void SimBus::finish() noexcept {
   } else {
     // Remove the frame from the sender's queue, keeping the others in order.
     for (int i = current_slot_; i + 1 < sender.tx_count_; ++i) sender.tx_[i] = sender.tx_[i + 1];
-    --sender.tx_count_;
+    if (--sender.tx_count_ == 0) tx_ports_ &= ~(1u << current_port_);
     if (sender.tec_ > 0) --sender.tec_;
   }
   ++sender.counters_.tx_frames;

@@ -149,6 +149,9 @@ class SimBus {
   SimPort ports_[kSimMaxPorts];
   FaultRule rules_[kSimMaxFaultRules] = {};
   int n_rules_ = 0;  ///< slots of rules_ in use (0: the per-frame rule searches are skipped)
+  /// Bit i: port i has a frame queued (a port that is bus-off has none), so that arbitration and
+  /// nextEventNs() look only at those ports, in index order.
+  std::uint32_t tx_ports_ = 0;
   FrameSink* sink_ = nullptr;
   SimBusStats stats_;
   std::int64_t stats_start_ = 0;
