@@ -69,12 +69,18 @@ const Message& messageById(std::uint32_t id) {
   return *m;
 }
 
+void setHeader(Frame& f, const Message& m) {
+  f.id = m.id;
+  f.len = m.len;
+  f.flags = m.fd ? static_cast<std::uint8_t>(kFlagFd | kFlagBrs) : std::uint8_t{0};
+}
+
 // Writes every value of a message in one go: all ranges are checked before any byte changes.
 template <int N>
 EncodeStatus encodeAll(const Message& m, const double (&values)[N], Frame& f) {
   GCMSC_ASSERT(N == m.n_signals);
-  Frame tmp;
-  initFrame(tmp, m);
+  Frame tmp;  // zero
+  setHeader(tmp, m);
   for (int i = 0; i < N; ++i) {
     if (setPhysical(tmp.data, m.signals[i], values[i]) != EncodeStatus::kOk)
       return EncodeStatus::kOutOfRange;
@@ -171,9 +177,7 @@ EncodeStatus setPhysical(std::uint8_t* data, const Signal& s, double value) noex
 
 void initFrame(Frame& f, const Message& m) noexcept {
   f = Frame{};
-  f.id = m.id;
-  f.len = m.len;
-  f.flags = m.fd ? static_cast<std::uint8_t>(kFlagFd | kFlagBrs) : std::uint8_t{0};
+  setHeader(f, m);
 }
 
 DecodeStatus validate(const Frame& f, const Message& m) noexcept {

@@ -298,12 +298,27 @@ inline constexpr Message kMessages[] = {
 #undef GCMSC_CAN_SIGS
 inline constexpr std::size_t kMessageCount = sizeof(kMessages) / sizeof(kMessages[0]);
 
+/// kMessages' index of each standard identifier (kNoMessage: none), so that a frame's message is
+/// found in one look-up (every frame, on the card and in host_sim).
+inline constexpr std::uint8_t kNoMessage = 0xFF;
+struct MessageIndex {
+  std::uint8_t of[0x800];
+};
+[[nodiscard]] constexpr MessageIndex makeMessageIndex() noexcept {
+  static_assert(kMessageCount < kNoMessage, "message indices fit in a byte");
+  MessageIndex x{};
+  for (auto& v : x.of) v = kNoMessage;
+  for (std::size_t i = kMessageCount; i-- > 0;) {  // the first of equal ids wins, as a search
+    if (kMessages[i].id < 0x800u) x.of[kMessages[i].id] = static_cast<std::uint8_t>(i);
+  }
+  return x;
+}
+inline constexpr MessageIndex kMessageIndex = makeMessageIndex();
+
 /// The message with this id, or nullptr.
 [[nodiscard]] constexpr const Message* findMessage(std::uint32_t id) noexcept {
-  for (std::size_t i = 0; i < kMessageCount; ++i) {
-    if (kMessages[i].id == id) return &kMessages[i];
-  }
-  return nullptr;
+  if (id >= 0x800u || kMessageIndex.of[id] == kNoMessage) return nullptr;
+  return &kMessages[kMessageIndex.of[id]];
 }
 
 // ---- Bus layout: three CAN FD buses at 1 Mbit/s arbitration, 5 Mbit/s data (docs/can/protocol.md)

@@ -292,7 +292,7 @@ void SimBus::finish() noexcept {
   }
   ++sender.counters_.tx_frames;
   ++stats_.frames;
-  Frame f = current_;
+  Frame& f = current_;  // delivered as it is: the next frame on the wire replaces it
   f.timestamp_ns = current_end_;
   const std::int64_t lat = current_end_ - current_ready_;
   if (lat > stats_.worst_latency_ns[f.id]) stats_.worst_latency_ns[f.id] = lat;

@@ -168,6 +168,21 @@ TEST(Codec, DecoderGivenAnotherMessagesEntryRejectsIt) {
   EXPECT_EQ(decodeEncoder(f, sync, s), DecodeStatus::kWrongId);
 }
 
+// findMessage's index table gives what a search of kMessages gives, for every identifier.
+TEST(Protocol, FindMessageAgreesWithASearch) {
+  for (std::uint32_t id = 0; id < 0x900u; ++id) {
+    const p::Message* want = nullptr;
+    for (const p::Message& m : p::kMessages) {
+      if (m.id == id) {
+        want = &m;
+        break;
+      }
+    }
+    ASSERT_EQ(p::findMessage(id), want) << id;
+  }
+  EXPECT_EQ(p::findMessage(0xFFFFFFFFu), nullptr);
+}
+
 // extractRaw / insertRaw work a byte at a time: they must agree bit for bit with the plain
 // definition (bit i of the value is payload bit start_bit + i) for every placement and length.
 TEST(RawBits, ByteWiseAccessAgreesWithBitByBit) {
