@@ -11,7 +11,9 @@ using protocol::Signal;
 
 // Little-endian (Intel) signals: bit i of the raw value is bit start_bit + i of the payload.
 // The signal's bytes (at most 9 for 64 bits) are gathered into one word, shifted and masked once;
-// the same bits as bit by bit, and only the signal's own bytes are read or written.
+// the same bits as bit by bit. Where the 8 bytes from the signal's first byte lie inside the
+// kMaxFdLen-byte payload they are read (and written back, the others unchanged) as one word;
+// the byte-wise shifts below compile to a single load or store on a little-endian target.
 namespace {
 struct RawSpan {
   std::uint32_t first;   ///< first payload byte
@@ -25,14 +27,26 @@ RawSpan spanOf(const Signal& s) {
   return RawSpan{s.start_bit / 8u, off, (off + len + 7u) / 8u,
                  len < 64u ? (std::uint64_t{1} << len) - 1u : ~std::uint64_t{0}};
 }
+std::uint64_t load8(const std::uint8_t* d) {
+  return std::uint64_t{d[0]} | std::uint64_t{d[1]} << 8u | std::uint64_t{d[2]} << 16u |
+         std::uint64_t{d[3]} << 24u | std::uint64_t{d[4]} << 32u | std::uint64_t{d[5]} << 40u |
+         std::uint64_t{d[6]} << 48u | std::uint64_t{d[7]} << 56u;
+}
+void store8(std::uint8_t* d, std::uint64_t w) {
+  for (std::uint32_t b = 0; b < 8u; ++b) d[b] = static_cast<std::uint8_t>(w >> (8u * b));
+}
 }  // namespace
 
 std::uint64_t extractRaw(const std::uint8_t* data, const Signal& s) noexcept {
   if (s.bit_len == 0) return 0;
   const RawSpan r = spanOf(s);
-  const std::uint32_t nb = r.nbytes < 8u ? r.nbytes : 8u;
   std::uint64_t w = 0;
-  for (std::uint32_t b = 0; b < nb; ++b) w |= std::uint64_t{data[r.first + b]} << (8u * b);
+  if (r.first + 8u <= kMaxFdLen) {
+    w = load8(data + r.first);
+  } else {
+    const std::uint32_t nb = r.nbytes < 8u ? r.nbytes : 8u;
+    for (std::uint32_t b = 0; b < nb; ++b) w |= std::uint64_t{data[r.first + b]} << (8u * b);
+  }
   std::uint64_t raw = w >> r.off;
   if (r.nbytes == 9u) raw |= std::uint64_t{data[r.first + 8u]} << (64u - r.off);  // off > 0
   return raw & r.mask;
@@ -41,13 +55,17 @@ std::uint64_t extractRaw(const std::uint8_t* data, const Signal& s) noexcept {
 void insertRaw(std::uint8_t* data, const Signal& s, std::uint64_t raw) noexcept {
   if (s.bit_len == 0) return;
   const RawSpan r = spanOf(s);
-  const std::uint32_t nb = r.nbytes < 8u ? r.nbytes : 8u;
   const std::uint64_t m = r.mask << r.off;
   const std::uint64_t v = (raw & r.mask) << r.off;
-  for (std::uint32_t b = 0; b < nb; ++b) {
-    const auto mb = static_cast<std::uint8_t>(m >> (8u * b));
-    const auto vb = static_cast<std::uint8_t>(v >> (8u * b));
-    data[r.first + b] = static_cast<std::uint8_t>((data[r.first + b] & ~mb) | vb);
+  if (r.first + 8u <= kMaxFdLen) {
+    store8(data + r.first, (load8(data + r.first) & ~m) | v);
+  } else {
+    const std::uint32_t nb = r.nbytes < 8u ? r.nbytes : 8u;
+    for (std::uint32_t b = 0; b < nb; ++b) {
+      const auto mb = static_cast<std::uint8_t>(m >> (8u * b));
+      const auto vb = static_cast<std::uint8_t>(v >> (8u * b));
+      data[r.first + b] = static_cast<std::uint8_t>((data[r.first + b] & ~mb) | vb);
+    }
   }
   if (r.nbytes == 9u) {  // off > 0: the bits above 64 - off
     const auto mb = static_cast<std::uint8_t>(r.mask >> (64u - r.off));

@@ -21,7 +21,8 @@ enum class DecodeStatus : std::uint8_t {
 
 enum class EncodeStatus : std::uint8_t { kOk, kOutOfRange };
 
-// ---- Generic signal access (little endian, start bit = LSB)
+// ---- Generic signal access (little endian, start bit = LSB); data: a payload of kMaxFdLen
+// bytes (Frame::data)
 [[nodiscard]] std::uint64_t extractRaw(const std::uint8_t* data,
                                        const protocol::Signal& s) noexcept;
 void insertRaw(std::uint8_t* data, const protocol::Signal& s, std::uint64_t raw) noexcept;
