@@ -75,6 +75,7 @@ bool SimPort::setAcceptance(const std::uint32_t* ids, int n) noexcept {
   if (n < 0 || n > kSimMaxFilterIds || (n > 0 && ids == nullptr)) return false;
   for (int i = 0; i < n; ++i) filter_[i] = ids[i];
   n_filter_ = n;
+  if (bus_ != nullptr) bus_->updateAcceptance(index_);
   return true;
 }
 
@@ -97,10 +98,19 @@ SimBus::SimBus(int bus_index, can::timing::Bitrates rates, bool fd) noexcept
     ports_[i].bus_ = this;
     ports_[i].index_ = i;
   }
+  for (int i = 0; i < kSimMaxPorts; ++i) updateAcceptance(i);
   for (std::uint32_t n = 0; n <= can::kMaxFdLen; ++n) {
     frame_ns_[0][n] = can::timing::frameNs(n, false, false, rates_);
     frame_ns_[1][n] = can::timing::frameNs(n, true, false, rates_);
     frame_ns_[2][n] = can::timing::frameNs(n, true, true, rates_);
+  }
+}
+
+void SimBus::updateAcceptance(int port) noexcept {
+  const auto bit = static_cast<std::uint8_t>(1u << port);
+  for (std::uint32_t id = 0; id <= can::kMaxStdId; ++id) {
+    accept_[id] = ports_[port].accepts(id) ? static_cast<std::uint8_t>(accept_[id] | bit)
+                                           : static_cast<std::uint8_t>(accept_[id] & ~bit);
   }
 }
 
@@ -302,8 +312,10 @@ void SimBus::finish() noexcept {
     return;
   }
   if (sink_ != nullptr) sink_->onFrame(index_, f);
-  for (auto& p : ports_) {
-    if (p.index_ == current_port_ || p.bus_off_ || !p.accepts(f.id)) continue;
+  const std::uint32_t takers = accept_[f.id] & ~(1u << current_port_);
+  for (std::uint32_t m = takers; m != 0; m &= m - 1) {
+    SimPort& p = ports_[lowestPort(m)];
+    if (p.bus_off_) continue;
     if (p.rx_count_ >= kSimRxDepth) {
       ++p.counters_.rx_overflow;
       continue;

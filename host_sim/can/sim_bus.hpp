@@ -136,6 +136,7 @@ class SimBus {
   [[nodiscard]] FaultRule* matchRule(FaultKind k, const can::Frame& f, int port) noexcept;
   void consume(FaultRule& r) noexcept;
   [[nodiscard]] bool startNext(std::int64_t limit_ns) noexcept;
+  void updateAcceptance(int port) noexcept;
   void finish() noexcept;
 
   int index_;
@@ -152,6 +153,10 @@ class SimBus {
   /// Bit i: port i has a frame queued (a port that is bus-off has none), so that arbitration and
   /// nextEventNs() look only at those ports, in index order.
   std::uint32_t tx_ports_ = 0;
+  /// Bit i of accept_[id]: port i's acceptance filter takes id (SimPort::accepts), so that a
+  /// frame's delivery visits only the ports that queue it.
+  std::uint8_t accept_[can::kMaxStdId + 1] = {};
+  static_assert(kSimMaxPorts <= 8, "accept_ holds a bit per port");
   FrameSink* sink_ = nullptr;
   SimBusStats stats_;
   std::int64_t stats_start_ = 0;
