@@ -11,9 +11,11 @@ using protocol::Signal;
 
 // Little-endian (Intel) signals: bit i of the raw value is bit start_bit + i of the payload.
 // The signal's bytes (at most 9 for 64 bits) are gathered into one word, shifted and masked once;
-// the same bits as bit by bit. Where the 8 bytes from the signal's first byte lie inside the
-// kMaxFdLen-byte payload they are read (and written back, the others unchanged) as one word;
-// the byte-wise shifts below compile to a single load or store on a little-endian target.
+// the same bits as bit by bit. A signal within 4 bytes is read and written as one 32-bit word
+// (the Cortex-M7's width; the word's other bits written back unchanged); a longer one is read as
+// a 64-bit word where the 8 bytes from its first lie inside the kMaxFdLen-byte payload, and
+// written byte by byte. The byte-wise shifts below compile to single loads and stores on a
+// little-endian target.
 namespace {
 struct RawSpan {
   std::uint32_t first;   ///< first payload byte
@@ -32,14 +34,21 @@ std::uint64_t load8(const std::uint8_t* d) {
          std::uint64_t{d[3]} << 24u | std::uint64_t{d[4]} << 32u | std::uint64_t{d[5]} << 40u |
          std::uint64_t{d[6]} << 48u | std::uint64_t{d[7]} << 56u;
 }
-void store8(std::uint8_t* d, std::uint64_t w) {
-  for (std::uint32_t b = 0; b < 8u; ++b) d[b] = static_cast<std::uint8_t>(w >> (8u * b));
+std::uint32_t load4(const std::uint8_t* d) {
+  return std::uint32_t{d[0]} | std::uint32_t{d[1]} << 8u | std::uint32_t{d[2]} << 16u |
+         std::uint32_t{d[3]} << 24u;
+}
+void store4(std::uint8_t* d, std::uint32_t w) {
+  for (std::uint32_t b = 0; b < 4u; ++b) d[b] = static_cast<std::uint8_t>(w >> (8u * b));
 }
 }  // namespace
 
 std::uint64_t extractRaw(const std::uint8_t* data, const Signal& s) noexcept {
   if (s.bit_len == 0) return 0;
   const RawSpan r = spanOf(s);
+  if (r.nbytes <= 4u && r.first + 4u <= kMaxFdLen) {
+    return (load4(data + r.first) >> r.off) & static_cast<std::uint32_t>(r.mask);
+  }
   std::uint64_t w = 0;
   if (r.first + 8u <= kMaxFdLen) {
     w = load8(data + r.first);
@@ -57,8 +66,9 @@ void insertRaw(std::uint8_t* data, const Signal& s, std::uint64_t raw) noexcept 
   const RawSpan r = spanOf(s);
   const std::uint64_t m = r.mask << r.off;
   const std::uint64_t v = (raw & r.mask) << r.off;
-  if (r.first + 8u <= kMaxFdLen) {
-    store8(data + r.first, (load8(data + r.first) & ~m) | v);
+  if (r.nbytes <= 4u && r.first + 4u <= kMaxFdLen) {
+    const auto m4 = static_cast<std::uint32_t>(m);
+    store4(data + r.first, (load4(data + r.first) & ~m4) | static_cast<std::uint32_t>(v));
   } else {
     const std::uint32_t nb = r.nbytes < 8u ? r.nbytes : 8u;
     for (std::uint32_t b = 0; b < nb; ++b) {
