@@ -173,6 +173,7 @@ DecodeStatus Link::onDatagram(const std::uint8_t* data, std::size_t len, double 
 // kSession frame answering one of its packets of this session gives the remote's current epoch.
 DecodeStatus Link::onStale(const Message& m, double now) {
   if (self_ == kRemote) {
+    if (heard_ && m.header.packet > replay_.highest()) endPeerSession(m.header.packet);
     challenge_due_ = true;
     challenge_packet_ = m.header.packet;
     return DecodeStatus::kStaleEpoch;
@@ -194,23 +195,41 @@ void Link::adopt(std::uint64_t epoch, double now) {
   replay_ = ReplayWindow{};
   heard_ = true;
   last_rx_ = now;
-  // The remote's stream starts again at 1.
-  contiguous_ = 0;
-  released_ = 0;
-  for (RxSlot& r : rx_) r.used = false;
-  ack_pending_ = false;
   if (!restart) {
-    // Nothing was accepted under epoch 0: everything outstanding goes again at once.
+    // Nothing was accepted under epoch 0: the remote's stream starts at 1, and everything
+    // outstanding goes again at once.
+    contiguous_ = 0;
+    released_ = 0;
+    for (RxSlot& r : rx_) r.used = false;
+    ack_pending_ = false;
     for (TxSlot& t : tx_) t.last_tx = -1e300;
     return;
   }
   ++restarts_;
+  clearStreams();
+}
+
+// Both streams start again empty (seq 1 each way); what was unacknowledged is dropped.
+void Link::clearStreams() {
+  contiguous_ = 0;
+  released_ = 0;
+  for (RxSlot& r : rx_) r.used = false;
+  ack_pending_ = false;
   for (TxSlot& t : tx_) {
     if (t.used) ++dropped_at_restart_;
     t.used = false;
   }
   next_seq_ = 1;
   peer_acked_ = 0;
+}
+
+// The remote's side: the station runs again (packet: the new run's first frame). Its old session
+// ends here: nothing of it is delivered, acknowledged or accepted any more.
+void Link::endPeerSession(std::uint64_t packet) {
+  ++peer_restarts_;
+  clearStreams();
+  replay_.sealUpTo(packet);
+  heard_ = false;
 }
 
 bool Link::sendChallenge(double now, DatagramPort& port) {

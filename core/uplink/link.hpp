@@ -17,6 +17,13 @@
 // goes out again under the adopted epoch (nobody accepted it), on a later one (the remote
 // restarted) its streams start again empty: what was unacknowledged is dropped, and the
 // caller (the station) decides what to send again (restarts()).
+// A station restart (docs/uplink.md, "A station restarted"): the remote's link, in session
+// with a station, gets an authentic frame of another epoch whose packet number is above every
+// one it accepted from that station: only a new run of the station sends one (a station's
+// packet numbers only grow; a replay carries an old one). The link ends the old station session
+// at once: both streams start again empty, the replay window is sealed up to that packet, and
+// the link counts as not heard (alive() false) until the new session's first frame, so the
+// remote's link-loss rule stops what the old session supervised (peerRestarts()).
 // Link loss: alive() is false when no authenticated frame arrived for `link_timeout` seconds.
 // No heap, no clock: `now` [s] is a parameter of every call, from any monotonic time base.
 #pragma once
@@ -106,6 +113,8 @@ class Link {
   /// restarted), and the reliable messages unacknowledged at those times (dropped, not sent again).
   [[nodiscard]] std::uint32_t restarts() const { return restarts_; }
   [[nodiscard]] std::uint32_t droppedAtRestart() const { return dropped_at_restart_; }
+  /// The remote's side: how often the station restarted (a new station session began).
+  [[nodiscard]] std::uint32_t peerRestarts() const { return peer_restarts_; }
 
   [[nodiscard]] bool alive(double now) const;
   [[nodiscard]] bool everHeard() const { return heard_; }
@@ -145,6 +154,8 @@ class Link {
   [[nodiscard]] std::uint32_t sackBits() const;
   DecodeStatus onStale(const Message& m, double now);
   void adopt(std::uint64_t epoch, double now);
+  void clearStreams();
+  void endPeerSession(std::uint64_t packet);
 
   std::uint8_t self_;
   std::uint8_t peer_;
@@ -157,6 +168,7 @@ class Link {
   std::uint64_t challenge_packet_ = 0;  ///< ... answering this station packet
   std::uint32_t restarts_ = 0;
   std::uint32_t dropped_at_restart_ = 0;
+  std::uint32_t peer_restarts_ = 0;
   ReplayWindow replay_;
   // sender
   std::uint32_t next_seq_ = 1;

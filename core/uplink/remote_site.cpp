@@ -42,7 +42,9 @@ DecodeStatus RemoteSite::onDatagram(const std::uint8_t* data, std::size_t len, d
     return DecodeStatus::kUnknownSource;
   }
   bool unreliable = false;
+  const std::uint32_t restarts = linkOf(s).peerRestarts();
   const DecodeStatus st = linkOf(s).onDatagram(data, len, now, scratch_, unreliable);
+  if (linkOf(s).peerRestarts() != restarts) endStationSession(s);
   // Only an authenticated, fresh datagram changes what the next tick does: a long one makes it
   // skip its parameter-set job. A forged, replayed or stale one costs its verify in this call
   // and nothing more (its verify plus the worst tick stays within the card's budget).
@@ -52,6 +54,17 @@ DecodeStatus RemoteSite::onDatagram(const std::uint8_t* data, std::size_t len, d
   }
   // The commands wait in the link's receive window; tick() handles them in stream order.
   return st;
+}
+
+// The station restarted (Link::peerRestarts): what waited for its old session is dropped (the
+// new run's command ids may repeat the old ones, so none of it may reach it). Its link is not
+// alive, so the next tick's link-loss rule stops what the old session supervised.
+void RemoteSite::endStationSession(std::uint8_t s) {
+  ++counters_.station_restarts;
+  Outbox& ob = outbox_[s - 1];
+  ob.head = 0;
+  ob.count = 0;
+  status_due_[s - 1] = false;
 }
 
 std::size_t RemoteSite::pendingCommands() const {

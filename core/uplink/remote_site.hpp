@@ -14,7 +14,9 @@
 //    result) and the remote holds: later queue commands are refused (kHolding) until a start.
 //  * Link loss: no authenticated frame from the supervising station (the holder, else the
 //    station that commanded the running primitive) for LinkConfig::link_timeout ends the
-//    running primitive with kLinkLoss, flushes, holds, and frees the authority.
+//    running primitive with kLinkLoss, flushes, holds, and frees the authority. A station
+//    that restarts (its new run's first frame: Link::peerRestarts) ends its old session at
+//    once, the same way; the new run then takes the session back (authority, commands).
 // The same object runs in the board executive and in host_sim's remote mode; the caller steps
 // the primitive and calls tick() once per Cartesian cycle after it.
 //
@@ -117,6 +119,9 @@ struct RemoteCounters {
   std::uint32_t flushed = 0;
   std::uint32_t start_refused = 0;
   std::uint32_t link_loss_stops = 0;
+  /// New sessions of a station that was in session (it restarted: Link::peerRestarts); each
+  /// ended the old one as a link loss would.
+  std::uint32_t station_restarts = 0;
   std::uint32_t status_reports = 0;
   std::uint32_t gripper_started = 0;  ///< gripper commands started
   std::uint32_t gripper_results = 0;  ///< kGripperResult reports
@@ -237,6 +242,7 @@ class RemoteSite {
   /// Stop, abort, link loss: a running gripper command ends with kAborted now.
   void abortGripper();
   void flushAndHold();
+  void endStationSession(std::uint8_t s);
   [[nodiscard]] Link& linkOf(std::uint8_t station) { return links_[station - 1]; }
 
   RemoteConfig cfg_;

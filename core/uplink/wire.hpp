@@ -184,6 +184,12 @@ class ReplayWindow {
   [[nodiscard]] DecodeStatus check(std::uint64_t packet) const;
   /// Records packet as seen; call only after check() returned kOk and the MAC verified.
   void mark(std::uint64_t packet);
+  /// Rejects every packet number up to and including packet from now on (a peer restarted:
+  /// nothing sent before packet may be accepted any more).
+  void sealUpTo(std::uint64_t packet) {
+    highest_ = packet;
+    bits_ = ~std::uint64_t{0};
+  }
   [[nodiscard]] std::uint64_t highest() const { return highest_; }
 
  private:
