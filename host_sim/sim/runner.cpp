@@ -299,6 +299,15 @@ void SimRunner::abort(GcmscResult cause) {
   impl_->prim->abort(cause);
   impl_->res = impl_->prim->result();
 }
+void SimRunner::stopArm(GcmscResult cause) {
+  Impl& m = *impl_;
+  if (m.res == GcmscResult::kRunning && m.prim->running()) {
+    m.prim->abort(cause);
+    m.res = m.prim->result();
+    m.rr.stop_frame = m.frame;
+  }
+  if (m.exec->state() == board::ExecState::kRunning) (void)m.exec->requestStop();
+}
 bool SimRunner::tick() {
   impl_->step();
   return impl_->cycle;

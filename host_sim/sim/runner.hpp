@@ -175,6 +175,10 @@ class SimRunner {
   [[nodiscard]] JointVec<6> armJoints() const;
   /// Ends the running primitive with cause (Gcmsc::abort).
   void abort(GcmscResult cause);
+  /// Ends the running primitive with cause and stops the executive as the card's uplink host
+  /// does (board::BoardPrimitiveHost::abort): an orderly stop from the next frame, the servo
+  /// holding the measured joints, the torque ramped down, the amplifiers disabled, then idle.
+  void stopArm(GcmscResult cause);
   /// One servo period. True if it was a Cartesian cycle (the primitive stepped, or would
   /// have while none runs): the moment for a remote site's tick().
   bool tick();

@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # gcmsc-soak and gcmsc-faults in brief (the long runs are make soak and make faults): a two-round
 # soak of two tasks passes every check and a zero tolerance is caught; a 20-seed campaign that
-# holds seed 489 (a hand-controller EMCY on the autonomous door_close, which must carry on)
-# passes with its table; reruns are reproducible; bad options are refused. The binaries are in
+# holds seed 236 (a hand-controller EMCY on the autonomous card_slide, which must carry on) and
+# four of the uplink classes (a link dropout, a link lost for good, a station restart, a card
+# restart during the station's sequence) passes with its table; reruns are reproducible; bad
+# options are refused. The binaries are in
 # $GCMSC_BIN_DIR (default build/host/bin). Prints "N passed, N failed".
 set -u
 bin=${GCMSC_BIN_DIR:-build/host/bin}
@@ -33,18 +35,23 @@ check "zero tolerance: the noise of round 1 is caught" \
 
 check "faults --help" '"$faults" --help | grep -q -- "--plan"'
 check "faults bad option exits 2" '"$faults" --runs 0 >/dev/null 2>&1; [ $? = 2 ]'
-"$faults" --plan --seed 480 --runs 20 >"$tmp/plan1.txt"
-"$faults" --plan --seed 480 --runs 20 >"$tmp/plan2.txt"
+"$faults" --plan --seed 225 --runs 20 >"$tmp/plan1.txt"
+"$faults" --plan --seed 225 --runs 20 >"$tmp/plan2.txt"
 check "draws reproducible from the seed" 'cmp -s "$tmp/plan1.txt" "$tmp/plan2.txt" && [ $(wc -l <"$tmp/plan1.txt") = 20 ]'
-check "seed 489 draws a hand-controller EMCY on door_close" \
-  'grep -qP "^489\tsensor_emcy\thand controller\tdoor_close\t" "$tmp/plan1.txt"'
-"$faults" --seed 480 --runs 20 --jobs 2 --out "$tmp/faults" >"$tmp/faults.txt"
+check "seed 236 draws a hand-controller EMCY on card_slide" \
+  'grep -qP "^236\tsensor_emcy\thand controller\tcard_slide\t" "$tmp/plan1.txt"'
+for k in link_dropout link_loss_permanent station_restart card_restart_sequence; do
+  check "the window draws $k" 'grep -qP "^\d+\t$k\t" "$tmp/plan1.txt"'
+done
+"$faults" --seed 225 --runs 20 --jobs 2 --out "$tmp/faults" >"$tmp/faults.txt"
 rc=$?
-check "20-run campaign passes" '[ $rc = 0 ] && grep -q "faults: 20 runs (seeds 480..499), 0 failed" "$tmp/faults.txt"'
-check "seed 489 carried on" 'grep -qP "^489\t.*\t1\tcarried on" "$tmp/faults/runs.tsv"'
-check "summary table has every class" '[ $(grep -c "^| [a-z_]* | " "$tmp/faults/summary.md") = 18 ]'
-"$faults" --seed 489 --runs 1 --jobs 1 --out "$tmp/rerun" >/dev/null
-check "a rerun of one seed gives its line again" \
-  'diff <(grep -P "^489\t" "$tmp/faults/runs.tsv") <(grep -P "^489\t" "$tmp/rerun/runs.tsv")'
+check "20-run campaign passes" '[ $rc = 0 ] && grep -q "faults: 20 runs (seeds 225..244), 0 failed" "$tmp/faults.txt"'
+check "seed 236 carried on" 'grep -qP "^236\t.*\t1\tcarried on" "$tmp/faults/runs.tsv"'
+check "the station restart stopped with link_loss in 1 cycle" \
+  'grep -qP "^231\tstation_restart\t.*\tlink_loss\tlink_loss\tstop_requested\t1\t1\t1\t" "$tmp/faults/runs.tsv"'
+check "summary table has every class" '[ $(grep -c "^| [a-z_]* | " "$tmp/faults/summary.md") = 23 ]'
+"$faults" --seed 231 --runs 2 --jobs 1 --out "$tmp/rerun" >/dev/null
+check "a rerun of two seeds gives their lines again" \
+  'diff <(grep -P "^23[12]\t" "$tmp/faults/runs.tsv") <(grep -P "^23[12]\t" "$tmp/rerun/runs.tsv")'
 echo "$pass passed, $fail failed"
 [ "$fail" = 0 ]

@@ -31,6 +31,11 @@ const std::vector<FaultClass>& faultClasses() {
       {"deadline_overrun", I::kOverrun, D::kNone, "deadline_missed", "deadline_missed"},
       {"joint_nan", I::kJointNan, D::kEncoder, "sensor_fault", "task_fault"},
       {"card_restart", I::kCardRestart, D::kNone, "card_restart", "none"},
+      {"link_dropout", I::kLinkDropout, D::kNone, "-", "none", false, true},
+      {"link_loss_return", I::kLinkLossReturn, D::kNone, "link_loss", "stop_requested"},
+      {"link_loss_permanent", I::kLinkLossPermanent, D::kNone, "link_loss", "stop_requested"},
+      {"station_restart", I::kStationRestart, D::kNone, "link_loss", "stop_requested"},
+      {"card_restart_sequence", I::kCardRestartSequence, D::kNone, "card_restart", "none"},
   };
   return k;
 }
@@ -70,6 +75,7 @@ Draw drawRun(std::uint64_t seed, std::size_t n_tasks, const std::vector<std::siz
       break;
   }
   d.u = std::uniform_real_distribution<double>(0.0, 1.0)(rng);
+  d.v = std::uniform_real_distribution<double>(0.0, 1.0)(rng);
   return d;
 }
 

@@ -22,7 +22,20 @@ enum class Inject : std::uint8_t {
   kOverrun,         ///< one frame's task takes 1.5 ms of a 1 ms frame
   kJointNan,        ///< one decoded joint angle is not finite
   kCardRestart,     ///< the card restarts (SimRunner::restartCard)
+  // The uplink classes: the task's primitive is a station's sequence over the link.
+  kLinkDropout,         ///< the link drops every datagram for less than the link timeout
+  kLinkLossReturn,      ///< ... for longer than the link timeout, then comes back
+  kLinkLossPermanent,   ///< ... from then on
+  kStationRestart,      ///< the station's process dies; a new run starts a moment later
+  kCardRestartSequence  ///< the card and its remote site restart during the station's sequence
 };
+
+/// The classes run through a station and the card's RemoteSite (uplink_faults.cpp).
+constexpr bool isUplink(Inject i) {
+  return i == Inject::kLinkDropout || i == Inject::kLinkLossReturn ||
+         i == Inject::kLinkLossPermanent || i == Inject::kStationRestart ||
+         i == Inject::kCardRestartSequence;
+}
 
 /// Which device a fault hits.
 enum class Device : std::uint8_t { kNone, kEncoder, kAmplifier, kForce, kHand, kAnyNode, kBus };
@@ -36,6 +49,9 @@ struct FaultClass {
   /// A hand-controller fault: it concerns the task only while it teleoperates; otherwise the
   /// task must carry on to its standalone result.
   bool hand_only = false;
+  /// It never concerns the task: the task must carry on (a link dropout shorter than the link
+  /// timeout).
+  bool carry_on = false;
 };
 
 const std::vector<FaultClass>& faultClasses();
@@ -47,6 +63,7 @@ struct Draw {
   std::size_t klass = 0;  ///< index into faultClasses()
   int index = 0;          ///< joint 0-5, node index 0-13 (can_master.hpp), or bus 0-2
   double u = 0.0;         ///< where in the task the fault comes, 0..1
+  double v = 0.0;         ///< uplink classes: how long the outage or the station's restart, 0..1
 };
 
 /// The draw of seed: the class uniformly; a hand-controller class on a teleoperating task (teleop

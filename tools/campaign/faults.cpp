@@ -21,6 +21,7 @@
 #include "host_sim/can/can_rig.hpp"
 #include "tools/campaign/campaign.hpp"
 #include "tools/campaign/fault_plan.hpp"
+#include "tools/campaign/fault_run.hpp"
 
 using namespace gcmsc;
 using namespace gcmsc::campaign;
@@ -29,9 +30,7 @@ namespace {
 
 namespace p = can::protocol;
 
-constexpr int kHoldTicks = 80;        // after the stop: past the executive's 52-frame safe stop
 constexpr int kBusRestartTicks = 10;  // bus-off recovery: the port restarts this long after
-constexpr int kMaxStopCycles = 3;
 
 struct Options {
   std::uint64_t seed = 1;
@@ -110,12 +109,6 @@ int parse(int argc, char** argv, Options& o) {
   return -1;
 }
 
-/// A task's standalone run: its result and when the primitive ran (plant time).
-struct Standalone {
-  sim::RunResult r;
-  double t_start = 0.0;  ///< plant time of the primitive's start [s]
-};
-
 Standalone standalone(const NamedTask& t, const std::string& dir) {
   sim::RunOptions o;
   o.out_dir = dir;
@@ -130,17 +123,6 @@ Standalone standalone(const NamedTask& t, const std::string& dir) {
   s.r = sim.finish();
   return s;
 }
-
-/// One run's outcome (a line of runs.tsv).
-struct Outcome {
-  Draw d;
-  std::string task, klass, device, expected, result, stop_cause;
-  double t_inject = 0.0;
-  bool concerns = true;  ///< false: the task must carry on
-  int cycles = -1;       ///< servo cycles from the first cycle the fault can be known to the stop
-  bool ok = false;
-  std::string note;
-};
 
 /// Watches a node's heartbeats on the buses: the last one's time, and the first after arming.
 struct HeartbeatWatch final : hostsim::FrameSink {
@@ -361,7 +343,9 @@ void worker(int w, const Options& o, const std::vector<NamedTask>& tasks,
   std::ofstream f(o.out + "/w" + std::to_string(w) + ".tsv");
   for (int i = w; i < o.runs; i += o.jobs) {
     const Draw d = drawRun(o.seed + static_cast<std::uint64_t>(i), tasks.size(), teleop);
-    const Outcome x = runDraw(d, tasks[d.task], ref[d.task], dir, o.env_tol);
+    const Outcome x = isUplink(faultClasses()[d.klass].inject)
+                          ? runUplinkDraw(d, tasks[d.task], ref[d.task], dir, o.env_tol)
+                          : runDraw(d, tasks[d.task], ref[d.task], dir, o.env_tol);
     if (!x.ok) {
       std::error_code ec;
       const std::string keep = o.out + "/fail-" + std::to_string(d.seed);
