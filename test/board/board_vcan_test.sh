@@ -17,6 +17,15 @@
 #             prediction on the card's perfect plant, no deadline miss, and the command task
 #             (datagram + RemoteSite tick, kernel socket calls included) within its 300 us
 #             uplink budget in virtual time (1 ns = 1 instruction)
+#   restart   the card restarted mid-primitive: gcmsc-board --uplink killed (SIGKILL, as a power
+#             loss ends it) while gcmsc-uplink-station --cut's 5 s primitive runs, and booted
+#             again: the new card has a new session epoch, comes back idle with the amplifiers
+#             disabled and runs no Cartesian cycle nor primitive (its status to the station:
+#             idle, no command, q_cmd at the home posture it boots in); the
+#             station sees the restart, reports command 1 cut short and does not re-send it
+#             (exit 6)
+#   resend    the same with --resend-after-restart: the station re-sends command 1 to the new
+#             card, which runs it to its end (end_time; the card is quit in its safe stop)
 # qemu runs with -icount shift=0,sleep=off: guest time is virtual (1 instruction = 1 ns, idle
 # time skipped), so the 1 ms frames keep their deadlines whatever the host's load, and the run
 # takes seconds. These are virtual-time deadlines of an emulated CPU, not the card's timing.
@@ -77,7 +86,7 @@ fi
 ird=$work/initramfs
 rm -rf "$ird" && mkdir -p "$ird"/{bin,dev,proc,sys,tmp,mods}
 cp "$kdir/busybox" "$ird/bin/busybox"
-for a in sh mount insmod ip sleep cat echo poweroff kill; do ln -s busybox "$ird/bin/$a"; done
+for a in sh mount insmod ip sleep cat echo poweroff kill grep; do ln -s busybox "$ird/bin/$a"; done
 cp "$kdir"/mods/*.ko "$ird/mods/"
 cp "$board" "$ird/bin/gcmsc-board"
 cp "$emu" "$ird/bin/gcmsc-can-emu"
@@ -111,6 +120,30 @@ echo "station rc=$?"
 wait $board
 echo "board rc=$?"
 cat /tmp/board.out /tmp/station.out
+cut() {  # name, station options: the card killed under a running primitive, booted again
+  echo "== $1"
+  /bin/gcmsc-board --uplink 24000 --key1 /key1 --udp 24001 --prio 80 --cpu 0 > /tmp/b1.out 2>&1 &
+  b1=$!
+  sleep 1
+  /bin/gcmsc-uplink-station --cut $2 /key1 24000 24001 > /tmp/st.out 2>&1 &
+  st=$!
+  i=0
+  while ! grep -q 'command 1 running' /tmp/st.out 2>/dev/null && [ $i -lt 100 ]; do sleep 0.05; i=$((i + 1)); done
+  sleep 0.3
+  kill -9 $b1; wait $b1
+  echo "card killed rc=$?"
+  /bin/gcmsc-board --uplink 24000 --key1 /key1 --udp 24001 --prio 80 --cpu 0 > /tmp/b2.out 2>&1 &
+  b2=$!
+  wait $st
+  echo "station rc=$?"
+  wait $b2
+  echo "board rc=$?"
+  echo "-- first card"; cat /tmp/b1.out
+  echo "-- restarted card"; cat /tmp/b2.out
+  echo "-- station"; cat /tmp/st.out
+}
+cut restart ""
+cut resend --resend-after-restart
 echo "GCMSC-GUEST-DONE"
 poweroff -f
 INIT
@@ -200,5 +233,48 @@ cmax=$(awk '{print $6}' <<<"$cmd")
 echo "uplink: $cmd"
 [ -n "$cmax" ] && [ "$cmax" -le 300000 ] && ok "uplink: command task at most $cmax ns virtual (budget 300 us)" \
   || bad "uplink: command task max ${cmax:-?} ns > 300 us"
+# ---- restart, resend
+for run in restart resend; do
+  r=$(section $run)
+  b1=$(sed -n '/^-- first card/,/^-- restarted card/p' <<<"$r")
+  b2=$(sed -n '/^-- restarted card/,/^-- station/p' <<<"$r")
+  e1=$(grep -oE 'session epoch [0-9a-f]+' <<<"$b1" | awk '{print $3}')
+  e2=$(grep -oE 'session epoch [0-9a-f]+' <<<"$b2" | awk '{print $3}')
+  [ -n "$e1" ] && [ -n "$e2" ] && [ "$e1" != "$e2" ] && grep -q '^station: command 1 running' <<<"$r" \
+    && ok "$run: the card killed while command 1 ran, booted again with a new epoch ($e1 -> $e2)" \
+    || bad "$run: epochs '${e1:-?}' '${e2:-?}', $(grep '^station' <<<"$r" | head -2 | tr '\n' ';')"
+  grep -q '^station: remote restarted: command 1 was cut short' <<<"$r" \
+    && ok "$run: the station reports command 1 cut short by the restart" \
+    || bad "$run: no cut-short report: $(grep '^station' <<<"$r" | tr '\n' ';')"
+  final=$(grep '^state=' <<<"$b2" | tail -1)
+  if [ $run = restart ]; then
+    if grep -q '^station rc=6' <<<"$r" && grep -q '^station: command 1 not re-sent' <<<"$r" &&
+       ! grep -q 're-sent after the restart' <<<"$r"; then
+      ok "restart: the station does not re-send without --resend-after-restart (exit 6)"
+    else
+      bad "restart: $(grep '^station' <<<"$r" | tr '\n' ';')"
+    fi
+    st=$(grep '^station: card after the restart' <<<"$r")
+    # (primitive= is the boot's warm-up of the command path on a throwaway remote site: step=0
+    # and "0 primitives run" say that nothing ran on the arm.)
+    if [ "$(field "$final" state)" = idle ] && [ "$(field "$final" amps)" = 0 ] &&
+       [ "$(field "$final" step)" = 0 ] &&
+       grep -q 'uplink: 0 commands .* 0 primitives run' <<<"$b2" &&
+       grep -qE 'state idle, command 0, q_cmd 0\.000000 rad from home' <<<"$st"; then
+      ok "restart: the card came back idle, amplifiers disabled, no primitive run, no motion ($st)"
+    else
+      bad "restart: restarted card: $final; $(grep '^uplink: [0-9]' <<<"$b2"); ${st:-no status at the station}"
+    fi
+  else
+    if grep -q '^station rc=0' <<<"$r" && grep -q 'command 1 re-sent after the restart' <<<"$r" &&
+       grep -q '^station: command 1 result end_time .*(after the restart)' <<<"$r" &&
+       grep -q 'uplink: 2 commands .* 1 primitives run, 1 results' <<<"$b2" &&
+       [ "$(field "$final" amps)" = 0 ] && [ "$(field "$final" primitive)" = end_time ]; then
+      ok "resend: with --resend-after-restart the restarted card runs command 1 to end_time"
+    else
+      bad "resend: $(grep '^station' <<<"$r" | tr '\n' ';') $(grep '^uplink: [0-9]' <<<"$b2")"
+    fi
+  fi
+done
 echo "$pass passed, $fail failed"
 [ "$fail" = 0 ]

@@ -5,6 +5,7 @@
 // frames whatever the host's load; gcmsc-umi is a host program and cannot run there).
 //
 //   gcmsc-uplink-station KEYFILE PORT [BOARD_UDP_PORT]
+//   gcmsc-uplink-station --cut [--resend-after-restart] KEYFILE PORT BOARD_UDP_PORT
 //
 // Takes control authority, sends a start and a queued command (the firmware's all-sources set
 // without teleoperation, shortened; then the same with the trajectory's destination moved), waits
@@ -13,6 +14,17 @@
 // zero valid wrench, still hand controller) from the kinematic plant's home posture, one after
 // the other (board/linux/uplink_tasks.cpp uplinkCartesian). Sends "quit" to BOARD_UDP_PORT at the
 // end. Exit 0 when every result equals its prediction, 1 otherwise, 2 on errors.
+//
+// --cut: the card restart (board_vcan_test.sh's restart runs; docs/uplink.md, "Sessions"). Takes
+// authority and starts one long primitive (5 s end time); prints "station: command 1 running" at
+// the first status report that shows it running (the test then kills the card and boots it
+// again). When the link sees the remote's new session epoch (Link::restarts) before the
+// command's result, it prints "station: remote restarted: command 1 was cut short" and, as
+// gcmsc-umi send does, sends nothing again: it prints the first status report of the restarted
+// card (state, running command, commanded joints' distance from the kinematic plant's home
+// posture), sends "quit" and ends with 6. With --resend-after-restart it asks for authority again
+// and re-sends command 1, waits for its result and ends with 0. 1: no restart or no result
+// within 60 s.
 #include <time.h>
 
 #include <cstdio>
@@ -80,11 +92,114 @@ void predict(Outcome out[kCommands]) {
   }
 }
 
+PrimitiveCommand longCommand() {
+  PrimitiveCommand c = command(0);
+  c.params.monitor.endTime = 5.0;
+  return c;
+}
+
+void sendQuit(UdpSocket& sock, int port) {
+  const std::uint8_t quit[] = {'q', 'u', 'i', 't'};
+  (void)sock.sendTo(loopbackAddress(static_cast<std::uint16_t>(port)), quit, sizeof quit);
+}
+
+/// --cut: a long primitive, the card restarted under it, what the station does then.
+int cutShort(Station& st, UdpSocket& sock, UdpStationPort& port, int board_port, bool resend) {
+  const double t0 = nowS();
+  double t = 0.0;
+  (void)st.sendSimple(MsgType::kAuthorityRequest, SimpleCommand{100, 0}, t, port);
+  bool started = false, running = false, cut = false, resent = false, result = false;
+  double cut_at = 0.0;
+  int rc = 1;
+  static std::uint8_t buf[kMaxFrame + 64];
+  static Message m;
+  sockaddr_in from{};
+  while (t < 60.0 && rc == 1) {
+    long n = sock.receive(buf, sizeof buf, from, 0.01);
+    t = nowS() - t0;
+    for (; n >= 0; n = sock.receive(buf, sizeof buf, from, 0.0)) {
+      bool got_status = false;
+      (void)st.onDatagram(buf, static_cast<std::size_t>(n), t, m, got_status);
+      StatusReport s;
+      if (got_status && decode(m, s)) {
+        if (!cut && !running && s.state == RemoteState::kRunning && s.command_id == 1) {
+          running = true;
+          std::printf("station: command 1 running\n");
+        } else if (cut && !resend) {
+          const double d = (s.status.q_cmd - puma560::homeQ()).cwiseAbs().maxCoeff();
+          std::printf(
+              "station: card after the restart: state %s, command %u, q_cmd %.6f rad "
+              "from home\n",
+              toString(s.state), s.command_id, d);
+          rc = 6;
+        }
+      }
+      while (st.popDelivered(m)) {
+        CommandReply r;
+        ResultReport res;
+        if (m.header.type == MsgType::kCommandReply && decode(m, r) &&
+            r.code == ReplyCode::kAuthorityGranted && (!started || (cut && !resent))) {
+          (void)st.sendPrimitive(MsgType::kStart, longCommand(), t, port);
+          if (cut) {
+            resent = true;
+            std::printf("station: command 1 re-sent after the restart\n");
+          }
+          started = true;
+        } else if (m.header.type == MsgType::kResult && decode(m, res) && res.command_id == 1) {
+          std::printf("station: command 1 result %s after %u cycles%s\n", toString(res.result),
+                      res.status.cycle, cut ? " (after the restart)" : "");
+          result = true;
+          if (cut) rc = 0;
+        }
+      }
+    }
+    if (!cut && st.link().restarts() > 0) {
+      cut = true;
+      cut_at = t;
+      if (result) {
+        std::printf("station: remote restarted after command 1 ended\n");
+      } else {
+        std::printf(
+            "station: remote restarted: command 1 was cut short (%u unacknowledged "
+            "dropped)\n",
+            st.link().droppedAtRestart());
+        if (resend) {
+          (void)st.sendSimple(MsgType::kAuthorityRequest, SimpleCommand{101, 0}, t, port);
+        } else {
+          std::printf("station: command 1 not re-sent (--resend-after-restart not given)\n");
+        }
+      }
+    }
+    if (cut && !resend && t > cut_at + 5.0) break;  // no status report from the card
+    st.poll(t, port);
+  }
+  sendQuit(sock, board_port);
+  std::printf("station: %s after %.2f s\n", rc == 1 ? "FAILED" : "done", t);
+  return rc;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 3) {
-    std::fprintf(stderr, "usage: gcmsc-uplink-station KEYFILE PORT [BOARD_UDP_PORT]\n");
+  setvbuf(stdout, nullptr, _IOLBF, 0);  // the test reads the lines as they come
+  bool cut = false, resend = false;
+  while (argc > 1 && std::strncmp(argv[1], "--", 2) == 0) {
+    if (std::strcmp(argv[1], "--cut") == 0) {
+      cut = true;
+    } else if (std::strcmp(argv[1], "--resend-after-restart") == 0) {
+      resend = true;
+    } else {
+      std::fprintf(stderr, "gcmsc-uplink-station: unknown option %s\n", argv[1]);
+      return 2;
+    }
+    ++argv;
+    --argc;
+  }
+  if (argc < 3 || (cut && argc < 4)) {
+    std::fprintf(stderr,
+                 "usage: gcmsc-uplink-station KEYFILE PORT [BOARD_UDP_PORT]\n"
+                 "       gcmsc-uplink-station --cut [--resend-after-restart] KEYFILE PORT "
+                 "BOARD_UDP_PORT\n");
     return 2;
   }
   static SodiumMac mac;
@@ -103,13 +218,14 @@ int main(int argc, char** argv) {
     return 2;
   }
   UdpStationPort port(sock, remote);
-  Outcome predicted[kCommands], got[kCommands];
-  predict(predicted);
   timespec rt{};
   clock_gettime(CLOCK_REALTIME, &rt);
   static Station st(kStation1, mac, LinkConfig{},
                     static_cast<std::uint64_t>(rt.tv_sec) * 1000000u +
                         static_cast<std::uint64_t>(rt.tv_nsec / 1000));
+  if (cut) return cutShort(st, sock, port, std::atoi(argv[3]), resend);
+  Outcome predicted[kCommands], got[kCommands];
+  predict(predicted);
   const double t0 = nowS();
   double t = 0.0;
   (void)st.sendSimple(MsgType::kAuthorityRequest, SimpleCommand{100, 0}, t, port);
@@ -144,11 +260,7 @@ int main(int argc, char** argv) {
     }
     st.poll(t, port);
   }
-  if (argc > 3) {
-    const std::uint8_t quit[] = {'q', 'u', 'i', 't'};
-    (void)sock.sendTo(loopbackAddress(static_cast<std::uint16_t>(std::atoi(argv[3]))), quit,
-                      sizeof quit);
-  }
+  if (argc > 3) sendQuit(sock, std::atoi(argv[3]));
   bool same = results == kCommands;
   for (int k = 0; k < kCommands; ++k) {
     std::printf("station: command %d: card %s (%u cycles), predicted %s (%u cycles)\n", k + 1,
