@@ -274,6 +274,17 @@ Outcome runUplinkDraw(const Draw& d, const NamedTask& t, const Standalone& s,
   int inject_tick = -1, known_tick = -1, stop_tick = -1;
   double back_at = 1e300;
   bool amps_off_after_restart = true;
+  // The end of an outage: the link back, or the station's new run up.
+  const auto comeBack = [&] {
+    if (run.net().now < back_at) return;
+    back_at = 1e300;
+    if (c.inject == Inject::kStationRestart) {
+      run.restartStation();
+      run.station_up = true;
+    } else {
+      run.net().cut = false;
+    }
+  };
   while (sim.running()) {
     if (inject_tick < 0 && sim.status().time >= tm.at) {
       inject_tick = run.tick() + 1;
@@ -302,15 +313,7 @@ Outcome runUplinkDraw(const Draw& d, const NamedTask& t, const Standalone& s,
       if (c.inject == Inject::kCardRestartSequence) break;
     }
     run.cycle();
-    if (run.net().now >= back_at) {
-      back_at = 1e300;
-      if (c.inject == Inject::kStationRestart) {
-        run.restartStation();
-        run.station_up = true;
-      } else {
-        run.net().cut = false;
-      }
-    }
+    comeBack();
     if (known_tick < 0 && inject_tick >= 0 && c.inject != Inject::kStationRestart &&
         !run.remote().link(kStation1).alive(run.net().now))
       known_tick = run.tick();
@@ -325,15 +328,7 @@ Outcome runUplinkDraw(const Draw& d, const NamedTask& t, const Standalone& s,
   bool moved = false, ran = false;
   const double hold_end = run.net().now + kAfterStop;
   for (int k = 0; !sim.faulted(); ++k) {
-    if (run.net().now >= back_at) {
-      back_at = 1e300;
-      if (c.inject == Inject::kStationRestart) {
-        run.restartStation();
-        run.station_up = true;
-      } else {
-        run.net().cut = false;
-      }
-    }
+    comeBack();
     const bool station_done = [&] {
       switch (c.inject) {
         case Inject::kLinkDropout:
