@@ -64,6 +64,14 @@ class CanArm {
   /// Sends the RPDOs: with `enable` the CiA 402 enable sequence (from each statusword) and the
   /// torques (clamped to +-kTorqueLimitNm); without it Shutdown and zero torque.
   void command(const JointVec<6>& tau, bool enable) noexcept;
+  /// The card's first frames at boot, before its first SYNC: every amplifier commanded disabled
+  /// with zero torque. An amplifier left enabled by a card that died (power loss, reset) holds
+  /// its last torque command; this takes effect before the SYNC that would apply it again. The
+  /// frames carry SYNC counter 240, the cycle before SYNC 1 (the first beginCycle sends 1).
+  void disableAmplifiers() noexcept {
+    master_.observeSync(can::protocol::kSyncCounterOverflow);
+    command(JointVec<6>::Zero(), false);
+  }
   /// True when all six amplifiers report Operation enabled.
   [[nodiscard]] bool allEnabled() const noexcept;
   /// True when no amplifier reports a fault and every one is disabled (safe-start check).

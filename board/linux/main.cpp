@@ -44,7 +44,9 @@ bool openCan(App& a) {
   if (a.opt.can == nullptr) return true;
   const char* const names[can::protocol::kBusCount] = {a.opt.can_if[0], a.opt.can_if[1],
                                                        a.opt.can_if[2]};
-  return a.can.open(names);
+  if (!a.can.open(names)) return false;
+  a.can.disableAmplifiers();  // before the first SYNC: nothing a dead card left enabled runs on
+  return true;
 }
 
 void runFrames(App& a, std::uint32_t frame_ns) {

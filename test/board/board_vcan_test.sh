@@ -24,7 +24,12 @@
 #             idle, no command, q_cmd at the home posture it boots in); the
 #             station sees the restart, reports command 1 cut short and does not re-send it
 #             (exit 6)
-#   resend    the same with --resend-after-restart: the station re-sends command 1 to the new
+#   canrestart  gcmsc-board --can killed (SIGKILL) 0.5 s into its guarded move with the
+#             emulated devices running, booted again (no --autostart) for 600 frames: the new card
+#             comes back idle with the amplifiers disabled (never enabled over CAN, no Cartesian
+#             step), and the emulated plant saw no SYNC with its amplifiers enabled from the
+#             moment of the kill (SIGUSR1 mark) to the end: its joints did not move
+#   resend    the same as restart with --resend-after-restart: the station re-sends command 1 to the new
 #             card, which runs it to its end (end_time; the card is quit in its safe stop)
 # qemu runs with -icount shift=0,sleep=off: guest time is virtual (1 instruction = 1 ns, idle
 # time skipped), so the 1 ms frames keep their deadlines whatever the host's load, and the run
@@ -144,6 +149,22 @@ cut() {  # name, station options: the card killed under a running primitive, boo
 }
 cut restart ""
 cut resend --resend-after-restart
+echo "== canrestart"
+/bin/gcmsc-can-emu vcan0,vcan1,vcan2 60 --prio 70 > /tmp/emu.out 2>&1 &
+emu=$!
+sleep 1
+/bin/gcmsc-board --can vcan0,vcan1,vcan2 --autostart --frames 900 --prio 80 --cpu 0 > /tmp/b1.out 2>&1 &
+b1=$!
+sleep 0.5
+kill -9 $b1; wait $b1
+echo "card killed rc=$?"
+kill -USR1 $emu
+sleep 0.1
+/bin/gcmsc-board --can vcan0,vcan1,vcan2 --frames 600 --prio 80 --cpu 0 > /tmp/b2.out 2>&1
+echo "board rc=$?"
+kill $emu; wait $emu
+echo "-- restarted card"; cat /tmp/b2.out
+echo "-- emulator"; cat /tmp/emu.out
 echo "GCMSC-GUEST-DONE"
 poweroff -f
 INIT
@@ -276,5 +297,22 @@ for run in restart resend; do
     fi
   fi
 done
+# ---- canrestart
+r=$(section canrestart)
+b2=$(sed -n '/^-- restarted card/,/^-- emulator/p' <<<"$r")
+final=$(grep '^state=' <<<"$b2" | tail -1)
+mark=$(grep '^emu: mark' <<<"$r")
+endl=$(grep '^emu: syncs=' <<<"$r" | tail -1)
+me=$(field "$mark" enabled_syncs); ee=$(field "$endl" enabled_syncs)
+mq=$(field "$mark" q); eq=$(field "$endl" q_final)
+[ "${me:-0}" -ge 50 ] && [ "${me:-0}" -le 600 ] && ok "canrestart: killed mid-move ($me SYNCs under torque before)" \
+  || bad "canrestart: not killed mid-move: ${mark:-no mark}"
+if [ "$(field "$final" state)" = idle ] && [ "$(field "$final" amps)" = 0 ] &&
+   [ "$(field "$final" can_enabled_cycles)" = 0 ] && [ "$(field "$final" step)" = 0 ] &&
+   [ "${ee:-x}" = "${me:-y}" ] && [ -n "$mq" ] && [ "$mq" = "$eq" ]; then
+  ok "canrestart: the card came back idle, amplifiers disabled; no SYNC under torque after the kill, joints unchanged"
+else
+  bad "canrestart: restarted card: $final; mark: ${mark:-none}; end: ${endl:-none}"
+fi
 echo "$pass passed, $fail failed"
 [ "$fail" = 0 ]

@@ -20,7 +20,10 @@
 // displacement at the end. --amp-fault-at N: amplifier 2 enters its fault state with an EMCY
 // (0x2310, continuous over-current) at the N-th SYNC the devices answered, to show that the
 // board stops the arm on a driver fault through the real kernel's CAN stack. --prio P: SCHED_FIFO
-// P (below the board's, so the emulator answers as soon as the board's task sleeps).
+// P (below the board's, so the emulator answers as soon as the board's task sleeps). SIGUSR1
+// prints an "emu: mark ..." line with the counters and joints at that moment (the card restart
+// run compares them with the end's: no SYNC with the amplifiers enabled after the mark, so the
+// plant never moved under torque again).
 #include <sched.h>
 #include <signal.h>
 #include <time.h>
@@ -49,8 +52,12 @@ using namespace gcmsc;
 namespace p = gcmsc::can::protocol;
 
 volatile sig_atomic_t g_stop = 0;
+volatile sig_atomic_t g_mark = 0;
 void onSignal(int) {
   g_stop = 1;
+}
+void onMark(int) {
+  g_mark = 1;
 }
 
 double wallS() {
@@ -158,6 +165,7 @@ int main(int argc, char** argv) {
   }
   signal(SIGTERM, onSignal);
   signal(SIGINT, onSignal);
+  signal(SIGUSR1, onMark);
   for (int j = 0; j < 6; ++j) {
     const std::uint32_t enc_ids[] = {p::kSyncId};
     const std::uint32_t amp_ids[] = {p::kSyncId, p::amplifierRpdoId(j)};
@@ -199,6 +207,14 @@ int main(int argc, char** argv) {
   double max_tau = 0.0;
   const double t_end = wallS() + limit_s;
   while (g_stop == 0 && wallS() < t_end) {
+    if (g_mark != 0) {
+      g_mark = 0;
+      std::printf(
+          "emu: mark syncs=%u enabled_syncs=%u braked_syncs=%u q=%.5f,%.5f,%.5f,%.5f,%.5f,%.5f\n",
+          integrated, enabled_syncs, braked_syncs, plant.q(0), plant.q(1), plant.q(2), plant.q(3),
+          plant.q(4), plant.q(5));
+      std::fflush(stdout);
+    }
     hostsim::CanPlantState ps;
     double w[6];
     plant.sensorWrench(w);
