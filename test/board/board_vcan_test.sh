@@ -18,7 +18,7 @@
 #             (datagram + RemoteSite tick, kernel socket calls included) within its 300 us
 #             uplink budget in virtual time (1 ns = 1 instruction)
 #   restart   the card restarted mid-primitive: gcmsc-board --uplink killed (SIGKILL, as a power
-#             loss ends it) while gcmsc-uplink-station --cut's 5 s primitive runs, and booted
+#             loss ends it) while gcmsc-uplink-station --cut's 2 s primitive runs, and booted
 #             again: the new card has a new session epoch, comes back idle with the amplifiers
 #             disabled and runs no Cartesian cycle nor primitive (its status to the station:
 #             idle, no command, q_cmd at the home posture it boots in); the

@@ -16,7 +16,7 @@
 // end. Exit 0 when every result equals its prediction, 1 otherwise, 2 on errors.
 //
 // --cut: the card restart (board_vcan_test.sh's restart runs; docs/uplink.md, "Sessions"). Takes
-// authority and starts one long primitive (5 s end time); prints "station: command 1 running" at
+// authority and starts one long primitive (2 s end time); prints "station: command 1 running" at
 // the first status report that shows it running (the test then kills the card and boots it
 // again). When the link sees the remote's new session epoch (Link::restarts) before the
 // command's result, it prints "station: remote restarted: command 1 was cut short" and, as
@@ -94,7 +94,7 @@ void predict(Outcome out[kCommands]) {
 
 PrimitiveCommand longCommand() {
   PrimitiveCommand c = command(0);
-  c.params.monitor.endTime = 5.0;
+  c.params.monitor.endTime = 2.0;
   return c;
 }
 
