@@ -1,9 +1,12 @@
 #include "tools/campaign/fault_plan.hpp"
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <random>
 
 #include "drivers/devices/can_master.hpp"
+#include "tools/campaign/fault_run.hpp"
 
 namespace gcmsc::campaign {
 
@@ -99,6 +102,23 @@ std::string deviceName(const FaultClass& c, int index) {
       break;
   }
   return "-";
+}
+
+void judgeEnd(const FaultClass& c, const sim::RunResult& r, const Standalone& s, int known_tick,
+              int stop_tick, double env_tol, Outcome& out, std::vector<std::string>& why) {
+  if (out.concerns) {
+    out.cycles = known_tick < 0 ? -1 : stop_tick - known_tick + 1;
+    if (r.result != c.result) why.push_back("result " + r.result);
+    if (r.stop_cause != c.stop_cause) why.push_back("stop cause " + r.stop_cause);
+    if (out.cycles < 1 || out.cycles > kMaxStopCycles)
+      why.push_back("stopped " + std::to_string(out.cycles) + " cycles after it was known");
+    return;
+  }
+  if (r.result != s.r.result) why.push_back("did not carry on: result " + r.result);
+  const double range = std::max(5.0, std::fabs(s.r.env_max - s.r.env_min));
+  if (std::fabs(r.env_final - s.r.env_final) > env_tol * range)
+    why.push_back("env_final " + std::to_string(r.env_final) + ", standalone " +
+                  std::to_string(s.r.env_final));
 }
 
 }  // namespace gcmsc::campaign

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "host_sim/sim/runner.hpp"
 #include "tools/campaign/campaign.hpp"
@@ -31,6 +32,13 @@ struct Outcome {
 /// stop), and the most cycles a stop may take.
 inline constexpr int kHoldTicks = 80;
 inline constexpr int kMaxStopCycles = 3;
+
+/// The verdict every class shares, appended to why: a fault that concerns the task stopped it
+/// with the class's result and stop cause 1 to kMaxStopCycles servo cycles after known_tick
+/// (out.cycles set; -1 if it was never known); one that does not, the task carried on to its
+/// standalone result and env_final within env_tol of max(|standalone env range|, 5).
+void judgeEnd(const FaultClass& c, const sim::RunResult& r, const Standalone& s, int known_tick,
+              int stop_tick, double env_tol, Outcome& out, std::vector<std::string>& why);
 
 /// The run of an uplink class's draw d on task t (standalone s): the task's primitive sent as a
 /// sequence by a station over an in-process link to a RemoteSite on the runner (uplink_faults.cpp).

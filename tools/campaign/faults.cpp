@@ -301,19 +301,7 @@ Outcome runDraw(const Draw& d, const NamedTask& t, const Standalone& s, const st
   out.stop_cause = r.stop_cause;
   std::vector<std::string> why;
   if (inject_tick < 0) why.push_back("never injected (the task ended first)");
-  if (out.concerns) {
-    out.cycles = stop_tick - known_tick + 1;
-    if (r.result != c.result) why.push_back("result " + r.result);
-    if (r.stop_cause != c.stop_cause) why.push_back("stop cause " + r.stop_cause);
-    if (out.cycles < 1 || out.cycles > kMaxStopCycles)
-      why.push_back("stopped " + std::to_string(out.cycles) + " cycles after it was known");
-  } else {
-    if (r.result != s.r.result) why.push_back("did not carry on: result " + r.result);
-    const double range = std::max(5.0, std::fabs(s.r.env_max - s.r.env_min));
-    if (std::fabs(r.env_final - s.r.env_final) > env_tol * range)
-      why.push_back("env_final " + std::to_string(r.env_final) + ", standalone " +
-                    std::to_string(s.r.env_final));
-  }
+  judgeEnd(c, r, s, known_tick, stop_tick, env_tol, out, why);
   if (moved) why.push_back("the servo setpoint moved after the stop");
   // A task that carried on ended with its own code: the executive goes on running the arm.
   if (ran && out.concerns) why.push_back("a primitive or the executive ran again after the stop");

@@ -354,21 +354,11 @@ Outcome runUplinkDraw(const Draw& d, const NamedTask& t, const Standalone& s,
   if (inject_tick < 0) why.push_back("never injected (the task ended first)");
   const Operator& op = run.op();
   const RemoteCounters& rc = run.remote().counters();
+  judgeEnd(c, r, s, known_tick, stop_tick, env_tol, out, why);
   if (out.concerns) {
-    out.cycles = known_tick < 0 ? -1 : stop_tick - known_tick + 1;
-    if (r.result != c.result) why.push_back("result " + r.result);
-    if (r.stop_cause != c.stop_cause) why.push_back("stop cause " + r.stop_cause);
-    if (out.cycles < 1 || out.cycles > kMaxStopCycles)
-      why.push_back("stopped " + std::to_string(out.cycles) + " cycles after it was known");
     if (moved) why.push_back("the servo setpoint moved after the stop");
     if (ran) why.push_back("a primitive or the executive ran again after the stop");
     if (!amps_off) why.push_back("amplifiers still enabled after the safe stop");
-  } else {
-    if (r.result != s.r.result) why.push_back("did not carry on: result " + r.result);
-    const double range = std::max(5.0, std::fabs(s.r.env_max - s.r.env_min));
-    if (std::fabs(r.env_final - s.r.env_final) > env_tol * range)
-      why.push_back("env_final " + std::to_string(r.env_final) + ", standalone " +
-                    std::to_string(s.r.env_final));
   }
   // What the station learnt, class by class.
   switch (c.inject) {
