@@ -1,9 +1,12 @@
 #include "tools/campaign/fault_plan.hpp"
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <random>
 
 #include "drivers/devices/can_master.hpp"
+#include "tools/campaign/fault_run.hpp"
 
 namespace gcmsc::campaign {
 
@@ -31,6 +34,11 @@ const std::vector<FaultClass>& faultClasses() {
       {"deadline_overrun", I::kOverrun, D::kNone, "deadline_missed", "deadline_missed"},
       {"joint_nan", I::kJointNan, D::kEncoder, "sensor_fault", "task_fault"},
       {"card_restart", I::kCardRestart, D::kNone, "card_restart", "none"},
+      {"link_dropout", I::kLinkDropout, D::kNone, "-", "none", false, true},
+      {"link_loss_return", I::kLinkLossReturn, D::kNone, "link_loss", "stop_requested"},
+      {"link_loss_permanent", I::kLinkLossPermanent, D::kNone, "link_loss", "stop_requested"},
+      {"station_restart", I::kStationRestart, D::kNone, "link_loss", "stop_requested"},
+      {"card_restart_sequence", I::kCardRestartSequence, D::kNone, "card_restart", "none"},
   };
   return k;
 }
@@ -70,6 +78,7 @@ Draw drawRun(std::uint64_t seed, std::size_t n_tasks, const std::vector<std::siz
       break;
   }
   d.u = std::uniform_real_distribution<double>(0.0, 1.0)(rng);
+  d.v = std::uniform_real_distribution<double>(0.0, 1.0)(rng);
   return d;
 }
 
@@ -93,6 +102,23 @@ std::string deviceName(const FaultClass& c, int index) {
       break;
   }
   return "-";
+}
+
+void judgeEnd(const FaultClass& c, const sim::RunResult& r, const Standalone& s, int known_tick,
+              int stop_tick, double env_tol, Outcome& out, std::vector<std::string>& why) {
+  if (out.concerns) {
+    out.cycles = known_tick < 0 ? -1 : stop_tick - known_tick + 1;
+    if (r.result != c.result) why.push_back("result " + r.result);
+    if (r.stop_cause != c.stop_cause) why.push_back("stop cause " + r.stop_cause);
+    if (out.cycles < 1 || out.cycles > kMaxStopCycles)
+      why.push_back("stopped " + std::to_string(out.cycles) + " cycles after it was known");
+    return;
+  }
+  if (r.result != s.r.result) why.push_back("did not carry on: result " + r.result);
+  const double range = std::max(5.0, std::fabs(s.r.env_max - s.r.env_min));
+  if (std::fabs(r.env_final - s.r.env_final) > env_tol * range)
+    why.push_back("env_final " + std::to_string(r.env_final) + ", standalone " +
+                  std::to_string(s.r.env_final));
 }
 
 }  // namespace gcmsc::campaign

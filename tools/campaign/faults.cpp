@@ -21,6 +21,7 @@
 #include "host_sim/can/can_rig.hpp"
 #include "tools/campaign/campaign.hpp"
 #include "tools/campaign/fault_plan.hpp"
+#include "tools/campaign/fault_run.hpp"
 
 using namespace gcmsc;
 using namespace gcmsc::campaign;
@@ -29,9 +30,7 @@ namespace {
 
 namespace p = can::protocol;
 
-constexpr int kHoldTicks = 80;        // after the stop: past the executive's 52-frame safe stop
 constexpr int kBusRestartTicks = 10;  // bus-off recovery: the port restarts this long after
-constexpr int kMaxStopCycles = 3;
 
 struct Options {
   std::uint64_t seed = 1;
@@ -48,12 +47,16 @@ void help() {
   std::printf(
       "usage: gcmsc-faults [--runs N] [--seed S] [--jobs J] [--tasks DIR] [--out DIR]\n"
       "                    [--env-tol F] [--verbose]\n"
-      "The seeded random-fault campaign on the CAN path. Each task first runs alone (its\n"
-      "standalone result). Run i (seed S + i) then draws a task, a fault class, a device and a\n"
-      "time within the task, injects the fault there and checks: a fault that concerns the task\n"
+      "The seeded random-fault campaign: 18 classes on the CAN path, 5 on the uplink (the\n"
+      "task sent as a station's sequence to the card's remote site: link dropout, link loss\n"
+      "with return and for good, station restart, card restart; tools/campaign/README.md).\n"
+      "Each task first runs alone (its standalone result). Run i (seed S + i) then draws a\n"
+      "task, a fault class, a device and a time within the task (an uplink outage's length),\n"
+      "injects the fault there and checks: a fault that concerns the task\n"
       "stops it with the class's own result code and executive stop cause within 3 servo\n"
       "cycles of the first cycle it can be known in; a hand-controller fault on a task that does\n"
-      "not teleoperate lets it carry on to its standalone result; after the stop (80 more\n"
+      "not teleoperate, or a link dropout shorter than the link timeout, lets it carry on to\n"
+      "its standalone result; after the stop (80 more\n"
       "cycles, a bus-off port restarted after 10) the servo's setpoint never moves, no primitive\n"
       "runs and the amplifiers end disabled; log.csv and result.json are complete. Prints one\n"
       "line per failed run with the command that reruns it, and the summary table.\n"
@@ -110,12 +113,6 @@ int parse(int argc, char** argv, Options& o) {
   return -1;
 }
 
-/// A task's standalone run: its result and when the primitive ran (plant time).
-struct Standalone {
-  sim::RunResult r;
-  double t_start = 0.0;  ///< plant time of the primitive's start [s]
-};
-
 Standalone standalone(const NamedTask& t, const std::string& dir) {
   sim::RunOptions o;
   o.out_dir = dir;
@@ -130,17 +127,6 @@ Standalone standalone(const NamedTask& t, const std::string& dir) {
   s.r = sim.finish();
   return s;
 }
-
-/// One run's outcome (a line of runs.tsv).
-struct Outcome {
-  Draw d;
-  std::string task, klass, device, expected, result, stop_cause;
-  double t_inject = 0.0;
-  bool concerns = true;  ///< false: the task must carry on
-  int cycles = -1;       ///< servo cycles from the first cycle the fault can be known to the stop
-  bool ok = false;
-  std::string note;
-};
 
 /// Watches a node's heartbeats on the buses: the last one's time, and the first after arming.
 struct HeartbeatWatch final : hostsim::FrameSink {
@@ -319,19 +305,7 @@ Outcome runDraw(const Draw& d, const NamedTask& t, const Standalone& s, const st
   out.stop_cause = r.stop_cause;
   std::vector<std::string> why;
   if (inject_tick < 0) why.push_back("never injected (the task ended first)");
-  if (out.concerns) {
-    out.cycles = stop_tick - known_tick + 1;
-    if (r.result != c.result) why.push_back("result " + r.result);
-    if (r.stop_cause != c.stop_cause) why.push_back("stop cause " + r.stop_cause);
-    if (out.cycles < 1 || out.cycles > kMaxStopCycles)
-      why.push_back("stopped " + std::to_string(out.cycles) + " cycles after it was known");
-  } else {
-    if (r.result != s.r.result) why.push_back("did not carry on: result " + r.result);
-    const double range = std::max(5.0, std::fabs(s.r.env_max - s.r.env_min));
-    if (std::fabs(r.env_final - s.r.env_final) > env_tol * range)
-      why.push_back("env_final " + std::to_string(r.env_final) + ", standalone " +
-                    std::to_string(s.r.env_final));
-  }
+  judgeEnd(c, r, s, known_tick, stop_tick, env_tol, out, why);
   if (moved) why.push_back("the servo setpoint moved after the stop");
   // A task that carried on ended with its own code: the executive goes on running the arm.
   if (ran && out.concerns) why.push_back("a primitive or the executive ran again after the stop");
@@ -361,7 +335,9 @@ void worker(int w, const Options& o, const std::vector<NamedTask>& tasks,
   std::ofstream f(o.out + "/w" + std::to_string(w) + ".tsv");
   for (int i = w; i < o.runs; i += o.jobs) {
     const Draw d = drawRun(o.seed + static_cast<std::uint64_t>(i), tasks.size(), teleop);
-    const Outcome x = runDraw(d, tasks[d.task], ref[d.task], dir, o.env_tol);
+    const Outcome x = isUplink(faultClasses()[d.klass].inject)
+                          ? runUplinkDraw(d, tasks[d.task], ref[d.task], dir, o.env_tol)
+                          : runDraw(d, tasks[d.task], ref[d.task], dir, o.env_tol);
     if (!x.ok) {
       std::error_code ec;
       const std::string keep = o.out + "/fail-" + std::to_string(d.seed);
