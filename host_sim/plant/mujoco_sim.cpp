@@ -55,7 +55,7 @@ struct MujocoSim::Impl {
   mjData* d = nullptr;
 };
 
-std::unique_ptr<MujocoSim> MujocoSim::fromXml(const std::string& xml, std::string* error) {
+mjModel* loadMjcf(const std::string& xml, std::string* error) {
   installHandlers();
   // 2.2.2 has no mj_addBufferVFS: make an empty file in a VFS and copy the text into it. The VFS
   // is ~2 MB, so it lives on the heap.
@@ -71,10 +71,13 @@ std::unique_ptr<MujocoSim> MujocoSim::fromXml(const std::string& xml, std::strin
   char err[1024] = {0};
   mjModel* m = mj_loadXML(kName, vfs.get(), err, sizeof err);
   mj_deleteVFS(vfs.get());
-  if (m == nullptr) {
-    if (error) *error = std::string("MJCF rejected by MuJoCo: ") + err;
-    return nullptr;
-  }
+  if (m == nullptr && error) *error = std::string("MJCF rejected by MuJoCo: ") + err;
+  return m;
+}
+
+std::unique_ptr<MujocoSim> MujocoSim::fromXml(const std::string& xml, std::string* error) {
+  mjModel* m = loadMjcf(xml, error);
+  if (m == nullptr) return nullptr;
   // No geom can ever touch another (every contype/conaffinity 0, no explicit pair; the arm's
   // scenes so far): collision detection would find nothing each step, so it is switched off.
   // Same state, fewer cycles (host_sim/sim/README.md, speed).
@@ -152,6 +155,9 @@ void MujocoSim::actuatorCtrlRange(int a, double out[2]) const {
   out[1] = impl_->m->actuator_ctrlrange[2 * a + 1];
 }
 double* MujocoSim::qpos() {
+  return impl_->d->qpos;
+}
+const double* MujocoSim::qpos() const {
   return impl_->d->qpos;
 }
 double* MujocoSim::qvel() {

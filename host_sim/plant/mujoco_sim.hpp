@@ -9,7 +9,15 @@
 #include <memory>
 #include <string>
 
+struct mjModel_;
+
 namespace gcmsc::sim {
+
+/// Compiles an MJCF document held in memory into a new MuJoCo model (the caller owns it:
+/// mj_deleteModel), with this adapter's error and warning handlers installed. nullptr on failure,
+/// *error set. For a second MuJoCo user beside the plant (host_sim/view draws its own copy of the
+/// plant's model); everything that steps physics goes through MujocoSim.
+mjModel_* loadMjcf(const std::string& xml, std::string* error);
 
 /// Why a step could not be taken (a diverging simulation is a fault, not a crash).
 enum class SimFault {
@@ -52,6 +60,7 @@ class MujocoSim {
   void actuatorCtrlRange(int actuator, double out[2]) const;
 
   double* qpos();
+  const double* qpos() const;
   double* qvel();
   const double* qacc() const;
   double* ctrl();

@@ -19,6 +19,7 @@
 // script of each primitive); the stations send the primitives.
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,7 @@
 #include "host_sim/sim/runner.hpp"
 #include "host_sim/sim/world.hpp"
 #include "host_sim/taskfile/taskfile.hpp"
+#include "host_sim/view/sim_view.hpp"
 
 namespace {
 
@@ -36,6 +38,9 @@ struct Args {
   std::vector<std::string> overrides;  ///< --set SECTION.KEY=VALUE, in order
   bool direct = false, remote = false;
   double period_ms = 0.0;
+  bool view = false, states = false;  ///< --view, --states
+  gcmsc::view::ViewRun vr;            ///< --view-speed, --view-close, --view-screenshot
+  double states_fps = 25.0;
   gcmsc::sim::RemoteOptions ro;
   bool remote_opt = false;  // a remote-mode option was given
 };
@@ -118,6 +123,15 @@ void printHelp() {
       "  --cartesian-period-ms N   Cartesian loop period, whole ms 1..100 (default: the file's)\n"
       "  --direct                  sensors and amplifiers without the simulated CAN buses\n"
       "  --can-log FILE            every CAN frame in candump log format (CAN path only)\n"
+      "  --states                  also write states.csv and scene.xml to DIR (what gcmsc-render\n"
+      "                            draws the run's video from; log.csv is unchanged)\n"
+      "  --states-fps N            states.csv rows per simulated second (default 25)\n"
+      "  --view                    run in real time in a window (needs a display): left drag\n"
+      "                            turns, right drag moves, wheel zooms; space pause, right\n"
+      "                            arrow one step, R restart, Esc/Q quit\n"
+      "  --view-speed K            pace K simulated seconds per wall second (default 1)\n"
+      "  --view-close              close the window when the task ends\n"
+      "  --view-screenshot FILE    write the window's last picture as a PPM at the end\n"
       "  --set SECTION.KEY=VALUE   replace (or add) one task-file value before it is read;\n"
       "                            VALUE is TOML as the file writes it, e.g.\n"
       "                            --set monitor.posThreshold=120 --set scene.door_open_deg=10\n"
@@ -149,6 +163,23 @@ int parseArgs(int argc, char** argv, Args& g) {
       if (!periodMs(argv[++i], g.period_ms)) return 2;
     } else if (a == "--direct") {
       g.direct = true;
+    } else if (a == "--view") {
+      g.view = true;
+    } else if (a == "--view-close") {
+      g.vr.close_at_end = true;
+    } else if (a == "--view-screenshot" && i + 1 < argc) {
+      g.vr.screenshot = argv[++i];
+    } else if ((a == "--view-speed" || a == "--states-fps") && i + 1 < argc) {
+      char* end = nullptr;
+      const double v = std::strtod(argv[++i], &end);
+      if (*end != '\0' || !(v > 0.0 && v <= 1000.0)) {
+        std::fprintf(stderr, "gcmsc-sim: %s: a number in (0, 1000], got '%s'\n", a.c_str(),
+                     argv[i]);
+        return 2;
+      }
+      (a == "--view-speed" ? g.vr.speed : g.states_fps) = v;
+    } else if (a == "--states") {
+      g.states = true;
     } else if (a == "--can-log" && i + 1 < argc) {
       g.can_log = argv[++i];
     } else if (a == "--set" && i + 1 < argc) {
@@ -214,7 +245,26 @@ int runOneTask(const Args& g, const gcmsc::taskfile::LoadResult& loaded) {
   opt.can_log = g.can_log;
   opt.progress = true;
   opt.cartesian_period_s = g.period_ms / 1000.0;
-  const auto r = gcmsc::sim::runTask(*gcmsc::sim::simTaskOf(loaded), opt);
+  auto states = std::make_shared<gcmsc::view::StatesWriter>();
+  if (g.states) {
+    if (g.out.empty()) {
+      std::fprintf(stderr, "gcmsc-sim: --states needs --out DIR\n");
+      return 2;
+    }
+    opt.observe = gcmsc::view::statesObserver(states, g.out, loaded.task->name, g.states_fps);
+  }
+  gcmsc::sim::RunResult r;
+  if (g.view) {
+    std::string err;
+    r = gcmsc::view::runViewed(*gcmsc::sim::simTaskOf(loaded), opt, loaded.task->name, g.vr, &err);
+    if (!err.empty()) {
+      std::fprintf(stderr, "gcmsc-sim: --view: %s\n", err.c_str());
+      return 4;
+    }
+  } else {
+    r = gcmsc::sim::runTask(*gcmsc::sim::simTaskOf(loaded), opt);
+  }
+  states->close();
   const double period =
       g.period_ms > 0 ? g.period_ms / 1000.0 : loaded.task->params.system.cartesianPeriod;
   std::printf("%s",

@@ -2,8 +2,10 @@
 SIMRUN_SRCS := $(filter-out host_sim/sim/main.cpp host_sim/sim/remote.cpp,$(sort $(wildcard host_sim/sim/*.cpp)))
 $(call host_obj,host_sim/sim/world.cpp): FLAGS_host_sim += $(TOML_CFLAGS)
 $(eval $(call library,simrun,$(SIMRUN_SRCS),executive taskfile simenvs simplant cansim candrv core,))
+# The view (host_sim/view) draws the runner's states: declared between the runner and gcmsc-sim.
+include host_sim/view/module.mk
 SIM_BIN := $(HOST)/bin/gcmsc-sim
-$(eval $(call host_program,$(SIM_BIN),host_sim/sim/main.cpp host_sim/sim/remote.cpp,simrun uplink_host))
+$(eval $(call host_program,$(SIM_BIN),host_sim/sim/main.cpp host_sim/sim/remote.cpp,simrun simview uplink_host))
 HOST_BINS += $(SIM_BIN)
 
 # `make sim`: every task of tasks/paper/ and tasks/field/, figures (gnuplot) and $(O)/sim/REPORT.md.

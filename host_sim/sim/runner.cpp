@@ -319,6 +319,9 @@ double SimRunner::envValue() const {
 const Gcmsc& SimRunner::primitive() const {
   return *impl_->prim;
 }
+const ArmPlant* SimRunner::plant() const {
+  return impl_->plant.get();
+}
 const GcmscStatus& SimRunner::status() const {
   return impl_->prim->status();
 }
@@ -358,7 +361,10 @@ RunResult runTask(const SimTask& task, const RunOptions& opt) {
       return s.rr;
     }
   }
-  while (r.running()) (void)r.tick();
+  while (r.running()) {
+    (void)r.tick();
+    if (opt.observe && !opt.observe(r)) r.abort(GcmscResult::kOperatorStop);
+  }
   return r.finish();
 }
 

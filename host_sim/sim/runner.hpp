@@ -37,6 +37,8 @@ class Executive;
 
 namespace gcmsc::sim {
 
+class SimRunner;
+
 struct RunOptions {
   double cartesian_period_s = 0.0;  ///< 0: the task file's cartesianPeriod
   std::string out_dir;              ///< "" : no files
@@ -69,6 +71,10 @@ struct RunOptions {
   /// Test hook: called every servo tick with the joint angles the drivers decoded [rad], before
   /// anything reads them (e.g. to make one not finite, as a corrupted sample would be).
   std::function<void(JointVec<6>& q, double t)> on_sensed;
+  /// runTask's observer: called after every servo tick with the runner (read-only), outside the
+  /// executive's frame and its simulated-time accounting (a view renders from here, a recorder
+  /// samples states.csv). Returning false ends the running primitive with operator_stop.
+  std::function<bool(const SimRunner&)> observe;
 };
 
 struct RunResult {
@@ -188,6 +194,8 @@ class SimRunner {
   [[nodiscard]] double envValue() const;
   [[nodiscard]] const Gcmsc& primitive() const;
   [[nodiscard]] const GcmscStatus& status() const;
+  /// The plant (nullptr before setup()): its model text and state, read-only (host_sim/view).
+  [[nodiscard]] const ArmPlant* plant() const;
   /// The joint servo's current reference [rad] (what it holds after a stop).
   [[nodiscard]] const JointVec<6>& servoReference() const;
   /// The card restarts (power loss, reset): the primitive and the executive lose their state and
