@@ -130,7 +130,9 @@ void printHelp() {
       "                            turns, right drag moves, wheel zooms; space pause, right\n"
       "                            arrow one step, R restart, Esc/Q quit\n"
       "  --view-speed K            pace K simulated seconds per wall second (default 1)\n"
-      "  --view-close              close the window when the task ends\n"
+      "  --view-size WxH           the window's size in pixels (default 960x720)\n"
+      "  --view-close              close the window when the task ends (SIGINT, SIGTERM and\n"
+      "                            Esc/Q close it too, the run ending with operator_stop)\n"
       "  --view-screenshot FILE    write the window's last picture as a PPM at the end\n"
       "  --set SECTION.KEY=VALUE   replace (or add) one task-file value before it is read;\n"
       "                            VALUE is TOML as the file writes it, e.g.\n"
@@ -165,6 +167,12 @@ int parseArgs(int argc, char** argv, Args& g) {
       g.direct = true;
     } else if (a == "--view") {
       g.view = true;
+    } else if (a == "--view-size" && i + 1 < argc) {
+      if (std::sscanf(argv[++i], "%dx%d", &g.vr.width, &g.vr.height) != 2 || g.vr.width < 64 ||
+          g.vr.height < 64 || g.vr.width > 4096 || g.vr.height > 4096) {
+        std::fprintf(stderr, "gcmsc-sim: --view-size: WxH in 64..4096, got '%s'\n", argv[i]);
+        return 2;
+      }
     } else if (a == "--view-close") {
       g.vr.close_at_end = true;
     } else if (a == "--view-screenshot" && i + 1 < argc) {

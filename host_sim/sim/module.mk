@@ -11,5 +11,5 @@ HOST_BINS += $(SIM_BIN)
 # `make sim`: every task of tasks/paper/ and tasks/field/, figures (gnuplot) and $(O)/sim/REPORT.md.
 SIM_OUT := $(O)/sim
 .PHONY: sim
-sim: deps-check $(SIM_BIN)
+sim: deps-check $(SIM_BIN) $(RENDER_BIN)
 	@bash tools/plot/make_sim.sh $(SIM_BIN) $(SIM_OUT) tasks/paper tasks/field

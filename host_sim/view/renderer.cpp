@@ -17,8 +17,8 @@ const float kAxisRgba[3][4] = {
     {0.9f, 0.15f, 0.15f, 1}, {0.15f, 0.8f, 0.15f, 1}, {0.2f, 0.35f, 1, 1}};
 const float kForceRgba[4] = {0.9f, 0.1f, 0.9f, 1};
 const float kTorqueRgba[4] = {0.1f, 0.9f, 0.9f, 1};
-constexpr double kAxisLength[kFrameCount] = {0.12, 0.09, 0.07, 0.05};  // TN, NOM, FORCE, TELEOP
-constexpr double kForceScale = 0.005;                                  // arrow length per N [m/N]
+constexpr double kAxisLength[kFrameCount] = {0.16, 0.13, 0.10, 0.08};  // TN, NOM, FORCE, TELEOP
+constexpr double kForceScale = 0.01;                                   // arrow length per N [m/N]
 constexpr double kTorqueScale = 0.05;                                  // per N m [m/(N m)]
 
 bool isArmLink(const mjModel* m, int body) {
@@ -123,11 +123,11 @@ void Renderer::frameOn(const SceneState& s) {
     if (site >= 0) tool = Eigen::Vector3d(d_->site_xpos + 3 * site);
   }
   // The work sits at the tool; the shoulder (the origin) is kept in the picture with it.
-  const Eigen::Vector3d look = 0.75 * tool;
+  const Eigen::Vector3d look = 0.8 * tool;
   cam_.type = mjCAMERA_FREE;
   for (int i = 0; i < 3; ++i) cam_.lookat[i] = look[i];
-  cam_.distance = std::max(1.3, 2.0 * tool.norm());
-  cam_.azimuth = std::atan2(tool.y(), tool.x()) * 180.0 / M_PI + 150.0;
+  cam_.distance = std::max(1.1, 1.7 * tool.norm());
+  cam_.azimuth = std::atan2(tool.y(), tool.x()) * 180.0 / M_PI + 50.0;
   cam_.elevation = -22.0;
   framed_ = true;
 }
@@ -139,7 +139,7 @@ void Renderer::addOverlays(const Overlays& ov) {
     const Eigen::Vector3d o = T.translation();
     for (int a = 0; a < 3; ++a) {
       const Eigen::Vector3d tip = o + kAxisLength[f] * T.linear().col(a);
-      arrow(scn_, o, tip, 0.004, kAxisRgba[a],
+      arrow(scn_, o, tip, 0.007, kAxisRgba[a],
             a == 0 ? frameName(static_cast<FrameId>(f)) : nullptr);
     }
   }

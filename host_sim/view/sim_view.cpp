@@ -1,6 +1,7 @@
 #include "host_sim/view/sim_view.hpp"
 
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <thread>
 
@@ -9,6 +10,15 @@
 namespace gcmsc::view {
 
 using Clock = std::chrono::steady_clock;
+
+namespace {
+// SIGINT / SIGTERM while the window is open: quit as the Q key does (the run ends with
+// operator_stop, files and the screenshot are written).
+volatile std::sig_atomic_t g_quit = 0;
+void onSignal(int) {
+  g_quit = 1;
+}
+}  // namespace
 
 std::function<bool(const sim::SimRunner&)> statesObserver(
     std::shared_ptr<StatesWriter> w, std::string dir, std::string task, double fps,
@@ -51,7 +61,7 @@ struct Pacer {
   SceneState last;
 
   void handle(const ViewInput& in, const sim::SimRunner& r) {
-    if (in.quit) quit = true;
+    if (in.quit || g_quit) quit = true;
     if (in.restart) restart = true;
     if (in.step && in.paused) {
       stepping = true;
@@ -95,6 +105,9 @@ sim::RunResult runViewed(const sim::SimTask& task, const sim::RunOptions& opt,
                          const std::string& name, const ViewRun& v, std::string* error) {
   std::unique_ptr<View> view;
   sim::RunResult rr;
+  g_quit = 0;
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
   for (;;) {
     Pacer p(view.get(), v, name);
     sim::RunOptions o = opt;
@@ -118,7 +131,7 @@ sim::RunResult runViewed(const sim::SimTask& task, const sim::RunOptions& opt,
     while (!p.quit && !p.restart && !v.close_at_end) {
       std::this_thread::sleep_for(std::chrono::milliseconds(30));
       const ViewInput in = view->frame(p.last);
-      p.quit = in.quit;
+      p.quit = in.quit || g_quit;
       p.restart = in.restart;
     }
     if (!v.screenshot.empty()) {

@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# gcmsc-sim --view under Xvfb (started here, stopped by the trap, also on failure): the window
+# opens on the X screen, the task runs to its result, the window's own picture (glReadPixels)
+# and the X server's screen (xwd) both show the scene (pixels.py: not blank, the arm's colour),
+# and log.csv is the same as a run without the view.
+set -u
+default=build/host/bin
+[ -n "${TEST_LOG_DIR:-}" ] && default=${TEST_LOG_DIR%/test-logs}/host/bin
+bin=${GCMSC_BIN_DIR:-$default}/gcmsc-sim
+here=$(cd "$(dirname "$0")" && pwd)
+[ -x "$bin" ] || { echo "no $bin"; echo "0 passed, 1 failed"; exit 1; }
+command -v Xvfb >/dev/null || { echo "no Xvfb (mk/deps-sim.txt: xvfb)"; echo "0 passed, 1 failed"; exit 1; }
+tmp=$(mktemp -d)
+xpid="" spid=""
+cleanup() {
+  [ -n "$spid" ] && kill "$spid" 2>/dev/null
+  [ -n "$xpid" ] && kill "$xpid" 2>/dev/null
+  wait 2>/dev/null
+  rm -rf "$tmp"
+}
+trap cleanup EXIT
+pass=0 fail=0
+check() { if eval "$2"; then pass=$((pass+1)); else fail=$((fail+1)); echo "FAIL: $1"; fi; }
+Xvfb -displayfd 3 -screen 0 1024x768x24 -nolisten tcp 3>"$tmp/display" 2>"$tmp/xvfb.log" &
+xpid=$!
+for _ in $(seq 100); do [ -s "$tmp/display" ] && break; sleep 0.1; done
+check "Xvfb started" '[ -s "$tmp/display" ]'
+export DISPLAY=:$(head -1 "$tmp/display")
+task=tasks/paper/card_slide.toml
+# No --view-close: the window stays on the screen with the result until SIGTERM closes it.
+"$bin" $task --out "$tmp/w" --view --view-speed 20 --view-size 480x360 \
+  --view-screenshot "$tmp/win.ppm" >"$tmp/out" 2>"$tmp/err" &
+spid=$!
+for _ in $(seq 600); do [ -s "$tmp/w/result.json" ] && break; sleep 0.1; done
+check "the task ran to its end in the window" '[ -s "$tmp/w/result.json" ]'
+sleep 0.3
+check "a gcmsc-sim window is on the X screen" \
+  'xwininfo -root -tree 2>/dev/null | grep -q "gcmsc-sim card_slide"'
+xwd -root -silent >"$tmp/screen.xwd" 2>/dev/null
+ffmpeg -loglevel error -y -i "$tmp/screen.xwd" -pix_fmt rgb24 "$tmp/screen.ppm" 2>/dev/null
+check "the X screen shows the scene" 'python3 "$here/pixels.py" "$tmp/screen.ppm" --min-arm 1000'
+kill -TERM "$spid"; wait "$spid"; rc=$?; spid=""
+check "SIGTERM closes the window: exit 0 ($(tail -1 "$tmp/err"))" '[ $rc = 0 ]'
+check "the window's picture shows the scene" 'python3 "$here/pixels.py" "$tmp/win.ppm" --min-arm 1000'
+"$bin" $task --out "$tmp/plain" >/dev/null 2>&1
+check "log.csv the same with the view" 'cmp -s "$tmp/plain/log.csv" "$tmp/w/log.csv"'
+check "the result the same with the view" \
+  '[ "$(grep "\"result\"" "$tmp/plain/result.json")" = "$(grep "\"result\"" "$tmp/w/result.json")" ]'
+DISPLAY=:999 "$bin" $task --view --view-close >/dev/null 2>"$tmp/e"; rc=$?
+check "no display: exit 4 with the reason" '[ $rc = 4 ] && grep -q "view:.*display" "$tmp/e"'
+echo "$pass passed, $fail failed"
+[ "$fail" = 0 ]
