@@ -25,7 +25,8 @@ ALLOWED = {
 # System headers that only some parts may reach: (header regex, parts allowed to include it).
 GUARDED = [
     (r"^linux/can", ["drivers/socketcan", "test"]),
-    (r"^mujoco/", ["host_sim/plant", "test"]),
+    (r"^mujoco/", ["host_sim/plant", "host_sim/view", "test"]),  # physics; the renderer
+    (r"^(GLFW/|EGL/|GL/)", ["host_sim/view", "test"]),
     (r"^toml\+\+/", ["host_sim", "tools", "test"]),
     (r"^sodium", ["drivers/uplink", "test"]),
     (r"^(sys/|unistd\.h|netinet/|arpa/|poll\.h|fcntl\.h|sched\.h|time\.h|pthread\.h|net/)",

@@ -6,13 +6,14 @@
 # with the virtual force field on (`field = true` in [fusion]) is also run with it off (the
 # monitor kept), into OUT_DIR/<task>/nofield, and its figure shows both runs. The tasks run in
 # parallel, one job per core (SIM_JOBS, default nproc); a line per task as it ends, and the total
-# wall time. SIM_VIDEO=0 skips the videos.
+# wall time. SIM_VIDEO=0 skips the videos; SIM_FPS sets their frame rate (default 25).
 set -uo pipefail
 sim=$1 out=$2
 shift 2
 render=$(dirname "$sim")/gcmsc-render
 jobs=${SIM_JOBS:-$(nproc)}
 video=${SIM_VIDEO:-1}
+fps=${SIM_FPS:-25}
 t0=$EPOCHREALTIME
 # Seconds since a $EPOCHREALTIME stamp.
 since() { awk -v a="$1" -v b="$EPOCHREALTIME" 'BEGIN { printf "%.1f", b - a }'; }
@@ -45,7 +46,7 @@ task_job() {
   dir=$out/$name
   mkdir -p "$dir"
   t1=$EPOCHREALTIME
-  "$sim" "$f" --out "$dir" --states >"$dir/stdout.json" 2>"$dir/stderr.txt"
+  "$sim" "$f" --out "$dir" --states --states-fps "$fps" >"$dir/stdout.json" 2>"$dir/stderr.txt"
   rc=$?
   vnote=""
   rm -f "$dir/video.mp4"
@@ -84,7 +85,7 @@ task_job() {
   printf 'make sim: %-28s %-22s %5.1f s%s\n' "$name" "$result" "$(since "$t1")" "$vnote"
 }
 export -f task_job since
-export sim render out video t0 here
+export sim render out video fps t0 here tasks
 export FIGS_DECL="$(declare -p FIGS PAPER)"
 files=$(for d in "$@"; do ls "$d"/*.toml; done)
 n=$(echo "$files" | wc -w)
