@@ -6,7 +6,7 @@ HOSTSIM_TEST_BIN := $(HOST)/test/host_sim_tests
 # The tests read tasks/paper/ and run gcmsc-canreplay: give them absolute paths.
 $(call host_obj,$(HOSTSIM_TEST_SRCS)): FLAGS_test += -DGCMSC_SOURCE_DIR=\"$(CURDIR)\" \
   -DGCMSC_CANREPLAY_BIN=\"$(abspath $(CANREPLAY_BIN))\"
-$(eval $(call host_program,$(HOSTSIM_TEST_BIN),$(HOSTSIM_TEST_SRCS),simrun uplink_host,$(GTEST_LIBS)))
+$(eval $(call host_program,$(HOSTSIM_TEST_BIN),$(HOSTSIM_TEST_SRCS),simrun simview uplink_host,$(GTEST_LIBS)))
 $(HOSTSIM_TEST_BIN): | $(CANREPLAY_BIN)
 TEST_BINS += $(HOSTSIM_TEST_BIN)
 

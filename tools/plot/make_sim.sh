@@ -90,7 +90,6 @@ export FIGS_DECL="$(declare -p FIGS PAPER)"
 files=$(for d in "$@"; do ls "$d"/*.toml; done)
 n=$(echo "$files" | wc -w)
 echo "make sim: $n tasks on $jobs parallel jobs"
-# shellcheck disable=SC2016
 echo "$files" | xargs -P "$jobs" -I{} bash -c 'eval "$FIGS_DECL"; task_job "$1"' _ {}
 report=$out/REPORT.md
 {
