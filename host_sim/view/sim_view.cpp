@@ -31,7 +31,7 @@ std::function<bool(const sim::SimRunner&)> statesObserver(
         return next ? next(r) : true;
       }
     }
-    w->sample(sampleState(r, task), !r.running());
+    if (w->due(r.time()) || !r.running()) w->sample(sampleState(r, task), !r.running());
     return next ? next(r) : true;
   };
 }

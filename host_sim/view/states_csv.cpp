@@ -72,7 +72,7 @@ void StatesWriter::close() {
 }
 
 void StatesWriter::sample(const SceneState& s, bool last) {
-  if (!f_ || (!last && next_ >= 0.0 && s.sim_t + 1e-9 < next_)) return;
+  if (!f_ || (!last && !due(s.sim_t))) return;
   next_ = next_ < 0.0 ? s.sim_t + period_ : next_ + period_;
   if (nq_ < 0) {
     nq_ = static_cast<int>(s.qpos.size());

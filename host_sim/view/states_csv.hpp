@@ -24,6 +24,8 @@ class StatesWriter {
   /// Writes s if a frame time has come (the first call always writes); `last` forces the row
   /// (the run's final state).
   void sample(const SceneState& s, bool last = false);
+  /// Whether a row is due at plant time sim_t (sample() would write it).
+  bool due(double sim_t) const { return f_ && (next_ < 0.0 || sim_t + 1e-9 >= next_); }
   bool isOpen() const { return f_ != nullptr; }
   void close();
 
