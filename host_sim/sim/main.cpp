@@ -1,10 +1,13 @@
 // gcmsc-sim TASK.toml [--out DIR] [--cartesian-period-ms N] [--direct] [--can-log FILE]
-//     [--set SECTION.KEY=VALUE]...
+//     [--set SECTION.KEY=VALUE]... [--states [--states-fps N]] [--view [--view-speed K]
+//     [--view-size WxH] [--view-close] [--view-screenshot FILE]]
 // Runs one task of the paper in simulation (MuJoCo PUMA 560 + task environment) and prints the
 // result. By default the sensors and amplifiers are reached over the simulated CAN buses
 // (host_sim/can); --direct bypasses them; --can-log writes every frame in candump log format.
 // --set replaces one task-file value (a TOML value, checked like the file's own: a variant of a
-// task without a copy of its file).
+// task without a copy of its file). --states writes states.csv and scene.xml beside log.csv (what
+// gcmsc-render draws the video from); --view runs the task in a window paced to the wall clock
+// (host_sim/view).
 // Exit status: 0 the task ran (whatever its result code), 2 bad arguments or an invalid
 // task file, its [scene] values and --set values included (nothing simulated), 3 the simulation
 // diverged (log kept), 4 it could not start.
@@ -111,6 +114,9 @@ void printHelp() {
   std::printf(
       "usage: gcmsc-sim TASK.toml [--out DIR] [--cartesian-period-ms N] [--direct] "
       "[--can-log FILE]\n"
+      "                 [--set SECTION.KEY=VALUE]... [--states [--states-fps N]]\n"
+      "                 [--view [--view-speed K] [--view-size WxH] [--view-close]\n"
+      "                 [--view-screenshot FILE]]\n"
       "       gcmsc-sim SCENE.toml --remote --key1 FILE [--key2 FILE] [--listen HOST:PORT]\n"
       "                 [--speed K] [--status-period S] [--link-timeout S] [--rto S]\n"
       "                 [--delay S] [--jitter S] [--loss P] [--seed N] [--exit-after S]\n"
@@ -201,6 +207,10 @@ int parseArgs(int argc, char** argv, Args& g) {
       std::fprintf(stderr, "gcmsc-sim: unexpected argument '%s'\n", a.c_str());
       return 2;
     }
+  }
+  if (g.remote && (g.view || g.states)) {
+    std::fprintf(stderr, "gcmsc-sim: --view and --states run one task file, not --remote\n");
+    return 2;
   }
   if (g.remote_opt && !g.remote) {
     std::fprintf(stderr, "gcmsc-sim: --listen, --key1, --speed, --world, ... need --remote\n");

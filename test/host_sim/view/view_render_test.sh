@@ -53,5 +53,7 @@ check "malformed row: exit 2, file:line and column" \
 check "odd size refused" '[ $rc = 2 ] && grep -q -- "--size" "$tmp/e"'
 "$bin/gcmsc-sim" $task --states >/dev/null 2>"$tmp/e"; rc=$?
 check "--states without --out refused" '[ $rc = 2 ] && grep -q -- "--states needs --out" "$tmp/e"'
+"$bin/gcmsc-sim" $task --remote --states >/dev/null 2>"$tmp/e"; rc=$?
+check "--states with --remote refused" '[ $rc = 2 ] && grep -q "not --remote" "$tmp/e"'
 echo "$pass passed, $fail failed"
 [ "$fail" = 0 ]

@@ -2,7 +2,7 @@
 # gcmsc-sim --view under Xvfb (started here, stopped by the trap, also on failure): the window
 # opens on the X screen, the task runs to its result, the window's own picture (glReadPixels)
 # and the X server's screen (xwd) both show the scene (pixels.py: not blank, the arm's colour),
-# and log.csv is the same as a run without the view.
+# log.csv is the same as a run without the view, and the pause, step, restart and quit keys work.
 set -u
 default=build/host/bin
 [ -n "${TEST_LOG_DIR:-}" ] && default=${TEST_LOG_DIR%/test-logs}/host/bin
@@ -46,6 +46,32 @@ check "the window's picture shows the scene" 'python3 "$here/pixels.py" "$tmp/wi
 check "log.csv the same with the view" 'cmp -s "$tmp/plain/log.csv" "$tmp/w/log.csv"'
 check "the result the same with the view" \
   '[ "$(grep "\"result\"" "$tmp/plain/result.json")" = "$(grep "\"result\"" "$tmp/w/result.json")" ]'
+# The keys, sent with xdotool: space pauses (the picture and the progress stop), the right arrow
+# steps one Cartesian cycle (the picture changes once), R restarts (the primitive's clock starts
+# again: a second "t=  0.01 s" progress line), Q quits (operator_stop).
+shot() { xwd -root -silent 2>/dev/null | md5sum | cut -d' ' -f1; }
+# gcmsc-sim's progress lines end in \r: one a second of the primitive's time.
+starts() { tr '\r' '\n' <"$tmp/kerr" | grep -c "t=  0.01 s"; }
+"$bin" $task --out "$tmp/k" --view --view-size 480x360 >"$tmp/kout" 2>"$tmp/kerr" &
+spid=$!
+for _ in $(seq 300); do tr '\r' '\n' <"$tmp/kerr" | grep -q "t=  1.00 s" && break; sleep 0.1; done
+win=$(xdotool search --name "gcmsc-sim card_slide" | head -1)
+key() { xdotool key --window "$win" "$1"; sleep 0.4; }
+key space
+a=$(shot); bytes=$(wc -c <"$tmp/kerr"); sleep 1.2; b=$(shot)
+check "space pauses: the picture stands still" '[ -n "$win" ] && [ "$a" = "$b" ]'
+check "space pauses: the run stands still" '[ "$(wc -c <"$tmp/kerr")" = "$bytes" ]'
+key Right
+c=$(shot); sleep 0.8; d=$(shot)
+check "right arrow: one step, then paused again" '[ "$c" != "$b" ] && [ "$c" = "$d" ]'
+key space
+key r
+for _ in $(seq 100); do [ "$(starts)" -ge 2 ] && break; sleep 0.1; done
+check "R restarts the task" '[ "$(starts)" -ge 2 ]'
+key q
+wait "$spid"; rc=$?; spid=""
+check "Q quits: exit 0, the run ends with operator_stop" \
+  '[ $rc = 0 ] && grep -q "\"result\": \"operator_stop\"" "$tmp/k/result.json"'
 DISPLAY=:999 "$bin" $task --view --view-close >/dev/null 2>"$tmp/e"; rc=$?
 check "no display: exit 4 with the reason" '[ $rc = 4 ] && grep -q "view:.*display" "$tmp/e"'
 echo "$pass passed, $fail failed"
