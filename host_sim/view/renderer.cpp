@@ -17,13 +17,22 @@ const float kAxisRgba[3][4] = {
     {0.9f, 0.15f, 0.15f, 1}, {0.15f, 0.8f, 0.15f, 1}, {0.2f, 0.35f, 1, 1}};
 const float kForceRgba[4] = {0.9f, 0.1f, 0.9f, 1};
 const float kTorqueRgba[4] = {0.1f, 0.9f, 0.9f, 1};
-constexpr double kAxisLength[kFrameCount] = {0.16, 0.13, 0.10, 0.08};  // TN, NOM, FORCE, TELEOP
+constexpr double kAxisLength[kFrameCount] = {0.22, 0.18, 0.14, 0.11};  // TN, NOM, FORCE, TELEOP
 constexpr double kForceScale = 0.01;                                   // arrow length per N [m/N]
 constexpr double kTorqueScale = 0.05;                                  // per N m [m/(N m)]
 
 bool isArmLink(const mjModel* m, int body) {
   const char* n = mj_id2name(m, mjOBJ_BODY, body);
   return n && std::strncmp(n, "link", 4) == 0 && n[4] >= '1' && n[4] <= '9' && n[5] == '\0';
+}
+
+/// A body on the tool side of the F/T sensor (the sensor, the gripper, its fingers and payload).
+bool isTool(const mjModel* m, int body) {
+  for (int b = body; b > 0; b = m->body_parentid[b]) {
+    const char* n = mj_id2name(m, mjOBJ_BODY, b);
+    if (n && std::strcmp(n, "ft_sensor") == 0) return true;
+  }
+  return false;
 }
 
 /// Appends one arrow from a to b (nothing if the scene is full or the arrow is too short).
@@ -85,6 +94,9 @@ std::unique_ptr<Renderer> Renderer::create(const std::string& mjcf, int offscree
   if (!m) return nullptr;
   for (int g = 0; g < m->ngeom; ++g) {
     if (isArmLink(m, m->geom_bodyid[g])) std::copy(kArmRgba, kArmRgba + 4, m->geom_rgba + 4 * g);
+    // The frames' axes and the contact wrench start inside the tool: see through it.
+    if (isTool(m, m->geom_bodyid[g]))
+      m->geom_rgba[4 * g + 3] = std::min(m->geom_rgba[4 * g + 3], 0.35f);
   }
   if (offscreen_w > 0) m->vis.global.offwidth = offscreen_w;
   if (offscreen_h > 0) m->vis.global.offheight = offscreen_h;
@@ -139,13 +151,13 @@ void Renderer::addOverlays(const Overlays& ov) {
     const Eigen::Vector3d o = T.translation();
     for (int a = 0; a < 3; ++a) {
       const Eigen::Vector3d tip = o + kAxisLength[f] * T.linear().col(a);
-      arrow(scn_, o, tip, 0.007, kAxisRgba[a],
+      arrow(scn_, o, tip, 0.008, kAxisRgba[a],
             a == 0 ? frameName(static_cast<FrameId>(f)) : nullptr);
     }
   }
   const Eigen::Vector3d at = ov.frame[static_cast<int>(FrameId::kForce)].translation();
   if (ov.force_world.norm() > 0.2)
-    arrow(scn_, at, at + kForceScale * ov.force_world, 0.008, kForceRgba, nullptr);
+    arrow(scn_, at, at + kForceScale * ov.force_world, 0.012, kForceRgba, nullptr);
   if (ov.torque_world.norm() > 0.02)
     arrow(scn_, at, at + kTorqueScale * ov.torque_world, 0.006, kTorqueRgba, nullptr);
 }
