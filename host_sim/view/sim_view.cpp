@@ -105,6 +105,7 @@ sim::RunResult runViewed(const sim::SimTask& task, const sim::RunOptions& opt,
                          const std::string& name, const ViewRun& v, std::string* error) {
   std::unique_ptr<View> view;
   sim::RunResult rr;
+  if (!View::available(error)) return rr;  // nothing run, no files written
   g_quit = 0;
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);

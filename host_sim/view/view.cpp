@@ -73,6 +73,12 @@ void onScroll(GLFWwindow* w, double, double yoff) {
 
 }  // namespace
 
+bool View::available(std::string* error) {
+  if (glfwInit()) return true;  // stays initialised for open()
+  if (error) *error = "GLFW: no display (set DISPLAY, e.g. to an Xvfb server)";
+  return false;
+}
+
 std::unique_ptr<View> View::open(const std::string& mjcf, const ViewOptions& o,
                                  std::string* error) {
   if (!glfwInit()) {

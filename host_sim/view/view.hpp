@@ -35,6 +35,8 @@ class View {
  public:
   /// Opens the window (needs a display: $DISPLAY, e.g. Xvfb) and the renderer of the plant's
   /// model text mjcf (ArmPlant::mjcf()). nullptr with *error when there is no display or GL.
+  /// Whether a window can be opened here (a display is reachable); false with *error if not.
+  static bool available(std::string* error);
   static std::unique_ptr<View> open(const std::string& mjcf, const ViewOptions& o,
                                     std::string* error);
   ~View();

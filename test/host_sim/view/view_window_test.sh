@@ -72,7 +72,8 @@ key q
 wait "$spid"; rc=$?; spid=""
 check "Q quits: exit 0, the run ends with operator_stop" \
   '[ $rc = 0 ] && grep -q "\"result\": \"operator_stop\"" "$tmp/k/result.json"'
-DISPLAY=:999 "$bin" $task --view --view-close >/dev/null 2>"$tmp/e"; rc=$?
-check "no display: exit 4 with the reason" '[ $rc = 4 ] && grep -q "view:.*display" "$tmp/e"'
+DISPLAY=:999 "$bin" $task --view --view-close --out "$tmp/nd" >/dev/null 2>"$tmp/e"; rc=$?
+check "no display: exit 4 with the reason, nothing run" \
+  '[ $rc = 4 ] && grep -q "view:.*display" "$tmp/e" && [ ! -e "$tmp/nd" ]'
 echo "$pass passed, $fail failed"
 [ "$fail" = 0 ]
