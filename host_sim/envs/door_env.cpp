@@ -141,7 +141,11 @@ std::unique_ptr<TaskEnv> makeDoorEnv(const DoorSpec& spec) {
 }
 
 std::unique_ptr<TaskEnv> makeDoorSceneEnv(const EnvOptions& o, std::string* error) {
-  if (!sceneKeysKnown("door", o.scene, {"door_open_deg"}, error)) return nullptr;
+  if (!sceneKeysKnown("door", o.scene,
+                      {"door_open_deg", "door_mass_kg", "door_hinge_tilt_deg",
+                       "door_hinge_friction_nm", "door_hinge_damping_nms"},
+                      error))
+    return nullptr;
   DoorSpec d;
   const auto it = o.scene.find("door_open_deg");
   if (it != o.scene.end()) {
@@ -151,6 +155,13 @@ std::unique_ptr<TaskEnv> makeDoorSceneEnv(const EnvOptions& o, std::string* erro
     }
     d.initial_open_deg = it->second;
   }
+  // The physical parameters (door.md, "Physical parameters"): ranges of a plausible small door.
+  if (!sceneValueIn(o.scene, "door_mass_kg", 0.5, 10.0, "kg", &d.mass_kg, error) ||
+      !sceneValueIn(o.scene, "door_hinge_tilt_deg", 0.0, 10.0, "deg", &d.tilt_deg, error) ||
+      !sceneValueIn(o.scene, "door_hinge_friction_nm", 0.0, 1.0, "N m", &d.friction_nm, error) ||
+      !sceneValueIn(o.scene, "door_hinge_damping_nms", 5.0, 200.0, "N m s/rad", &d.damping_nms,
+                    error))
+    return nullptr;
   return makeDoorEnv(d);
 }
 

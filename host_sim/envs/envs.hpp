@@ -88,6 +88,11 @@ struct EnvOptions {
 bool sceneKeysKnown(const std::string& name, const std::map<std::string, double>& scene,
                     const std::vector<std::string>& known, std::string* error);
 
+/// Reads o.scene's key into *out if it is there (helper for the factories): false with
+/// *error = "scene.<key>: must be within LO .. HI UNIT" if it is outside [lo, hi].
+bool sceneValueIn(const std::map<std::string, double>& scene, const std::string& key, double lo,
+                  double hi, const char* unit, double* out, std::string* error);
+
 /// An environment by scene name ("door", "oru", "card", "bolt", "dome", "grapple_lug");
 /// nullptr and *error if unknown, not built, or given a bad [scene] key or value.
 std::unique_ptr<TaskEnv> makeEnv(const std::string& name, const EnvOptions& o, std::string* error);

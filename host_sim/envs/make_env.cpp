@@ -1,4 +1,5 @@
 // The scene registry: one factory per scene, each in its own file.
+#include <cstdio>
 #include <memory>
 #include <string>
 
@@ -20,6 +21,22 @@ bool sceneKeysKnown(const std::string& name, const std::map<std::string, double>
     }
     return false;
   }
+  return true;
+}
+
+bool sceneValueIn(const std::map<std::string, double>& scene, const std::string& key, double lo,
+                  double hi, const char* unit, double* out, std::string* error) {
+  const auto it = scene.find(key);
+  if (it == scene.end()) return true;
+  if (!(it->second >= lo && it->second <= hi)) {
+    if (error) {
+      char b[160];
+      std::snprintf(b, sizeof b, "scene.%s: must be within %g .. %g %s", key.c_str(), lo, hi, unit);
+      *error = b;
+    }
+    return false;
+  }
+  *out = it->second;
   return true;
 }
 

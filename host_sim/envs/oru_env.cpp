@@ -249,7 +249,10 @@ class OruEnv : public TaskEnv {
 }  // namespace
 
 std::unique_ptr<TaskEnv> makeOruEnv(const EnvOptions& o, std::string* error) {
-  if (!sceneKeysKnown("oru", o.scene, {"oru_travel_mm"}, error)) return nullptr;
+  if (!sceneKeysKnown(
+          "oru", o.scene,
+          {"oru_travel_mm", "oru_mass_kg", "oru_hold_friction_n", "oru_slide_friction_n"}, error))
+    return nullptr;
   OruSpec s;
   const auto it = o.scene.find("oru_travel_mm");
   if (it != o.scene.end()) {
@@ -258,6 +261,18 @@ std::unique_ptr<TaskEnv> makeOruEnv(const EnvOptions& o, std::string* error) {
       return nullptr;
     }
     s.start_travel_m = it->second / 1000.0;
+  }
+  // The physical parameters (oru.md, "Physical parameters").
+  if (!sceneValueIn(o.scene, "oru_mass_kg", 1.0, 10.0, "kg", &s.mass_kg, error) ||
+      !sceneValueIn(o.scene, "oru_hold_friction_n", 0.0, 40.0, "N", &s.hold_n, error) ||
+      !sceneValueIn(o.scene, "oru_slide_friction_n", 0.0, 40.0, "N", &s.slide_n, error))
+    return nullptr;
+  if (s.slide_n > s.hold_n) {
+    if (error)
+      *error =
+          "scene.oru_slide_friction_n: must not exceed the holding friction "
+          "(scene.oru_hold_friction_n)";
+    return nullptr;
   }
   return std::make_unique<OruEnv>(s);
 }

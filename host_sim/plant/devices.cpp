@@ -14,7 +14,7 @@ bool FtSensorModel::update(double t, const Vec6& truth) {
   if (has_sample_ && t < sample_time_ + spec_.sample_period_s - 1e-9) return false;
   saturated_ = false;
   for (int i = 0; i < 6; ++i) {
-    double v = truth(i) + spec_.bias(i) + spec_.noise_std(i) * unit_(rng_);
+    double v = spec_.gain(i) * truth(i) + spec_.bias(i) + spec_.noise_std(i) * unit_(rng_);
     if (std::abs(v) > spec_.range(i)) {
       v = std::copysign(spec_.range(i), v);
       saturated_ = true;

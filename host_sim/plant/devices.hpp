@@ -18,6 +18,7 @@ namespace gcmsc::sim {
 
 struct FtSensorSpec {
   Vec6 bias = Vec6::Zero();          ///< constant offset of every sample [N, N m]
+  Vec6 gain = Vec6::Ones();          ///< scale of the true wrench in a sample (calibration)
   Vec6 noise_std = Vec6::Zero();     ///< standard deviation of white noise [N, N m]
   Vec6 range = Vec6::Constant(1e9);  ///< saturation: |reading| clipped here [N, N m]
   double sample_period_s = 0.001;    ///< the sensor's own sample interval [s]

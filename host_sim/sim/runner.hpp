@@ -66,6 +66,9 @@ struct RunOptions {
   std::optional<JointVec<6>> start_q;
   /// Seed of the F/T sensor's white noise (host_sim/plant FtSensorSpec::seed).
   std::uint32_t noise_seed = 1;
+  /// The wrist F/T sensor's bias, noise, gain and range (absent: defaultPlantSpec's); its seed
+  /// is noise_seed's.
+  std::optional<FtSensorSpec> ft;
   /// Test hook: called every servo tick with the joint angles the drivers decoded [rad], before
   /// anything reads them (e.g. to make one not finite, as a corrupted sample would be).
   std::function<void(JointVec<6>& q, double t)> on_sensed;

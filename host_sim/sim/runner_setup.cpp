@@ -47,6 +47,7 @@ bool SimRunner::Impl::buildScene() {
     env = std::make_unique<AnchoredEnv>(std::move(env), arm, *opt.start_q);
   }
   PlantSpec spec = defaultPlantSpec();
+  if (opt.ft) spec.ft = *opt.ft;
   spec.ft.seed = opt.noise_seed;
   plant = ArmPlant::create(arm, *env, spec, &err);
   if (!plant) return fail(err, "env_unavailable");
