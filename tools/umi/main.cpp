@@ -35,6 +35,7 @@
 // this build; 128 + the signal on SIGINT/SIGTERM (send, monitor: the session log is ended).
 #include <sys/stat.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -44,6 +45,7 @@
 
 #include "drivers/uplink/sodium_mac.hpp"
 #include "host_sim/uplink/port_text.hpp"
+#include "tools/umi/mc_cli.hpp"
 #include "tools/umi/predict.hpp"
 #include "tools/umi/predict_kinematic.hpp"
 #include "tools/umi/session.hpp"
@@ -217,6 +219,7 @@ int simulate(const std::string& file, int argc, char** argv) {
 
 struct SendArgs {
   umi::SendOptions opt;
+  umi::RequireSuccess rq;   ///< send --require-success P
   bool predict = false;     ///< send --predict
   bool resend_all = false;  ///< resend --all
   umi::PredictOptions po;
@@ -248,6 +251,31 @@ int parseSendArgs(const std::string& cmd, int argc, char** argv, SendArgs& s) {
       s.resend_all = true;
     } else if (a == "--predict" && cmd == "send") {
       s.predict = true;
+    } else if (a == "--require-success" && cmd == "send") {
+      if (!(v = val("--require-success"))) return 2;
+      if (!number(v, x) || !(x >= 0 && x <= 1)) return usage("--require-success is 0 .. 1");
+      s.rq.p = x;
+    } else if (a == "--samples" && cmd == "send") {
+      if (!(v = val("--samples"))) return 2;
+      if (!number(v, x) || !(x >= 1 && x <= 1e7) || x != std::floor(x))
+        return usage("--samples is a whole number >= 1");
+      s.rq.samples = static_cast<int>(x);
+    } else if (a == "--jobs" && cmd == "send") {
+      if (!(v = val("--jobs"))) return 2;
+      if (!number(v, x) || !(x >= 1 && x <= 1024) || x != std::floor(x))
+        return usage("--jobs is a whole number 1 .. 1024");
+      s.rq.jobs = static_cast<int>(x);
+    } else if (a == "--uncertainty" && cmd == "send") {
+      if (!(v = val("--uncertainty"))) return 2;
+      s.rq.uncertainty = v;
+    } else if (a == "--mc-seed" && cmd == "send") {
+      if (!(v = val("--mc-seed"))) return 2;
+      if (!number(v, x) || !(x >= 0 && x < 9e15) || x != std::floor(x))
+        return usage("--mc-seed is a whole number >= 0");
+      s.rq.seed = static_cast<std::uint64_t>(x);
+    } else if (a == "--mc-out" && cmd == "send") {
+      if (!(v = val("--mc-out"))) return 2;
+      s.rq.out = v;
     } else if (a == "--scene" && cmd == "send") {
       if (!(v = val("--scene"))) return 2;
       s.po.scene_file = v;
@@ -265,6 +293,11 @@ int parseSendArgs(const std::string& cmd, int argc, char** argv, SendArgs& s) {
   }
   if (s.opt.key_file.empty()) return usage("send needs --key KEYFILE");
   if (s.opt.handover == s.opt.station) return usage("--handover names the other station");
+  const bool mc = !s.rq.uncertainty.empty() || !s.rq.out.empty() || s.rq.jobs > 0;
+  if (s.rq.p < 0 && mc)
+    return usage("--uncertainty, --jobs and --mc-out go with --require-success");
+  if (s.rq.p >= 0 && s.rq.uncertainty.empty())
+    return usage("--require-success needs --uncertainty FILE");
   return 0;
 }
 
@@ -290,9 +323,9 @@ int sendFile(const std::string& file, const SendArgs& s) {
   umi::Sequence seq;
   if (const int rc = load(file, seq)) return rc;
   const umi::PredictOptions& po = s.po;
-  if (!s.predict &&
+  if (!s.predict && s.rq.p < 0 &&
       (!po.scene_file.empty() || !po.world_file.empty() || po.direct || !po.out_dir.empty()))
-    return usage("--scene, --world, --direct and --out go with --predict");
+    return usage("--scene, --world, --direct and --out go with --predict or --require-success");
   if (!po.scene_file.empty() && !po.world_file.empty())
     return usage("--scene or --world, not both");
   if (s.predict) {
@@ -304,6 +337,9 @@ int sendFile(const std::string& file, const SendArgs& s) {
                    rc);
       return rc;
     }
+  }
+  if (s.rq.p >= 0) {
+    if (const int rc = umi::requireSuccess(s.rq, file, po)) return rc;
   }
   return umi::sendSequence(seq, s.opt);
 }
@@ -319,10 +355,13 @@ int main(int argc, char** argv) {
   }
   if (cmd == "keygen") return keygen(argc, argv);
   if (cmd == "monitor") return monitor(argc, argv);
+  if (cmd == "campaign") return umi::campaignCommand(argc, argv);
   if (argc < 3) return usage("missing file argument");
   const std::string file = argv[2];
   if (cmd == "replay") return replay(file, argc, argv);
   if (cmd == "check") return check(file, argc, argv);
+  if (cmd == "simulate" && umi::isMonteCarloSimulate(argc, argv))
+    return umi::monteCarloSimulate(argc, argv);
   if (cmd == "simulate") return simulate(file, argc, argv);
   if (cmd == "send" || cmd == "resend") {
     SendArgs s;

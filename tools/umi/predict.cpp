@@ -3,6 +3,7 @@
 
 #include <filesystem>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <optional>
@@ -158,51 +159,63 @@ StepEnd acceptedEnd(bool accepted, std::size_t i) {
 /// A gripper step: the executive's gripper command on the live scene's CAN gripper, as the
 /// remote runs it (host_sim/sim/remote.cpp), until it ends; kStop when its result is not
 /// accepted or the scene has no gripper.
-StepEnd predictGripper(sim::WorldRunner& runner, const Step& s, std::size_t i) {
+StepEnd predictGripper(sim::WorldRunner& runner, const Step& s, std::size_t i, StepOutcome& out) {
+  out.ran = true;
   sim::SimRunner& r = runner.runner();
   if (!r.gripperFitted()) {
     std::printf(
         "predict %zu %s: refused (no_gripper: the scene has no CAN gripper); the rest "
         "would be flushed\n",
         i + 1, s.label.c_str());
+    out.result = "refused (no_gripper)";
     return StepEnd::kStop;
   }
   if (const board::GripperRequestError e = r.startGripper(sim::gripperRequestOf(s.grip));
       e != board::GripperRequestError::kOk) {
     std::printf("predict %zu %s: refused (%s)\n", i + 1, s.label.c_str(), board::toString(e));
+    out.result = std::string("refused (") + board::toString(e) + ")";
     return StepEnd::kStop;
   }
   while (r.gripper().running() && !runner.faulted()) (void)runner.tick();
   if (runner.faulted()) {
     std::printf("predict %zu %s: %s\n", i + 1, s.label.c_str(), runner.faultText().c_str());
+    out.result = "sim_diverged";
     return StepEnd::kFail;
   }
   const board::GripperCommand& g = r.gripper();
+  out.result = board::toString(g.result());
+  out.time_s = g.elapsed();
+  out.peak_force_n = g.finalForce();
   std::printf("predict %zu %s: gripper %s after %.2f s, width %.1f mm, force %.1f N\n", i + 1,
               s.label.c_str(), board::toString(g.result()), g.elapsed(), 1e3 * g.finalWidth(),
               g.finalForce());
-  return acceptedEnd(
-      (s.grip.accept_mask & uplink::gripperResultBit(sim::gripperResultCodeOf(g.result()))) != 0,
-      i);
+  out.accepted =
+      (s.grip.accept_mask & uplink::gripperResultBit(sim::gripperResultCodeOf(g.result()))) != 0;
+  return acceptedEnd(out.accepted, i);
 }
 
 StepEnd predictStep(sim::WorldRunner& runner, const Step& s, std::size_t i, double t0,
-                    std::ofstream& f) {
-  if (s.is_gripper) return predictGripper(runner, s, i);
+                    std::ofstream& f, StepOutcome& out) {
+  if (s.is_gripper) return predictGripper(runner, s, i, out);
+  out.ran = true;
   const ValidationError e = runner.start(s.task.params);
   if (!runner.lastChange().empty()) std::printf("predict: world %s\n", runner.lastChange().c_str());
   if (runner.faulted()) {
     std::printf("predict %zu %s: %s\n", i + 1, s.label.c_str(), runner.faultText().c_str());
+    out.result = "scene_failed";
     return StepEnd::kFail;
   }
   if (!e.ok()) {
     std::printf("predict %zu %s: start refused (%s: %s); the rest would be flushed\n", i + 1,
                 s.label.c_str(), toString(e.field), toString(e.reason));
+    out.result = std::string("refused (") + toString(e.field) + ": " + toString(e.reason) + ")";
     return StepEnd::kStop;
   }
   while (runner.running()) {
     if (!runner.tick() || !runner.running()) continue;
     const GcmscStatus& st = runner.status();
+    out.peak_force_n = std::max(out.peak_force_n, st.contact_force.head<3>().norm());
+    if (!f.is_open()) continue;
     char line[256];
     std::snprintf(line, sizeof line, "%.4f,%zu,%u,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n",
                   runner.time() - t0, i + 1, unsigned(st.cycle), st.contact_force(0),
@@ -215,16 +228,25 @@ StepEnd predictStep(sim::WorldRunner& runner, const Step& s, std::size_t i, doub
     std::printf(
         "predict %zu %s: the simulation diverged (%s)\n", i + 1, s.label.c_str(),
         runner.faultText().empty() ? runner.finish().error.c_str() : runner.faultText().c_str());
+    out.result = "sim_diverged";
     return StepEnd::kFail;
   }
   const GcmscStatus& st = runner.status();
   std::printf("predict %zu %s: %s after %.2f s (%u cycles), env %.3f %s\n", i + 1, s.label.c_str(),
               toString(st.result), st.time, unsigned(st.cycle), runner.progress().env_final,
               runner.progress().env_unit.c_str());
-  return acceptedEnd((s.accept_mask & uplink::resultBit(st.result)) != 0, i);
+  out.result = toString(st.result);
+  out.time_s = st.time;
+  out.env = runner.progress().env_final;
+  out.accepted = (s.accept_mask & uplink::resultBit(st.result)) != 0;
+  return acceptedEnd(out.accepted, i);
 }
 
 }  // namespace
+
+std::optional<sim::World> predictionWorld(const Sequence& seq, const PredictOptions& opt) {
+  return worldFor(seq, opt);
+}
 
 int checkWorld(const Sequence& seq, const std::string& world_file) {
   const auto w = loadWorldFor(seq, world_file);
@@ -234,29 +256,36 @@ int checkWorld(const Sequence& seq, const std::string& world_file) {
   return 0;
 }
 
-int simulateMujoco(const Sequence& seq, const PredictOptions& opt) {
+int simulateMujoco(const Sequence& seq, const PredictOptions& opt,
+                   std::vector<StepOutcome>* outcomes) {
   if (seq.steps.empty()) {
     std::fprintf(stderr, "gcmsc-umi simulate: the sequence has no steps\n");
     return 2;
   }
-  const std::optional<sim::World> world = worldFor(seq, opt);
+  std::optional<sim::World> world = worldFor(seq, opt);
   if (!world) return 2;
+  if (opt.edit_world) opt.edit_world(*world);
   const std::string out = opt.out_dir.empty() ? seq.name + "-predict" : opt.out_dir;
-  if (!makeDirs(out)) {
+  if (opt.write_csv && !makeDirs(out)) {
     std::fprintf(stderr, "gcmsc-umi simulate: cannot create %s\n", out.c_str());
     return 2;
   }
   const std::string csv = out + "/predict.csv", png = out + "/predict.png";
-  std::ofstream f(csv);
-  if (!f) {
-    std::fprintf(stderr, "gcmsc-umi simulate: cannot write %s\n", csv.c_str());
-    return 2;
+  std::ofstream f;
+  if (opt.write_csv) {
+    f.open(csv);
+    if (!f) {
+      std::fprintf(stderr, "gcmsc-umi simulate: cannot write %s\n", csv.c_str());
+      return 2;
+    }
+    f << "t,step,cycle,fx,fy,fz,trdel_x,trdel_y,trdel_z,env\n";
   }
-  f << "t,step,cycle,fx,fy,fz,trdel_x,trdel_y,trdel_z,env\n";
 
   sim::RunOptions ro;
   ro.direct = opt.direct;
   ro.max_sim_time_s = 1e12;  // the primitives' own time limits end them
+  ro.ft = opt.ft;
+  ro.noise_seed = opt.noise_seed;
   sim::WorldRunner runner(*world, ro);
   printPlant(*world, opt);
   if (!runner.setup()) {
@@ -267,15 +296,20 @@ int simulateMujoco(const Sequence& seq, const PredictOptions& opt) {
   const double t0 = runner.time();
   std::vector<double> boundaries;
   int exit_code = 0;
+  std::vector<StepOutcome> local(seq.steps.size());
+  std::vector<StepOutcome>& outs = outcomes ? *outcomes : local;
+  outs.assign(seq.steps.size(), StepOutcome{});
+  for (std::size_t i = 0; i < seq.steps.size(); ++i) outs[i].label = seq.steps[i].label;
   for (std::size_t i = 0; i < seq.steps.size(); ++i) {
     if (i > 0) boundaries.push_back(runner.time() - t0);
-    const StepEnd end = predictStep(runner, seq.steps[i], i, t0, f);
+    const StepEnd end = predictStep(runner, seq.steps[i], i, t0, f, outs[i]);
     if (end == StepEnd::kFail) return 4;
     if (end == StepEnd::kStop) {
       exit_code = 1;
       break;
     }
   }
+  if (!opt.write_csv) return exit_code;
   f.close();
   std::printf("predict: per-cycle force and translation in %s\n", csv.c_str());
   if (opt.plot) {

@@ -8,9 +8,16 @@
 // per Cartesian cycle (predict.csv) and a gnuplot PNG of them (predict.png).
 #pragma once
 
+#include <cstdint>
+#include <functional>
+#include <optional>
 #include <string>
+#include <vector>
 
+#include "host_sim/plant/devices.hpp"
 #include "tools/umi/sequence.hpp"
+
+#include "host_sim/sim/world.hpp"
 
 namespace gcmsc::umi {
 
@@ -19,9 +26,26 @@ struct PredictOptions {
   /// World file of the remote (host_sim/sim/world.hpp; the remote's --world): its scenes,
   /// gripper actions and operator scripts per primitive. Excludes scene_file.
   std::string world_file;
-  bool direct = false;  ///< as gcmsc-sim --direct (must match the remote)
-  std::string out_dir;  ///< predict.csv and predict.png ("": <sequence name>-predict)
-  bool plot = true;     ///< run gnuplot for predict.png
+  bool direct = false;    ///< as gcmsc-sim --direct (must match the remote)
+  std::string out_dir;    ///< predict.csv and predict.png ("": <sequence name>-predict)
+  bool plot = true;       ///< run gnuplot for predict.png
+  bool write_csv = true;  ///< false: no predict.csv (and no plot): a Monte-Carlo sample
+  /// Changes the remote's world before it is built (a Monte-Carlo sample's scene values and
+  /// operator scripts, montecarlo.hpp).
+  std::function<void(sim::World&)> edit_world;
+  std::optional<sim::FtSensorSpec> ft;  ///< the wrist sensor (absent: the plant's default)
+  std::uint32_t noise_seed = 1;         ///< the sensor noise's seed
+};
+
+/// What one step of a prediction came to (simulateMujoco's outcomes).
+struct StepOutcome {
+  std::string label;
+  bool ran = false;           ///< false: not reached (an earlier step stopped the sequence)
+  std::string result;         ///< result code name, gripper result, "refused (...)", "sim_diverged"
+  bool accepted = false;      ///< the step's accept list has its result
+  double time_s = 0.0;        ///< the step's duration (primitive time, gripper elapsed)
+  double env = 0.0;           ///< the env value at its end (primitive steps)
+  double peak_force_n = 0.0;  ///< the largest |contact force| in FORCE during the step
 };
 
 /// Loads the world file and checks that step k of seq is a task of the env the world has live for
@@ -31,6 +55,13 @@ int checkWorld(const Sequence& seq, const std::string& world_file);
 
 /// Exit code: 0 every step ended with an accepted result; 1 a step did not (the rest would be
 /// flushed); 2 bad scene or files; 4 the scene could not be built or the plant diverged.
-int simulateMujoco(const Sequence& seq, const PredictOptions& opt);
+/// The remote's world seq runs in under opt (its world file's, or the one-scene world of
+/// opt.scene_file or of the first step's task file); nullopt with the reason on stderr if
+/// a step does not fit it.
+std::optional<sim::World> predictionWorld(const Sequence& seq, const PredictOptions& opt);
+
+/// outcomes (if not null) gets one entry per step of seq.
+int simulateMujoco(const Sequence& seq, const PredictOptions& opt,
+                   std::vector<StepOutcome>* outcomes = nullptr);
 
 }  // namespace gcmsc::umi

@@ -1,0 +1,85 @@
+// The uncertainty file of a Monte-Carlo prediction (gcmsc-umi simulate --samples N --uncertainty
+// FILE): distributions over the remote's world that the nominal prediction takes as exact.
+//
+//   [uncertainty]
+//   name = "door_default"
+//   [scene.door_hinge_friction_nm]          # a [scene] key of a scene of the sequence, its unit
+//   dist = "uniform"                        # uniform (min, max) | normal (mean, std)
+//   min = 0.02                              #   | truncated_normal (mean, std, min, max)
+//   max = 0.10
+//   [sensor.force_bias_n]                   # wrist F/T sensor, drawn per axis: force_bias_n,
+//   dist = "normal"                         #   torque_bias_nmm (added to the bias), force_noise_n,
+//   mean = 0.0                              #   torque_noise_nmm (std of the white noise),
+//   std = 0.5                               #   force_scale, torque_scale (gain, 1 = calibrated)
+//   [operator.time_scale]                   # scripted operator: time_scale (factor on every
+//   dist = "uniform"                        #   segment's times and the stop time: timing
+//   min = 0.9                               #   jitter), amplitude_scale (factor on every
+//   max = 1.1                               #   segment's motion)
+//
+// Units as in task files (mm, deg, N, N-mm); scene keys in their own unit (host_sim/envs/*.md).
+// Classes the plant cannot vary yet are refused with their reason: arm (payload, joint
+// friction: the ORU's mass is the scene key oru_mass_kg) and link (the prediction runs the
+// primitives back to back, without the uplink). Every error names file:line:column; a bad file
+// runs nothing.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "host_sim/plant/devices.hpp"
+
+namespace gcmsc::sim {
+struct World;
+}
+
+namespace gcmsc::umi {
+
+struct Sequence;
+struct PredictOptions;
+
+enum class Dist { kUniform, kNormal, kTruncatedNormal };
+
+/// One declared distribution; sensor parameters stand for three variables (x, y, z).
+struct UncertainParam {
+  std::string cls;  ///< "scene", "sensor", "operator"
+  std::string key;  ///< e.g. door_hinge_friction_nm, force_bias_n, time_scale
+  Dist dist = Dist::kUniform;
+  double mean = 0, std = 0, min = 0, max = 0;
+  int axes = 1;       ///< 3 for the sensor's per-axis parameters
+  std::string where;  ///< file:line:column of its table
+};
+
+struct Uncertainty {
+  std::string file;
+  std::string name;
+  std::vector<UncertainParam> params;
+  /// One name per drawn variable, in draw order: "scene.door_hinge_friction_nm",
+  /// "sensor.force_bias_n.x", ...
+  [[nodiscard]] std::vector<std::string> variables() const;
+  /// The variables' values of the sample with this seed (a pure function of the seed).
+  [[nodiscard]] std::vector<double> draw(std::uint64_t sample_seed) const;
+  /// Puts the drawn values into a prediction's options: the world's scene values and operator
+  /// scripts (edit_world), the wrist sensor (ft) and its noise seed.
+  void apply(const std::vector<double>& values, std::uint64_t sample_seed,
+             PredictOptions& po) const;
+  /// One-line description of each parameter ("scene.door_mass_kg: uniform 2 .. 4").
+  [[nodiscard]] std::string describe() const;
+};
+
+struct UncertaintyLoad {
+  Uncertainty u;
+  std::vector<std::string> errors;  ///< "file:line:col: message"
+  [[nodiscard]] bool ok() const { return errors.empty(); }
+  [[nodiscard]] std::string errorText() const;
+};
+
+/// Loads and checks the file against the world the sequence runs in (world: the one
+/// simulateMujoco builds): a scene key must be known by one of its scenes and every value a
+/// distribution can draw must lie in that scene's range.
+UncertaintyLoad loadUncertainty(const std::string& file, const sim::World& world);
+
+/// The seed of sample k of a campaign seeded with s (splitmix64 of both).
+std::uint64_t sampleSeed(std::uint64_t campaign_seed, std::uint64_t k);
+
+}  // namespace gcmsc::umi
