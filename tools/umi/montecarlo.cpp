@@ -208,7 +208,7 @@ int runSamples(const Campaign& c, int from, int to, int jobs, bool progress) {
     }
     if (progress) {
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      progressBar(countDone(c, from, to), to - from, s);
+      progressBar(countDone(c, from, to) - already, static_cast<int>(todo.size()), s);
     }
     if (left > 0) std::this_thread::sleep_for(std::chrono::milliseconds(200));
   }
