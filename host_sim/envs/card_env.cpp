@@ -181,7 +181,9 @@ class CardEnv : public TaskEnv {
 }  // namespace
 
 std::unique_ptr<TaskEnv> makeCardEnv(const EnvOptions& o, std::string* error) {
-  if (!sceneKeysKnown("card", o.scene, {"card_travel_mm"}, error)) return nullptr;
+  if (!sceneKeysKnown("card", o.scene,
+                      {"card_travel_mm", "card_guide_friction_n", "card_seating_force_n"}, error))
+    return nullptr;
   CardSpec c;
   const auto it = o.scene.find("card_travel_mm");
   if (it != o.scene.end()) {
@@ -192,6 +194,15 @@ std::unique_ptr<TaskEnv> makeCardEnv(const EnvOptions& o, std::string* error) {
     }
     c.initial_depth_m = it->second / 1000.0;
   }
+  // The physical parameters (card.md, "Physical parameters"): the seating force is the detent's
+  // friction; the pins' friction ramp keeps its shape (25 -> 40 N for 55 N) scaled with it.
+  double seat_n = c.detent_n;
+  if (!sceneValueIn(o.scene, "card_guide_friction_n", 0.0, 5.0, "N", &c.guide_n, error) ||
+      !sceneValueIn(o.scene, "card_seating_force_n", 20.0, 100.0, "N", &seat_n, error))
+    return nullptr;
+  c.pins_start_n *= seat_n / c.detent_n;
+  c.pins_end_n *= seat_n / c.detent_n;
+  c.detent_n = seat_n;
   return std::make_unique<CardEnv>(c);
 }
 
