@@ -221,8 +221,11 @@ class Loader {
   bool sceneKeyFits(const UncertainParam& p, double lo, double hi, const toml::node& v) {
     std::string unknown;
     bool known = false;
+    std::set<std::string> seen;
     for (const auto& part : world_.parts) {
-      if (!part.scene) continue;
+      // The first scene of each env only: the one the arm first meets (a later one of the same
+      // env is a world's simulation convenience, e.g. the ungrasp's lug aligned: worlds.md).
+      if (!part.scene || !seen.insert(part.scene->scene.env).second) continue;
       const taskfile::Scene& sc = part.scene->scene;
       for (double x : {lo, hi}) {
         sim::EnvOptions o;
@@ -329,8 +332,9 @@ void Uncertainty::apply(const std::vector<double>& values, std::uint64_t sample_
   po.ft = ft;
   po.noise_seed = static_cast<std::uint32_t>(splitmix(sample_seed) & 0xFFFFFFFFu);
   po.edit_world = [scene, time_scale, amplitude_scale](sim::World& w) {
+    std::set<std::string> seen;
     for (auto& part : w.parts) {
-      if (part.scene) {
+      if (part.scene && seen.insert(part.scene->scene.env).second) {
         for (const auto& kv : scene) {
           // Only the scenes that know the key (the loader checked one does).
           sim::EnvOptions o;
