@@ -79,7 +79,15 @@ int usage(const char* msg = nullptr) {
       "                 (stdin: request | release [1|2] | send SEQ.toml | stop | abort |\n"
       "                  status | quit)\n"
       "       gcmsc-umi replay LOG [--verify]\n"
-      "       gcmsc-umi keygen KEYFILE\n");
+      "       gcmsc-umi keygen KEYFILE\n"
+      "       gcmsc-umi simulate SEQ.toml --samples N --uncertainty FILE [--seed S] [--jobs J]\n"
+      "                 [--out DIR] [--sample K] [--range A:B] [--scene|--world ...] [--direct]\n"
+      "                 Monte-Carlo prediction (gcmsc-umi simulate SEQ --samples 1 --help)\n"
+      "       gcmsc-umi send ... --require-success P --uncertainty FILE [--samples N]\n"
+      "                 [--jobs J] [--mc-seed S] [--mc-out DIR]   refuse to send unless the\n"
+      "                 campaign's 95 %% Wilson lower bound is at least P\n"
+      "       gcmsc-umi campaign submit SEQ.toml --samples N --uncertainty FILE ... --slurm\n"
+      "       gcmsc-umi campaign collect DIR      (gcmsc-umi campaign --help)\n");
   return 2;
 }
 

@@ -152,7 +152,7 @@ int monteCarloSimulate(int argc, char** argv) {
               a.direct ? "direct" : "CAN", c.unc.describe().c_str());
   std::fflush(stdout);
   const auto t0 = std::chrono::steady_clock::now();
-  if (const int rc = runSamples(c, from, to, a.jobs, isatty(2) || a.range.empty())) return rc;
+  if (const int rc = runSamples(c, from, to, a.jobs, true)) return rc;
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("ran samples %d..%d in %.1f s wall\n", from, to - 1, secs);
   if (!a.range.empty()) return 0;

@@ -36,6 +36,17 @@ bool writeTable(const std::string& path, const toml::table& t) {
   return std::rename(tmp.c_str(), path.c_str()) == 0;
 }
 
+/// Parses path into t; false with err if it does not parse.
+bool parseFile(const std::string& path, toml::table& t, std::string& err) {
+  try {
+    t = toml::parse_file(path);
+    return true;
+  } catch (const toml::parse_error& e) {
+    err = path + ": " + std::string(e.description());
+    return false;
+  }
+}
+
 }  // namespace
 
 std::string samplePath(const std::string& dir, int k, const char* ext) {
@@ -56,12 +67,7 @@ bool writeCampaignSpec(const std::string& dir, const CampaignSpec& s) {
 bool readCampaignSpec(const std::string& dir, CampaignSpec& s, std::string& err) {
   const std::string path = dir + "/campaign.toml";
   toml::table t;
-  try {
-    t = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    err = path + ": " + std::string(e.description());
-    return false;
-  }
+  if (!parseFile(path, t, err)) return false;
   auto str = [&](const char* k) { return t[k].value<std::string>(); };
   const auto seed = str("seed");
   const auto n = t["samples"].value<int>();
@@ -103,12 +109,7 @@ bool writeSample(const std::string& dir, const SampleRecord& r) {
 
 bool readSample(const std::string& path, SampleRecord& r, std::string& err) {
   toml::table t;
-  try {
-    t = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    err = path + ": " + std::string(e.description());
-    return false;
-  }
+  if (!parseFile(path, t, err)) return false;
   const auto k = t["k"].value<int>();
   const auto seed = t["seed"].value<std::string>();
   const auto ex = t["exit"].value<int>();

@@ -84,9 +84,10 @@ bool plotStep(const std::string& dir, std::size_t i, const StepStats& s,
     const double w = std::max((*mx - *mn) / 20.0, 1e-6);
     char b[400];
     std::snprintf(b, sizeof b,
-                  "set xlabel '%s%s'\nbw=%.9g\nplot '%s' using (bw*floor($%d/bw)+bw/2):(1) "
+                  "set xlabel '%s%s'\nbw=%.9g\nset boxwidth bw\n"
+                  "plot '%s' using (bw*floor($%d/bw)+bw/2):(1) "
                   "smooth frequency with boxes notitle\n",
-                  what[c], c == 1 ? (" (" + env_unit + ")").c_str() : "", w, dat.c_str(), c + 1);
+                  what[c], c == 1 ? env_unit.c_str() : "", w, dat.c_str(), c + 1);
     sc += b;
   }
   sc += "unset multiplot\n";
@@ -105,7 +106,8 @@ bool plotSensitivity(const std::string& dir, const std::vector<std::string>& nam
       "set terminal pngcairo noenhanced size 900," + std::to_string(200 + 30 * names.size()) +
       " font 'DejaVu Sans,10'\nset output '" + dir +
       "/sensitivity.png'\n"
-      "set title 'Spearman rank correlation with success (all steps accepted)'\n"
+      "set title 'Spearman rank correlation with success (all steps accepted); n/a (no failure "
+      "or no spread) drawn as 0'\n"
       "set xrange [-1:1]\nset grid x\nset style fill solid 0.6 border -1\nset yrange [-0.7:" +
       std::to_string(names.size()) +
       "-0.3]\nset ytics nomirror\nset xlabel 'rho'\n"
@@ -316,7 +318,8 @@ int collectCampaign(const std::string& dir, bool plot, CampaignReport* out) {
 
   if (plot) {
     for (std::size_t i = 0; i < nsteps; ++i)
-      if (!st[i].time.empty()) plotStep(dir, i, st[i], "env");
+      if (!st[i].time.empty())
+        plotStep(dir, i, st[i], " (the scene's env unit, host_sim/envs/README.md)");
     if (!names.empty()) plotSensitivity(dir, names, rho_success);
   }
   // Terminal summary.

@@ -94,7 +94,17 @@ int countDone(const Campaign& c, int from, int to) {
   return n;
 }
 
-void progressBar(int done, int total, double secs) {
+/// The progress bar: redrawn in place on a terminal; elsewhere (a log, a batch job's output) a
+/// line at each tenth and at the end.
+void progressBar(int done, int total, double secs, int* last_tenth) {
+  if (!isatty(2)) {
+    const int tenth = total ? done * 10 / total : 10;
+    if (tenth == *last_tenth) return;
+    *last_tenth = tenth;
+    std::fprintf(stderr, "%d/%d samples  %.1f s  %.2f samples/s\n", done, total, secs,
+                 secs > 0 ? done / secs : 0.0);
+    return;
+  }
   const int width = 40;
   const int fill = total ? done * width / total : width;
   std::fprintf(stderr, "\r[%s%s] %d/%d samples  %.1f s  %.2f samples/s ",
@@ -194,7 +204,7 @@ int runSamples(const Campaign& c, int from, int to, int jobs, bool progress) {
     pids.push_back(pid);
   }
   const auto t0 = std::chrono::steady_clock::now();
-  int bad = 0;
+  int bad = 0, tenth = -1;
   std::size_t left = pids.size();
   while (left > 0) {
     for (pid_t& p : pids) {
@@ -208,11 +218,11 @@ int runSamples(const Campaign& c, int from, int to, int jobs, bool progress) {
     }
     if (progress) {
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      progressBar(countDone(c, from, to) - already, static_cast<int>(todo.size()), s);
+      progressBar(countDone(c, from, to) - already, static_cast<int>(todo.size()), s, &tenth);
     }
     if (left > 0) std::this_thread::sleep_for(std::chrono::milliseconds(200));
   }
-  if (progress) std::fprintf(stderr, "\n");
+  if (progress && isatty(2)) std::fprintf(stderr, "\n");
   if (bad) std::fprintf(stderr, "gcmsc-umi: %d worker(s) did not end cleanly\n", bad);
   return bad ? 4 : 0;
 }

@@ -17,11 +17,11 @@
 //   max = 1.1                               #   segment's motion)
 //
 // A scene key is drawn for the first scene of the world that knows it (the one the arm first
-// meets; a later scene of the same env keeps its own values). Units as in task files (mm, deg, N, N-mm); scene keys in their own unit (host_sim/envs/*.md).
-// Classes the plant cannot vary yet are refused with their reason: arm (payload, joint
-// friction: the ORU's mass is the scene key oru_mass_kg) and link (the prediction runs the
-// primitives back to back, without the uplink). Every error names file:line:column; a bad file
-// runs nothing.
+// meets; a later scene of the same env keeps its own values). Units as in task files (mm, deg, N,
+// N-mm); scene keys in their own unit (host_sim/envs/*.md). Classes the plant cannot vary yet are
+// refused with their reason: arm (payload, joint friction: the ORU's mass is the scene key
+// oru_mass_kg) and link (the prediction runs the primitives back to back, without the uplink).
+// Every error names file:line:column; a bad file runs nothing.
 #pragma once
 
 #include <cstdint>

@@ -14,16 +14,7 @@ rpid=""
 cleanup() { [ -n "$rpid" ] && kill "$rpid" 2>/dev/null; rm -rf "$w"; }
 trap cleanup EXIT
 
-cat >"$w/pull.toml" <<T
-[sequence]
-name = "pull"
-task_dir = "$PWD/tasks/paper"
-[[step]]
-task = "oru_removal.toml"
-name = "pull"
-accept = ["pos_threshold"]
-override = { monitor = { posThreshold = 15.0, endTime = 3.0 } }
-T
+pull=$(dirname "$0")/fixtures/pull.toml   # a short ORU pull (its comment)
 # The pull breaks the pin free only if its 15 N setpoint beats the holding friction.
 cat >"$w/sticky.toml" <<'T'
 [uncertainty]
@@ -48,7 +39,7 @@ T
 
 # 1. bad files: field-level errors, nothing run
 bad_file() {  # NAME REGEX: the file $w/bad.toml is refused with exit 2, the error matching REGEX
-  $umi simulate "$w/pull.toml" --samples 2 --uncertainty "$w/bad.toml" --out "$w/bad" >"$w/o" 2>"$w/e"
+  $umi simulate "$pull" --samples 2 --uncertainty "$w/bad.toml" --out "$w/bad" >"$w/o" 2>"$w/e"
   local rc=$?
   check "bad uncertainty file: $1" "[ $rc = 2 ] && grep -qE '$2' '$w/e' && [ ! -e '$w/bad' ]"
 }
@@ -73,7 +64,7 @@ bad_file "a key the distribution does not take" "unknown key .mean."
 
 # 2. a campaign
 t0=$(date +%s.%N)
-$umi simulate "$w/pull.toml" --samples 6 --uncertainty "$w/sticky.toml" --seed 7 --jobs 2 \
+$umi simulate "$pull" --samples 6 --uncertainty "$w/sticky.toml" --seed 7 --jobs 2 \
   --out "$w/c" >"$w/c.txt" 2>"$w/c.err"; rc=$?
 echo "campaign of 6 samples: $(echo "$(date +%s.%N) - $t0" | bc) s wall"
 cat "$w/c.txt"
@@ -108,7 +99,7 @@ check "report.md lists the failing samples with seeds and causes" \
 
 # 3. one sample alone
 k=$(python3 -c "import json; print(json.load(open('$w/c/report.json'))['failures'][0]['sample'])")
-$umi simulate "$w/pull.toml" --samples 6 --uncertainty "$w/sticky.toml" --seed 7 --out "$w/c" \
+$umi simulate "$pull" --samples 6 --uncertainty "$w/sticky.toml" --seed 7 --out "$w/c" \
   --sample "$k" >"$w/one.txt" 2>&1
 check "--sample K reruns sample K: its recorded result, its log and plot" \
   "grep -q 'predict 1 pull: end_time' '$w/one.txt' && diff <(grep '^predict 1' '$w/c/samples/00000$k.log') <(grep '^predict 1' '$w/one.txt') && file '$w/c/sample-$k/predict.png' | grep -q PNG"
@@ -116,25 +107,25 @@ check "--sample K reruns sample K: its recorded result, its log and plot" \
 # 4. resume: a lost sample is run again, the others are not
 cp "$w/c/report.json" "$w/report1.json"
 rm "$w/c/samples/000002.toml"
-$umi simulate "$w/pull.toml" --samples 6 --uncertainty "$w/sticky.toml" --seed 7 --out "$w/c" \
+$umi simulate "$pull" --samples 6 --uncertainty "$w/sticky.toml" --seed 7 --out "$w/c" \
   --no-plot >"$w/c2.txt" 2>"$w/c2.err"
 check "resume: 5 of 6 already done, only the missing one runs" "grep -q '5 of samples 0..5 already done' '$w/c2.err' && grep -q '1/1 samples' '$w/c2.err'"
 check "resume: the same report" "cmp '$w/report1.json' '$w/c/report.json'"
 
 # 5. one job gives the same report as two
-$umi simulate "$w/pull.toml" --samples 6 --uncertainty "$w/sticky.toml" --seed 7 --jobs 1 \
+$umi simulate "$pull" --samples 6 --uncertainty "$w/sticky.toml" --seed 7 --jobs 1 \
   --out "$w/c1" --no-plot >/dev/null 2>&1
 check "--jobs 1 and --jobs 2: the same report (but for its directory)" \
   "diff <(sed 's|$w/c1|D|g' '$w/c1/report.json') <(sed 's|$w/c|D|g' '$w/report1.json')"
 
 # 6. another campaign's directory
-$umi simulate "$w/pull.toml" --samples 6 --uncertainty "$w/sticky.toml" --seed 8 --out "$w/c" \
+$umi simulate "$pull" --samples 6 --uncertainty "$w/sticky.toml" --seed 8 --out "$w/c" \
   >/dev/null 2>"$w/e"; rc=$?
 check "a directory of another campaign (other seed) is refused" "[ $rc = 2 ] && grep -q 'holds another campaign' '$w/e'"
 
 # 7. send --require-success
 $umi keygen "$w/k" >/dev/null
-$umi send "$w/pull.toml" --remote 127.0.0.1:9 --key "$w/k" --require-success 0.8 --samples 6 \
+$umi send "$pull" --remote 127.0.0.1:9 --key "$w/k" --require-success 0.8 --samples 6 \
   --uncertainty "$w/sticky.toml" --mc-seed 7 --mc-out "$w/c" --quiet >"$w/s1" 2>"$w/e"; rc=$?
 cat "$w/e" | tail -2
 check "send --require-success 0.8: refused, the lower bound said, nothing sent (exit 1)" \
@@ -143,7 +134,7 @@ port=$((23000 + $$ % 20000))
 $sim tasks/paper/oru_removal.toml --remote --listen 127.0.0.1:$port --key1 "$w/k" --speed $SPEED >"$w/remote.log" 2>&1 &
 rpid=$!
 waitfor "$w/remote.log" listening
-timeout 60 $umi send "$w/pull.toml" --remote 127.0.0.1:$port --key "$w/k" --time-scale $SPEED \
+timeout 60 $umi send "$pull" --remote 127.0.0.1:$port --key "$w/k" --time-scale $SPEED \
   --require-success 0.5 --samples 6 --uncertainty "$w/smooth.toml" --mc-out "$w/ok" --quiet \
   >"$w/s2" 2>&1; rc=$?
 kill -TERM "$rpid"; wait "$rpid" 2>/dev/null; rpid=""

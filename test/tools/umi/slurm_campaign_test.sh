@@ -83,16 +83,7 @@ done
 check "single-node cluster up (sinfo: node idle)" "[ $up = 1 ]"
 [ $up = 1 ] || { tail -20 "$w/slurmctld.log" "$w/slurmd.log" "$w"/*.out 2>/dev/null; }
 
-cat >"$w/pull.toml" <<T
-[sequence]
-name = "pull"
-task_dir = "$PWD/tasks/paper"
-[[step]]
-task = "oru_removal.toml"
-name = "pull"
-accept = ["pos_threshold"]
-override = { monitor = { posThreshold = 15.0, endTime = 3.0 } }
-T
+pull=$(dirname "$0")/fixtures/pull.toml   # a short ORU pull (its comment)
 cat >"$w/u.toml" <<'T'
 [scene.oru_hold_friction_n]
 dist = "uniform"
@@ -103,7 +94,7 @@ dist = "normal"
 mean = 0.0
 std = 0.5
 T
-args=("$w/pull.toml" --samples 6 --uncertainty "$w/u.toml" --seed 3)
+args=("$pull" --samples 6 --uncertainty "$w/u.toml" --seed 3)
 
 # the same campaign on the cluster, as a job array of 3 tasks of 2 samples
 start=$(date +%s.%N)
