@@ -82,7 +82,7 @@ int usage(const char* msg = nullptr) {
       "       gcmsc-umi keygen KEYFILE\n"
       "       gcmsc-umi simulate SEQ.toml --samples N --uncertainty FILE [--seed S] [--jobs J]\n"
       "                 [--out DIR] [--sample K] [--range A:B] [--scene|--world ...] [--direct]\n"
-      "                 Monte-Carlo prediction (gcmsc-umi simulate SEQ --samples 1 --help)\n"
+      "                 Monte-Carlo prediction (gcmsc-umi simulate --samples 1 --help)\n"
       "       gcmsc-umi send ... --require-success P --uncertainty FILE [--samples N]\n"
       "                 [--jobs J] [--mc-seed S] [--mc-out DIR]   refuse to send unless the\n"
       "                 campaign's 95 %% Wilson lower bound is at least P\n"
@@ -364,12 +364,12 @@ int main(int argc, char** argv) {
   if (cmd == "keygen") return keygen(argc, argv);
   if (cmd == "monitor") return monitor(argc, argv);
   if (cmd == "campaign") return umi::campaignCommand(argc, argv);
+  if (cmd == "simulate" && umi::isMonteCarloSimulate(argc, argv))
+    return umi::monteCarloSimulate(argc, argv);
   if (argc < 3) return usage("missing file argument");
   const std::string file = argv[2];
   if (cmd == "replay") return replay(file, argc, argv);
   if (cmd == "check") return check(file, argc, argv);
-  if (cmd == "simulate" && umi::isMonteCarloSimulate(argc, argv))
-    return umi::monteCarloSimulate(argc, argv);
   if (cmd == "simulate") return simulate(file, argc, argv);
   if (cmd == "send" || cmd == "resend") {
     SendArgs s;

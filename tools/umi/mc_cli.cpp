@@ -100,7 +100,7 @@ int parse(CLI::App& app, int argc, char** argv) {
 }  // namespace
 
 bool isMonteCarloSimulate(int argc, char** argv) {
-  for (int i = 3; i < argc; ++i) {
+  for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--samples" || a.rfind("--samples=", 0) == 0 || a == "--uncertainty" ||
         a.rfind("--uncertainty=", 0) == 0)
