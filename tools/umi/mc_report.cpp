@@ -319,7 +319,7 @@ int collectCampaign(const std::string& dir, bool plot, CampaignReport* out) {
   if (plot) {
     for (std::size_t i = 0; i < nsteps; ++i)
       if (!st[i].time.empty())
-        plotStep(dir, i, st[i], " (the scene's env unit, host_sim/envs/README.md)");
+        plotStep(dir, i, st[i], " (the scene env unit, host_sim/envs/README.md)");
     if (!names.empty()) plotSensitivity(dir, names, rho_success);
   }
   // Terminal summary.
