@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # make predict: the Monte-Carlo prediction of each example sequence under its default
 # uncertainty (tools/umi/examples/<seq>.uncertainty.toml; with <seq>.world.toml when there is
-# one), on all cores, and a summary table. Usage: predict_examples.sh UMI SAMPLES OUTDIR
+# one), on all cores, and a summary table. Usage: predict_examples.sh UMI SAMPLES OUTDIR.
+# Campaign directories are OUTDIR/<seq>-<SAMPLES>: a second run with the same count reads
+# them (resume); after a change to an example's files remove OUTDIR/<seq>-<SAMPLES> (gcmsc-umi
+# refuses a directory of another campaign).
 set -eu
 umi=$1 n=$2 out=$3
 ex=tools/umi/examples
@@ -22,9 +25,9 @@ for u in "$ex"/*.uncertainty.toml; do
   world=()
   [ -f "$ex/$name.world.toml" ] && world=(--world "$ex/$name.world.toml")
   start=$(date +%s)
-  "$umi" simulate "$seq" "${world[@]}" --samples "$n" --uncertainty "$u" --out "$out/$name"
+  "$umi" simulate "$seq" "${world[@]}" --samples "$n" --uncertainty "$u" --out "$out/$name-$n"
   secs=$(( $(date +%s) - start ))
-  python3 - "$out/$name/report.json" "$name" "$(basename "$u")" "$secs" >>"$sum" <<'P'
+  python3 - "$out/$name-$n/report.json" "$name" "$(basename "$u")" "$secs" >>"$sum" <<'P'
 import json, sys
 r = json.load(open(sys.argv[1]))
 print("| %s | %s | %.3f | [%.3f, %.3f] | %d of %d | %s |" % (sys.argv[2], sys.argv[3],
