@@ -194,6 +194,10 @@ bool Gcmsc::checkInputs(const GcmscInputs& in) {
     abort(GcmscResult::kOperatorStop);
     return false;
   }
+  if (in.operator_end && p.fusion.teleop) {
+    abort(GcmscResult::kOperatorEnd);
+    return false;
+  }
   // Sensors: a sample the primitive needs that is flagged, invalid, too old or not finite is a
   // fault, not a value.
   if (in.sensor_fault || !in.q.allFinite()) {

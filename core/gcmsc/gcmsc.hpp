@@ -33,6 +33,9 @@ struct GcmscInputs {
   bool hand_valid = false;
   double hand_age = 0.0;  ///< [s]
   bool operator_stop = false;
+  /// The operator ends the motion (the hand controller's end button): a teleoperating primitive
+  /// stops with kOperatorEnd, a normal end; ignored when teleoperation is off.
+  bool operator_end = false;
   bool sensor_fault = false;  ///< any driver-reported fault of a sensor the primitive uses
 };
 

@@ -42,12 +42,15 @@ namespace gcmsc {
   /* hand-controller samples missing (this cycle, or for 5 cycles) */                         \
   X(kHandControllerLost, "hand_controller_lost")                                              \
   /* the tool came nearer an obstacle than safetyDistance (virtual force field monitor) */    \
-  X(kObstacleDistance, "obstacle_distance")
+  X(kObstacleDistance, "obstacle_distance")                                                   \
+  /* the operator ended a teleoperating primitive (the hand controller's end button): a */    \
+  /* normal end, the motion stays where the operator left it */                               \
+  X(kOperatorEnd, "operator_end")
 
 enum class GcmscResult : std::uint8_t { GCMSC_RESULTS(GCMSC_ENUMERATOR) };
 GCMSC_ENUM_NAMES(GcmscResult, GCMSC_RESULTS)
 /// The highest GcmscResult value (for range checks of decoded codes and loops over them).
-inline constexpr GcmscResult kLastGcmscResult = GcmscResult::kObstacleDistance;
+inline constexpr GcmscResult kLastGcmscResult = GcmscResult::kOperatorEnd;
 static_assert(static_cast<std::size_t>(kLastGcmscResult) + 1 == enumCount<GcmscResult>(),
               "kLastGcmscResult is the last result code");
 // toString(GcmscResult): "pos_threshold", "end_conditions_met", ...

@@ -24,7 +24,7 @@ std::string SequenceResult::errorText() const {
 
 std::uint32_t defaultAcceptMask() {
   return uplink::resultBit(GcmscResult::kEndConditionsMet) |
-         uplink::resultBit(GcmscResult::kEndTime);
+         uplink::resultBit(GcmscResult::kEndTime) | uplink::resultBit(GcmscResult::kOperatorEnd);
 }
 
 bool resultFromName(const std::string& name, GcmscResult& out) {

@@ -42,8 +42,9 @@ struct SequenceResult {
   std::string errorText() const;
 };
 
-/// Result names accepted by default: a primitive that met its termination conditions or ran
-/// out its ending-segment time.
+/// Result names accepted by default: a primitive that met its termination conditions, ran out
+/// its ending-segment time or was ended by the operator (operator_end: the normal end of a
+/// shared-control step).
 std::uint32_t defaultAcceptMask();
 /// "pos_threshold" -> kPosThreshold; false if the name is not a stopping result.
 bool resultFromName(const std::string& name, GcmscResult& out);

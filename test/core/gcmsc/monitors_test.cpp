@@ -385,7 +385,8 @@ TEST(Results, OperatorStopSensorFaultAbortAndCodes) {
                              GcmscResult::kHeartbeatLost,
                              GcmscResult::kBusOff,
                              GcmscResult::kHandControllerLost,
-                             GcmscResult::kObstacleDistance};
+                             GcmscResult::kObstacleDistance,
+                             GcmscResult::kOperatorEnd};
   static_assert(sizeof(all) / sizeof(all[0]) == static_cast<std::size_t>(kLastGcmscResult) + 1,
                 "every result code is listed");
   for (auto a : all) {

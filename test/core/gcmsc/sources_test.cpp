@@ -182,6 +182,38 @@ GcmscParams teleParams(TeleMode mode) {
   return p;
 }
 
+// The hand controller's end button: a teleoperating primitive stops with its own code in the
+// cycle that reads it, holding the last setpoint; without teleoperation the input is ignored.
+TEST(Teleoperation, OperatorEndStopsATeleoperatingPrimitiveWithItsOwnCode) {
+  const GcmscParams p = teleParams(TeleMode::kTool);
+  Gcmsc g{puma560::model()};
+  ASSERT_TRUE(g.start(p, nominalQ()).ok());
+  GcmscInputs in = inputsAt(nominalQ());
+  in.hand = handControllerHome();
+  GcmscOutputs out;
+  JointVec<6> dh;
+  dh << 0.0, 0.0, 0.0, 0.0, 0.0, 2e-3;
+  for (int k = 1; k <= 4; ++k) {
+    ASSERT_EQ(g.step(in, out), GcmscResult::kRunning);
+    in.q = out.q_cmd;
+    in.hand += dh;
+  }
+  const JointVec<6> held = out.q_cmd;
+  in.operator_end = true;
+  EXPECT_EQ(g.step(in, out), GcmscResult::kOperatorEnd);
+  EXPECT_EQ(g.status().segment, GcmscSegment::kStopped);
+  EXPECT_EQ(g.status().cycle, 4u);
+  EXPECT_TRUE(out.q_cmd.isApprox(held));
+  EXPECT_STREQ(toString(g.result()), "operator_end");
+
+  GcmscParams quiet = quietParams(5.0);
+  Gcmsc h{puma560::model()};
+  ASSERT_TRUE(h.start(quiet, nominalQ()).ok());
+  GcmscInputs qin = inputsAt(nominalQ());
+  qin.operator_end = true;
+  EXPECT_EQ(h.step(qin, out), GcmscResult::kRunning);
+}
+
 // Tool mode: a hand-controller increment moves TN (= NOM = TELEOP here) in its own axes by the
 // grip's motion in grip axes.
 TEST(Teleoperation, ToolModeMovesTheToolAsTheGripMoves) {
