@@ -49,6 +49,9 @@ inline constexpr std::uint32_t kSyncId = 0x080;
 inline constexpr std::uint32_t kForceTpdoId = kFnTpdo1 + kForceSensorNode;
 inline constexpr std::uint32_t kHandTpdoId = kFnTpdo1 + kHandControllerNode;
 inline constexpr std::uint32_t kHandRpdoId = kFnRpdo1 + kHandControllerNode;
+/// Hand-controller TPDO Buttons bit 0: the operator's end button (ends a teleoperating
+/// primitive normally: GcmscInputs::operator_end).
+inline constexpr std::uint8_t kHandButtonEnd = 0x01;
 inline constexpr std::uint32_t kGripperTpdoId = kFnTpdo1 + kGripperNode;
 inline constexpr std::uint32_t kGripperRpdoId = kFnRpdo1 + kGripperNode;
 [[nodiscard]] constexpr std::uint32_t emcyId(std::uint32_t node) {

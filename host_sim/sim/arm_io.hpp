@@ -29,14 +29,15 @@ struct Sample {
   JointVec<6> hand = JointVec<6>::Zero();
   bool hand_ok = false;
   double hand_age = 0.0;
+  std::uint8_t hand_buttons = 0;  ///< the hand controller's buttons (can::protocol::kHandButton*)
 };
 
 class ArmIo {
  public:
   virtual ~ArmIo() = default;
-  /// The sensors of one servo cycle, the scripted operator's hand controller at hand_q [rad].
-  /// CAN path: SYNC, the devices sample the plant, the drivers decode.
-  virtual void sense(const JointVec<6>& hand_q, Sample& smp) = 0;
+  /// The sensors of one servo cycle, the operator's hand controller at hand_q [rad] with
+  /// hand_buttons pressed. CAN path: SYNC, the devices sample the plant, the drivers decode.
+  virtual void sense(const JointVec<6>& hand_q, std::uint8_t hand_buttons, Sample& smp) = 0;
   /// The torque commands of this cycle [N m]; returns the torques applied to the plant. CAN
   /// path: RPDOs to the amplifiers (enable sequence in the controlword), the bus runs to the
   /// next SYNC.

@@ -26,7 +26,7 @@ class CanArmIo final : public ArmIo {
     return true;
   }
 
-  void sense(const JointVec<6>& hand_q, Sample& smp) override {
+  void sense(const JointVec<6>& hand_q, std::uint8_t hand_buttons, Sample& smp) override {
     if (on_tick_) on_tick_(rig_, plant_.time());
     hostsim::CanPlantState ps;
     const JointVec<6> qm = plant_.measuredJoints();
@@ -38,6 +38,7 @@ class CanArmIo final : public ArmIo {
       ps.wrench_sensor[i] = w(i);
       ps.hc_q[i] = hand_q(i);
     }
+    ps.hc_buttons = hand_buttons;
     rig_.beginCycle(t_ns_, ps);
     ++cycles_;
     const can::CanMaster& m = rig_.master();
@@ -53,6 +54,7 @@ class CanArmIo final : public ArmIo {
     smp.hand_ok = m.hand().dead_man && !m.hand().error && !f.has(can::kFaultHandControllerStale) &&
                   !f.has(can::kFaultHandControllerLost);
     smp.hand_age = delivery;
+    smp.hand_buttons = m.hand().buttons;
   }
 
   JointVec<6> command(const JointVec<6>& tau) override {

@@ -1,4 +1,6 @@
 // The direct path (gcmsc-sim --direct): no bus between the plant and the controller.
+#include <cstdint>
+
 #include "host_sim/sim/arm_io.hpp"
 
 namespace gcmsc::sim {
@@ -7,7 +9,7 @@ namespace {
 class DirectArmIo final : public ArmIo {
  public:
   explicit DirectArmIo(ArmPlant& plant) : plant_(plant) {}
-  void sense(const JointVec<6>& hand_q, Sample& smp) override {
+  void sense(const JointVec<6>& hand_q, std::uint8_t hand_buttons, Sample& smp) override {
     smp.q = plant_.measuredJoints();
     smp.ft = plant_.ftReading();
     smp.ft_ok = smp.ft.allFinite() && !plant_.ftSaturated();
@@ -15,6 +17,7 @@ class DirectArmIo final : public ArmIo {
     smp.hand = hand_q;
     smp.hand_ok = true;
     smp.hand_age = 0.0;
+    smp.hand_buttons = hand_buttons;
   }
   JointVec<6> command(const JointVec<6>& tau) override { return tau; }
   JointVec<6> joints() const override { return plant_.measuredJoints(); }

@@ -9,6 +9,13 @@
 // task file, its [scene] values and --set values included (nothing simulated), 3 the simulation
 // diverged (log kept), 4 it could not start.
 //
+// gcmsc-sim TASK.toml --live [--live-speed X] [--live-device N] [--live-virtual FILE]
+//     [--live-axes MAP] [--live-buttons MAP] [--live-deadband F] [--live-trans MM_S]
+//     [--live-rot DEG_S] [--live-cue-force N] [--live-no-keys] [--live-quiet]
+//     [--record-operator FILE] [the options above]
+// Live shared control (host_sim/live): the hand controller from an input device, paced to the
+// wall clock.
+//
 // gcmsc-sim SCENE.toml --remote --key1 FILE [--key2 FILE] [--listen HOST:PORT] [--speed K]
 //     [--status-period S] [--link-timeout S] [--rto S] [--delay S] [--jitter S] [--loss P]
 //     [--seed N] [--exit-after S] [--direct] [--out DIR]
@@ -22,6 +29,7 @@
 #include <string>
 #include <vector>
 
+#include "host_sim/live/live.hpp"
 #include "host_sim/sim/remote.hpp"
 #include "host_sim/sim/runner.hpp"
 #include "host_sim/sim/world.hpp"
@@ -38,7 +46,57 @@ struct Args {
   double period_ms = 0.0;
   gcmsc::sim::RemoteOptions ro;
   bool remote_opt = false;  // a remote-mode option was given
+  bool live = false;
+  gcmsc::live::LiveOptions lo;
+  bool live_opt = false;  // a live-mode option was given
 };
+
+/// A live-mode option at argv[i] (host_sim/live): false if a is none; ok: its value was valid.
+bool liveOption(const std::string& a, int& i, int argc, char** argv, Args& g, bool& ok) {
+  auto text = [&](std::string& out) {
+    if (i + 1 >= argc) return false;
+    out = argv[++i];
+    return true;
+  };
+  auto num = [&](double& out, double lo, double hi) {
+    if (i + 1 >= argc) return false;
+    char* end = nullptr;
+    const char* v = argv[++i];
+    out = std::strtod(v, &end);
+    return end != v && *end == '\0' && out >= lo && out <= hi;
+  };
+  gcmsc::live::LiveOptions& lo = g.lo;
+  double dev = 0;
+  ok = true;
+  if (a == "--live-speed")
+    ok = num(lo.speed, 1e-3, 1e6);
+  else if (a == "--live-device") {
+    ok = num(dev, 0, 64) && dev == static_cast<double>(static_cast<int>(dev));
+    lo.input.device_index = static_cast<int>(dev);
+  } else if (a == "--live-virtual")
+    ok = text(lo.input.virtual_script);
+  else if (a == "--live-axes")
+    ok = text(lo.input.axis_map);
+  else if (a == "--live-buttons")
+    ok = text(lo.input.button_map);
+  else if (a == "--live-deadband")
+    ok = num(lo.input.deadband, 0.0, 0.9);
+  else if (a == "--live-trans")
+    ok = num(lo.trans_mm_s, 0.0, 1000.0);
+  else if (a == "--live-rot")
+    ok = num(lo.rot_deg_s, 0.0, 180.0);
+  else if (a == "--live-cue-force")
+    ok = num(lo.cue_force_n, 0.0, 10000.0);
+  else if (a == "--live-no-keys")
+    lo.input.keyboard = false;
+  else if (a == "--live-quiet")
+    lo.status_line = false;
+  else if (a == "--record-operator")
+    ok = text(lo.record);
+  else
+    return false;
+  return true;
+}
 
 /// A remote-mode option at argv[i] (its value taken, i advanced): false if a is none; ok: its
 /// value was there and valid.
@@ -124,6 +182,44 @@ void printHelp() {
       "                            --set 'sensor.force.forceSetpoints=[0,0,-20,0,0,0]';\n"
       "                            checked like the file (an invalid value exits 2); repeatable\n"
       "  --remote                  a remote site over UDP (docs/uplink.md) with its options\n"
+      "Live shared control (host_sim/live/README.md): the hand controller from an input device\n"
+      "instead of the task's [operator] script, paced to the wall clock:\n"
+      "  --live                    take the hand controller from the first SDL joystick or game\n"
+      "                            controller (a 3D mouse is a 6-axis joystick), else from the\n"
+      "                            terminal's keys; writes log.csv and result.json as a scripted\n"
+      "                            run (CAN path by default, --direct as usual)\n"
+      "  --live-speed X            simulated seconds per wall second (default 1; tests run "
+      "faster)\n"
+      "  --live-device N           SDL joystick index N (default 0)\n"
+      "  --live-virtual FILE       an SDL virtual joystick (6 axes, 4 buttons, no hardware) "
+      "played\n"
+      "                            from FILE: lines 'T a<N>=V b<N>=0|1 ...', T in task seconds\n"
+      "  --live-axes MAP           grip DOFs from device axes/buttons, e.g. the game controller's\n"
+      "                            default 'x=a0,y=-a1,z=-a3,rx=a5-a4,ry=b10-b2,rz=a2'; a "
+      "joystick's\n"
+      "                            'x=a0,y=a1,z=a2,rx=a3,ry=a4,rz=a5'. DOFs are the grip's axes "
+      "in\n"
+      "                            tool mode, HC-BASE (the operator's) in world and camera mode\n"
+      "  --live-buttons MAP        controls, e.g. 'deadman=b0,end=b1,stop=b2,abort=b3' (a "
+      "joystick's\n"
+      "                            default; game controller: 'deadman=b9,end=b6,stop=b1,abort=b4'\n"
+      "                            = left shoulder, start, B, back); '=none': no such button\n"
+      "                            (deadman=none: always engaged)\n"
+      "  --live-deadband F         deflection below F (0..0.9 of full, default 0.1) is zero\n"
+      "  --live-trans MM_S         grip speed at full deflection [mm/s] (default 50)\n"
+      "  --live-rot DEG_S          grip rotation rate at full deflection [deg/s] (default 10)\n"
+      "  --live-cue-force N        contact force of a full rumble [N] (default: the task's\n"
+      "                            forceThreshold if monitored, else 50)\n"
+      "  --live-no-keys            do not read the terminal's keys\n"
+      "  --live-quiet              no status line\n"
+      "  --record-operator FILE    write the session as a task file: TASK.toml with its "
+      "[operator]\n"
+      "                            replaced by the recorded script (gcmsc-sim FILE replays it "
+      "with\n"
+      "                            the same log.csv)\n"
+      "  Keys (terminal): without a device a/d w/s f/r k/i j/l q/e step x y z rx ry rz by a\n"
+      "  quarter deflection, space zeroes them, Tab toggles the deadman; always Enter = end\n"
+      "  (operator_end), x = stop (operator_stop), X = abort (aborted), Ctrl-C aborts.\n"
       "Exit status: 0 ran (any result code), 2 bad arguments or an invalid task file, [scene]\n"
       "and --set values included (nothing simulated), 3 diverged, 4 could not start.\n");
 }
@@ -141,7 +237,17 @@ int parseArgs(int argc, char** argv, Args& g) {
       }
       continue;
     }
-    if (a == "--remote") {
+    if (liveOption(a, i, argc, argv, g, ok)) {
+      g.live_opt = true;
+      if (!ok) {
+        std::fprintf(stderr, "gcmsc-sim: %s: missing or bad value (see --help)\n", a.c_str());
+        return 2;
+      }
+      continue;
+    }
+    if (a == "--live") {
+      g.live = true;
+    } else if (a == "--remote") {
       g.remote = true;
     } else if (a == "--out" && i + 1 < argc) {
       g.out = argv[++i];
@@ -162,6 +268,14 @@ int parseArgs(int argc, char** argv, Args& g) {
       std::fprintf(stderr, "gcmsc-sim: unexpected argument '%s'\n", a.c_str());
       return 2;
     }
+  }
+  if (g.live_opt && !g.live) {
+    std::fprintf(stderr, "gcmsc-sim: --live-*, --record-operator need --live\n");
+    return 2;
+  }
+  if (g.live && g.remote) {
+    std::fprintf(stderr, "gcmsc-sim: --live and --remote exclude each other\n");
+    return 2;
   }
   if (g.remote_opt && !g.remote) {
     std::fprintf(stderr, "gcmsc-sim: --listen, --key1, --speed, --world, ... need --remote\n");
@@ -214,6 +328,9 @@ int runOneTask(const Args& g, const gcmsc::taskfile::LoadResult& loaded) {
   opt.can_log = g.can_log;
   opt.progress = true;
   opt.cartesian_period_s = g.period_ms / 1000.0;
+  if (g.live) {
+    return gcmsc::live::runLive(g.path, g.overrides, *gcmsc::sim::simTaskOf(loaded), opt, g.lo);
+  }
   const auto r = gcmsc::sim::runTask(*gcmsc::sim::simTaskOf(loaded), opt);
   const double period =
       g.period_ms > 0 ? g.period_ms / 1000.0 : loaded.task->params.system.cartesianPeriod;

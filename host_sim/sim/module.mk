@@ -2,8 +2,9 @@
 SIMRUN_SRCS := $(filter-out host_sim/sim/main.cpp host_sim/sim/remote.cpp,$(sort $(wildcard host_sim/sim/*.cpp)))
 $(call host_obj,host_sim/sim/world.cpp): FLAGS_host_sim += $(TOML_CFLAGS)
 $(eval $(call library,simrun,$(SIMRUN_SRCS),executive taskfile simenvs simplant cansim candrv core,))
+include host_sim/live/module.mk
 SIM_BIN := $(HOST)/bin/gcmsc-sim
-$(eval $(call host_program,$(SIM_BIN),host_sim/sim/main.cpp host_sim/sim/remote.cpp,simrun uplink_host))
+$(eval $(call host_program,$(SIM_BIN),host_sim/sim/main.cpp host_sim/sim/remote.cpp,simlive simrun uplink_host))
 HOST_BINS += $(SIM_BIN)
 
 # `make sim`: every task of tasks/paper/ and tasks/field/, figures (gnuplot) and $(O)/sim/REPORT.md.

@@ -156,6 +156,8 @@ bool SimRunner::Impl::cartesianCycle(const Sample& smp, double t_task) {
   in.hand_valid = smp.hand_ok;
   in.hand_age = smp.hand_age;
   in.operator_stop = op.stop_time.has_value() && t_task >= *op.stop_time;
+  in.operator_end = (smp.hand_buttons & can::protocol::kHandButtonEnd) != 0;
+  if (op.abort_time && t_task >= *op.abort_time) prim->abort(GcmscResult::kAborted);
   res = prim->step(in, out);
   if (opt.on_cartesian) opt.on_cartesian(in, out, res);
   const GcmscStatus& st = prim->status();
@@ -277,6 +279,12 @@ ValidationError SimRunner::start(const GcmscParams& p) {
 void SimRunner::setOperator(const taskfile::OperatorScript& script) {
   impl_->op = script;
 }
+taskfile::OperatorScript& SimRunner::operatorScript() {
+  return impl_->op;
+}
+const ArmPlant& SimRunner::plant() const {
+  return *impl_->plant;
+}
 void SimRunner::setGripper(const std::string& action) {
   impl_->env->setGripper(action);
 }
@@ -358,7 +366,10 @@ RunResult runTask(const SimTask& task, const RunOptions& opt) {
       return s.rr;
     }
   }
-  while (r.running()) (void)r.tick();
+  while (r.running()) {
+    const bool cycle = r.tick();
+    if (opt.between_ticks && r.running()) opt.between_ticks(r, cycle);
+  }
   return r.finish();
 }
 

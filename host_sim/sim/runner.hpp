@@ -37,6 +37,8 @@ class Executive;
 
 namespace gcmsc::sim {
 
+class SimRunner;
+
 struct RunOptions {
   double cartesian_period_s = 0.0;  ///< 0: the task file's cartesianPeriod
   std::string out_dir;              ///< "" : no files
@@ -69,6 +71,10 @@ struct RunOptions {
   /// Test hook: called every servo tick with the joint angles the drivers decoded [rad], before
   /// anything reads them (e.g. to make one not finite, as a corrupted sample would be).
   std::function<void(JointVec<6>& q, double t)> on_sensed;
+  /// runTask: called after every tick() while the primitive still runs, with whether the tick
+  /// was a Cartesian cycle: a live operator's moment (host_sim/live: wall-clock pacing, the
+  /// input device sampled at the cycle boundary into SimRunner::operatorScript()).
+  std::function<void(SimRunner& r, bool cartesian_cycle)> between_ticks;
 };
 
 struct RunResult {
@@ -160,6 +166,12 @@ class SimRunner {
   /// [operator] until then): what the scripted operator does at the simulated hand controller,
   /// offsets at the primitive's own time.
   void setOperator(const taskfile::OperatorScript& script);
+  /// The hand-controller script the running primitive reads, for an operator who writes it as
+  /// the primitive runs (gcmsc-sim --live, host_sim/live): a change made between tick()s takes
+  /// effect at the next Cartesian cycle whose primitive time it covers.
+  taskfile::OperatorScript& operatorScript();
+  /// The plant (its MuJoCo model and state: what a view draws).
+  [[nodiscard]] const ArmPlant& plant() const;
   /// The gripper action ("none", "close", "open") of the primitives started from now on
   /// (TaskEnv::setGripper; the scene task's [task] gripper until then).
   void setGripper(const std::string& action);

@@ -11,6 +11,7 @@
 #include "core/arm/puma560.hpp"
 #include "core/gcmsc/hand_controller.hpp"
 #include "core/servo/joint_servo.hpp"
+#include "drivers/devices/protocol.hpp"
 #include "executive/driver_faults.hpp"
 #include "executive/executive.hpp"
 #include "executive/gripper_command.hpp"
@@ -87,7 +88,9 @@ struct SimRunner::Impl {
   // Sensors of one servo cycle, the scripted operator at primitive time t_task; returns true
   // when the bus supervisor reports a typed fault that concerns the primitive.
   bool sense(double t_task, Sample& smp) {
-    io->sense(hand0 + op.offsetAt(t_task), smp);
+    const bool end = op.end_time.has_value() && t_task >= *op.end_time;
+    io->sense(hand0 + op.offsetAt(t_task), end ? can::protocol::kHandButtonEnd : std::uint8_t{0},
+              smp);
     rr.can_cycles = io->busCycles();
     return faults().any();
   }

@@ -28,6 +28,11 @@ struct OperatorScript {
   std::vector<OperatorSegment> segments;
   /// Operator presses stop at this time [s] (absent: never).
   std::optional<double> stop_time;
+  /// Operator presses the hand controller's end button at this time [s] (absent: never): a
+  /// teleoperating primitive ends with operator_end.
+  std::optional<double> end_time;
+  /// The station aborts at this time [s] (absent: never): the primitive ends with aborted.
+  std::optional<double> abort_time;
   /// Hand-controller joint offsets from their initial angles at time t [rad].
   Vec6 offsetAt(double t) const;
 };

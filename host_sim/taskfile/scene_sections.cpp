@@ -56,6 +56,12 @@ void Loader::readOperator(Section& s) {
   if (auto v = s.number("stop_s", Need::kOptional, nonNegative("s"))) {
     o.stop_time = secondToSecond(*v);
   }
+  if (auto v = s.number("end_s", Need::kOptional, nonNegative("s"))) {
+    o.end_time = secondToSecond(*v);
+  }
+  if (auto v = s.number("abort_s", Need::kOptional, nonNegative("s"))) {
+    o.abort_time = secondToSecond(*v);
+  }
   s.finish();
 }
 
