@@ -64,7 +64,17 @@ check "stop button: operator_stop" '[ "$(result_of "$tmp/stop")" = operator_stop
 live "$task" --direct --live-virtual "$here/abort.virtual" --out "$tmp/abort" >/dev/null 2>&1
 check "abort button: aborted" '[ "$(result_of "$tmp/abort")" = aborted ]'
 
-# 4. Refusals: live options without --live; no input at all; a bad axis map.
+# 4. Camera and world mode (card_insertion, camera in the file): the device's x push moves the
+# card (the slot guides it) and the end button ends the step.
+for m in camera world; do
+  live tasks/paper/card_insertion.toml --set "sensor.teleop.teleMode=\"$m\"" \
+    --live-virtual "$here/push_x.virtual" --out "$tmp/$m" >/dev/null 2>&1
+  mm=$(sed -n 's/^    "trdel_p_mm": \([0-9]*\).*/\1/p' "$tmp/$m/result.json")
+  check "$m mode: operator_end after a push of >= 10 mm" \
+    '[ "$(result_of "$tmp/$m")" = operator_end ] && [ "${mm:-0}" -ge 10 ]'
+done
+
+# 5. Refusals: live options without --live; no input at all; a bad axis map.
 "$bin" "$task" --live-speed 2 >/dev/null 2>"$tmp/e"; rc=$?
 check "--live-speed without --live refused" '[ $rc = 2 ] && grep -q "need --live" "$tmp/e"'
 "$bin" "$task" --live --live-no-keys </dev/null >/dev/null 2>"$tmp/e"; rc=$?
