@@ -169,6 +169,8 @@ void printHelp() {
       "                 [--delay S] [--jitter S] [--loss P] [--seed N] [--exit-after S]\n"
       "                 [--direct] [--out DIR]\n"
       "       gcmsc-sim --remote --world WORLD.toml --key1 FILE [the same options]\n"
+      "       gcmsc-sim TASK.toml --live [--live-* options below] [--record-operator FILE]\n"
+      "                 [--out DIR] [--direct] [--cartesian-period-ms N] [--set ...]\n"
       "\n"
       "Runs one task file (tasks/README.md) on the simulated PUMA 560 in its scene and prints\n"
       "its result.json.\n"
@@ -229,16 +231,11 @@ int parseArgs(int argc, char** argv, Args& g) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     bool ok = true;
-    if (remoteOption(a, i, argc, argv, g, ok)) {
-      g.remote_opt = true;
-      if (!ok) {
-        std::fprintf(stderr, "gcmsc-sim: %s: missing or bad value\n", a.c_str());
-        return 2;
-      }
-      continue;
-    }
-    if (liveOption(a, i, argc, argv, g, ok)) {
-      g.live_opt = true;
+    bool* mode_opt = remoteOption(a, i, argc, argv, g, ok) ? &g.remote_opt
+                     : liveOption(a, i, argc, argv, g, ok) ? &g.live_opt
+                                                           : nullptr;
+    if (mode_opt) {
+      *mode_opt = true;
       if (!ok) {
         std::fprintf(stderr, "gcmsc-sim: %s: missing or bad value (see --help)\n", a.c_str());
         return 2;

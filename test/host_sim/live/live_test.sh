@@ -26,6 +26,9 @@ live "$task" --live-virtual "$here/door_open.virtual" --out "$tmp/live" \
   --record-operator "$tmp/rec.toml" >"$tmp/live.json" 2>"$tmp/live.err"; rc=$?
 check "live run exits 0" '[ $rc = 0 ]'
 check "the device is the virtual joystick" 'grep -q "SDL joystick .gcmsc virtual 6-axis" "$tmp/live.err"'
+# The force-reflection cue: the door's contact force reaches the device's rumble.
+check "rumble sent, scaled to the contact force" \
+  'grep -qE "rumble: [1-9][0-9]* commands, max 0\.[0-9]*[1-9]" "$tmp/live.err"'
 # One python3 run reads result.json and log.csv: the door turns while the deadman is held
 # (0.5..3.5 s) and not after its release (4.3..5.0 s, beyond the one-cycle lag and the arm's
 # settling).
