@@ -27,7 +27,12 @@ using Clock = std::chrono::steady_clock;
 class LiveLoop {
  public:
   LiveLoop(OperatorInput& in, const LiveOptions& lo, const GcmscParams& p, double period)
-      : in_(in), lo_(lo), period_(period), grip_axes_(p.teleop.teleMode == TeleMode::kTool) {
+      : in_(in),
+        lo_(lo),
+        period_(period),
+        grip_axes_(p.teleop.teleMode == TeleMode::kTool),
+        reflect_(p.fusion.teleop && p.teleop.forceReflection),
+        max_reflect_(p.teleop.maxReflectTorque) {
     cue_force_ = lo.cue_force_n > 0       ? lo.cue_force_n
                  : p.monitor.forceMonitor ? p.monitor.forceThreshold
                                           : 50.0;
@@ -104,10 +109,18 @@ class LiveLoop {
     }
   }
 
-  // The force-reflection cue: the contact force against cue_force_, while the deadman is held.
+  // The force-reflection cue, while the deadman is held: with teleop.forceReflection the torques
+  // the hand controller applies (sent over CAN, SimRunner::handTorques) against
+  // maxReflectTorque, the largest joint's share; otherwise the contact force against cue_force_.
   void cue(const sim::SimRunner& r, const OperatorSample& s) {
-    const double f = r.status().contact_force.head<3>().norm();
-    cue_ = s.engaged ? std::min(1.0, f / cue_force_) : 0.0;
+    double c = r.status().contact_force.head<3>().norm() / cue_force_;
+    if (reflect_) {
+      const JointVec<6> tau = r.handTorques();
+      c = 0.0;
+      for (int i = 0; i < 6; ++i)
+        if (max_reflect_(i) > 0) c = std::max(c, std::abs(tau(i)) / max_reflect_(i));
+    }
+    cue_ = s.engaged ? std::min(1.0, c) : 0.0;
     const auto now = Clock::now();
     if (std::abs(cue_ - sent_cue_) > 0.02 ||
         (cue_ > 0.0 && now - sent_at_ > std::chrono::milliseconds(150))) {
@@ -128,6 +141,7 @@ class LiveLoop {
       f.t_plant = r.time();
       f.wall_s = wall;
       f.reflected = st.contact_force;
+      f.hand_torque = r.handTorques();
       f.cue = cue_;
       f.input = s;
       f.env = r.envValue();
@@ -151,6 +165,8 @@ class LiveLoop {
   const LiveOptions& lo_;
   const double period_;
   const bool grip_axes_;
+  const bool reflect_;
+  const Vec6 max_reflect_;
   const ArmModel<6> hc_ = handControllerModel();
   double cue_force_ = 50.0;
   bool status_ = false;

@@ -32,6 +32,9 @@ struct LiveFrame {
   /// The reflected wrench: the contact wrench at FORCE in FORCE [N, N m], what force
   /// reflection sends to the hand (core's forceReflection), and its cue strength 0..1.
   Vec6 reflected = Vec6::Zero();
+  /// The force-reflection torques the hand controller applies [N m] (zero unless the task has
+  /// teleop.forceReflection), and the cue strength 0..1.
+  JointVec<6> hand_torque = JointVec<6>::Zero();
   double cue = 0.0;
   OperatorSample input;  ///< the operator's input of this cycle
   double env = 0.0;      ///< the scene's coordinate (door angle [deg], ...)

@@ -38,10 +38,15 @@ class ArmIo {
   /// The sensors of one servo cycle, the operator's hand controller at hand_q [rad] with
   /// hand_buttons pressed. CAN path: SYNC, the devices sample the plant, the drivers decode.
   virtual void sense(const JointVec<6>& hand_q, std::uint8_t hand_buttons, Sample& smp) = 0;
-  /// The torque commands of this cycle [N m]; returns the torques applied to the plant. CAN
-  /// path: RPDOs to the amplifiers (enable sequence in the controlword), the bus runs to the
-  /// next SYNC.
-  virtual JointVec<6> command(const JointVec<6>& tau) = 0;
+  /// The torque commands of this cycle [N m] and the hand controller's force-reflection torques
+  /// [N m] (reflect: enabled); returns the torques applied to the plant. CAN path: RPDOs to the
+  /// amplifiers (enable sequence in the controlword) and to the hand controller, the bus runs
+  /// to the next SYNC.
+  virtual JointVec<6> command(const JointVec<6>& tau, const JointVec<6>& hand_torque,
+                              bool reflect) = 0;
+  /// The force-reflection torques the hand controller applies to the operator's hand now [N m]
+  /// (CAN path: while its RPDO is fresh, enabled and the dead-man switch held).
+  [[nodiscard]] virtual JointVec<6> handTorques() const = 0;
   /// The measured joints a primitive starts from [rad].
   [[nodiscard]] virtual JointVec<6> joints() const = 0;
   /// Every device is enabled (the direct path: always).

@@ -57,7 +57,8 @@ class CanArmIo final : public ArmIo {
     smp.hand_buttons = m.hand().buttons;
   }
 
-  JointVec<6> command(const JointVec<6>& tau) override {
+  JointVec<6> command(const JointVec<6>& tau, const JointVec<6>& hand_torque,
+                      bool reflect) override {
     can::AmplifierCommand amps[6];
     // Within the amplifier's limit (also inside TargetTorque's wire range); beyond it the
     // amplifier would clamp anyway.
@@ -65,13 +66,22 @@ class CanArmIo final : public ArmIo {
       amps[j] = can::amplifierCommand(rig_.master().amplifier(j).statusword, tau(j), true,
                                       hostsim::AmplifierEmu::kTorqueLimitNm);
     }
-    can::HandCommand hc;  // gcmsc-sim has no force reflection: disabled, zero torques
+    can::HandCommand hc;  // disabled, zero torques unless the primitive reflects forces
+    hc.enable = reflect;
+    for (int i = 0; i < 6; ++i) hc.torques_nm[i] = reflect ? hand_torque(i) : 0.0;
     rig_.endCycle(amps, hc);
     t_ns_ += hostsim::CanRig::kPeriodNs;
     const hostsim::CanActuation a = rig_.actuation();
     JointVec<6> applied;
     for (int j = 0; j < 6; ++j) applied(j) = a.joint_torque_nm[j];
     return applied;
+  }
+
+  JointVec<6> handTorques() const override {
+    const hostsim::CanActuation a = rig_.actuation();
+    JointVec<6> t;
+    for (int i = 0; i < 6; ++i) t(i) = a.hc_torque_nm[i];
+    return t;
   }
 
   JointVec<6> joints() const override {

@@ -19,7 +19,12 @@ class DirectArmIo final : public ArmIo {
     smp.hand_age = 0.0;
     smp.hand_buttons = hand_buttons;
   }
-  JointVec<6> command(const JointVec<6>& tau) override { return tau; }
+  JointVec<6> command(const JointVec<6>& tau, const JointVec<6>& hand_torque,
+                      bool reflect) override {
+    hand_ = reflect ? hand_torque : JointVec<6>::Zero();
+    return tau;
+  }
+  JointVec<6> handTorques() const override { return hand_; }
   JointVec<6> joints() const override { return plant_.measuredJoints(); }
   bool devicesReady() const override { return true; }
   const can::FaultSet& busFaults() const override { return none_; }
@@ -29,6 +34,7 @@ class DirectArmIo final : public ArmIo {
  private:
   ArmPlant& plant_;
   can::FaultSet none_;
+  JointVec<6> hand_ = JointVec<6>::Zero();
 };
 
 }  // namespace

@@ -203,7 +203,8 @@ void SimRunner::Impl::recordCycle(const GcmscInputs& in, const GcmscStatus& st) 
 void SimRunner::Impl::actuate(const Sample& smp) {
   JointVec<6> tau;
   (void)servo->step(smp.q, tau);
-  const JointVec<6> applied = io->command(tau);
+  const bool reflect = hand_in_use && prim->running() && prim->params().teleop.forceReflection;
+  const JointVec<6> applied = io->command(tau, out.hand_torque, reflect);
   gripperTick();
   if (opt.on_tick) opt.on_tick(*plant, plant->time());
   fault = plant->tick(applied);
@@ -284,6 +285,9 @@ taskfile::OperatorScript& SimRunner::operatorScript() {
 }
 const ArmPlant& SimRunner::plant() const {
   return *impl_->plant;
+}
+JointVec<6> SimRunner::handTorques() const {
+  return impl_->io->handTorques();
 }
 void SimRunner::setGripper(const std::string& action) {
   impl_->env->setGripper(action);

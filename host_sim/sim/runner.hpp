@@ -172,6 +172,10 @@ class SimRunner {
   taskfile::OperatorScript& operatorScript();
   /// The plant (its MuJoCo model and state: what a view draws).
   [[nodiscard]] const ArmPlant& plant() const;
+  /// The force-reflection torques the hand controller applies now [N m] (zero unless the
+  /// running primitive has teleop.forceReflection; CAN path: sent in the hand controller's
+  /// RPDO, applied by its emulator while fresh and the dead-man switch is held).
+  [[nodiscard]] JointVec<6> handTorques() const;
   /// The gripper action ("none", "close", "open") of the primitives started from now on
   /// (TaskEnv::setGripper; the scene task's [task] gripper until then).
   void setGripper(const std::string& action);

@@ -83,7 +83,7 @@ bool SimRunner::Impl::connectArm() {
   for (int k = 0; k < kEnableCycles && !ready; ++k) {
     Sample smp;
     ready = !sense(0.0, smp) && io->devicesReady();
-    (void)io->command(JointVec<6>::Zero());
+    (void)io->command(JointVec<6>::Zero(), JointVec<6>::Zero(), false);
   }
   if (!ready) return failOnCanFault("CAN: the devices did not become ready (", ")");
   // A scene with fingers: the CAN gripper drives them, starting at the scene's opening.
@@ -120,7 +120,7 @@ bool SimRunner::Impl::settle() {
     }
     JointVec<6> tau;
     (void)servo->step(smp.q, tau);
-    fault = plant->tick(io->command(tau));
+    fault = plant->tick(io->command(tau, JointVec<6>::Zero(), false));
     env->hold(sim);
     if (k >= settle_ticks * 3 / 5) {
       sum += smp.ft;

@@ -77,7 +77,21 @@ for m in camera world; do
     '[ "$(result_of "$tmp/$m")" = operator_end ] && [ "${mm:-0}" -ge 10 ]'
 done
 
-# 5. Refusals: live options without --live; no input at all; a bad axis map.
+# 5. Force reflection on: the primitive's hand-controller torques go to the hand controller in
+# its RPDO (0x240) over CAN, and the cue follows the torques its emulator applies.
+# Hand-controller RPDOs (candump: FD flags, then Torque0..5, 2 bytes each) with a torque not zero.
+torques() { sed -n 's/.* 240##1\(.\{24\}\).*/\1/p' "$1" | grep -vc '^0*$'; }
+live "$task" --live-virtual "$here/stop.virtual" --can-log "$tmp/plain.can" >/dev/null 2>&1
+live "$task" --set sensor.teleop.forceReflection=true --set 'sensor.teleop.reflectGains=[1,1,1,1,1,1]' \
+  --set 'sensor.teleop.maxReflectTorque=[500,500,500,500,500,500]' --can-log "$tmp/refl.can" \
+  --live-virtual "$here/door_open.virtual" --out "$tmp/refl" >/dev/null 2>"$tmp/refl.err"
+check "reflection: torques in the hand controller's RPDO" \
+  '[ "$(torques "$tmp/refl.can")" -ge 100 ]'
+check "no reflection: the RPDO's torques stay zero" '[ "$(torques "$tmp/plain.can")" = 0 ]'
+check "reflection: the cue follows the applied torques" \
+  'grep -qE "rumble: [1-9][0-9]* commands, max (0\.[5-9]|1\.00)" "$tmp/refl.err"'
+
+# 6. Refusals: live options without --live; no input at all; a bad axis map.
 "$bin" "$task" --live-speed 2 >/dev/null 2>"$tmp/e"; rc=$?
 check "--live-speed without --live refused" '[ $rc = 2 ] && grep -q "need --live" "$tmp/e"'
 "$bin" "$task" --live --live-no-keys </dev/null >/dev/null 2>"$tmp/e"; rc=$?
