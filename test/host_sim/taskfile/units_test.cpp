@@ -124,6 +124,19 @@ TEST(TaskFileUnits, Second) {
   EXPECT_DOUBLE_EQ(r.scene->operator_script.segments[0].t0, 1.0);
   EXPECT_DOUBLE_EQ(r.scene->operator_script.segments[0].t1, 3.0);
   EXPECT_DOUBLE_EQ(*r.scene->operator_script.stop_time, 25.0);
+  EXPECT_FALSE(r.scene->operator_script.end_time.has_value());
+  EXPECT_FALSE(r.scene->operator_script.abort_time.has_value());
+}
+
+// The operator's end button and the station's abort in the script: seconds, not negative.
+TEST(TaskFileUnits, OperatorEndAndAbortTimes) {
+  LoadResult r = loadString(kFull, "t.toml", {"operator.end_s=12.5", "operator.abort_s=30"});
+  ASSERT_TRUE(r.ok()) << r.errorText();
+  EXPECT_DOUBLE_EQ(*r.scene->operator_script.end_time, 12.5);
+  EXPECT_DOUBLE_EQ(*r.scene->operator_script.abort_time, 30.0);
+  LoadResult bad = loadString(kFull, "t.toml", {"operator.end_s=-1"});
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.errorText().find("end_s"), std::string::npos) << bad.errorText();
 }
 
 TEST(TaskFileUnits, NewtonPerSecond) {
