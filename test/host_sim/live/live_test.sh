@@ -91,7 +91,16 @@ check "no reflection: the RPDO's torques stay zero" '[ "$(torques "$tmp/plain.ca
 check "reflection: the cue follows the applied torques" \
   'grep -qE "rumble: [1-9][0-9]* commands, max (0\.[5-9]|1\.00)" "$tmp/refl.err"'
 
-# 6. Refusals: live options without --live; no input at all; a bad axis map.
+# 6. The terminal's keys (no device; a pseudo-terminal from script(1)): Tab engages the deadman,
+# "ee" sets half a deflection about rz, Enter ends. Keys arrive on the wall clock, so only what
+# any pace gives is checked: the door moved and the end key ended the step.
+( sleep 1; printf '\tee'; sleep 2.5; printf '\n'; sleep 3 ) |
+  timeout 60 script -qfec "$bin $task --live --live-speed 4 --out $tmp/keys" /dev/null >/dev/null 2>&1
+mm=$(sed -n 's/^  "env_max": \([0-9]*\).*/\1/p' "$tmp/keys/result.json" 2>/dev/null)
+check "keys: operator_end after the door moved >= 3 deg" \
+  '[ "$(result_of "$tmp/keys")" = operator_end ] && [ "${mm:-0}" -ge 3 ]'
+
+# 7. Refusals: live options without --live; no input at all; a bad axis map.
 "$bin" "$task" --live-speed 2 >/dev/null 2>"$tmp/e"; rc=$?
 check "--live-speed without --live refused" '[ $rc = 2 ] && grep -q "need --live" "$tmp/e"'
 "$bin" "$task" --live --live-no-keys </dev/null >/dev/null 2>"$tmp/e"; rc=$?
