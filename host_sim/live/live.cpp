@@ -14,6 +14,7 @@
 
 #include "core/gcmsc/hand_controller.hpp"
 #include "core/geometry/geometry.hpp"
+#include "host_sim/sim/sim_ports.hpp"
 #include "host_sim/taskfile/units.hpp"
 
 namespace gcmsc::live {
@@ -49,7 +50,6 @@ class LiveLoop {
     taskfile::OperatorScript& op = r.operatorScript();
     controls(s, t, op);
     if (s.engaged && s.deflection.any()) move(s, t, op);
-    last_ = s;
     ++cycles_;
     cue(r, s);
     show(r, s, t);
@@ -73,8 +73,8 @@ class LiveLoop {
     if (ticks_ == 0) wall0_ = now;
     ++ticks_;
     const auto due =
-        wall0_ + std::chrono::duration_cast<Clock::duration>(
-                     std::chrono::duration<double>(static_cast<double>(ticks_) * 1e-3 / lo_.speed));
+        wall0_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
+                     static_cast<double>(ticks_) * sim::kServoPeriod / lo_.speed));
     if (now < due) std::this_thread::sleep_until(due);
   }
 
@@ -175,7 +175,6 @@ class LiveLoop {
   std::uint32_t cycles_ = 0;
   int edge_stops_ = 0;
   double cue_ = 0.0, sent_cue_ = 0.0, next_view_ = 0.0, next_status_ = 0.0;
-  OperatorSample last_;
   std::vector<double> delta_deg_;  ///< the segments' deltas as recorded [deg]
   taskfile::OperatorScript script_;
 };
