@@ -27,7 +27,8 @@ using Clock = std::chrono::steady_clock;
 /// The state of one live session, called between the runner's ticks.
 class LiveLoop {
  public:
-  LiveLoop(OperatorInput& in, const LiveOptions& lo, const GcmscParams& p, double period)
+  /// in: the operator's device; nullptr: the task's own [operator] script (--paced).
+  LiveLoop(OperatorInput* in, const LiveOptions& lo, const GcmscParams& p, double period)
       : in_(in),
         lo_(lo),
         period_(period),
@@ -46,21 +47,30 @@ class LiveLoop {
     pace();
     if (!cycle) return;
     const double t = r.status().time;
-    const OperatorSample s = in_.sample(t);
-    taskfile::OperatorScript& op = r.operatorScript();
-    controls(s, t, op);
-    if (s.engaged && s.deflection.any()) move(s, t, op);
+    OperatorSample s;
+    if (in_) {
+      s = in_->sample(t);
+      taskfile::OperatorScript& op = r.operatorScript();
+      controls(s, t, op);
+      if (s.engaged && s.deflection.any()) move(s, t, op);
+      cue(r, s);
+    } else if (lo_.view && lo_.view->closeRequested()) {
+      r.abort(GcmscResult::kAborted);  // a scripted run: nothing is recorded
+    }
     ++cycles_;
-    cue(r, s);
     show(r, s, t);
   }
 
   void finish(const sim::RunResult& r) {
     if (status_) std::fprintf(stderr, "\n");
+    if (!in_) {
+      std::fprintf(stderr, "paced: %u cycles; result %s\n", cycles_, r.result.c_str());
+      return;
+    }
     std::fprintf(stderr,
                  "live: %u cycles, %zu segments recorded, %d grip moves stopped at the "
                  "workspace edge; rumble: %d commands, max %.2f; result %s\n",
-                 cycles_, delta_deg_.size(), edge_stops_, in_.rumbleCount(), in_.rumbleMax(),
+                 cycles_, delta_deg_.size(), edge_stops_, in_->rumbleCount(), in_->rumbleMax(),
                  r.result.c_str());
   }
   [[nodiscard]] const std::vector<double>& deltaDeg() const { return delta_deg_; }
@@ -124,7 +134,7 @@ class LiveLoop {
     const auto now = Clock::now();
     if (std::abs(cue_ - sent_cue_) > 0.02 ||
         (cue_ > 0.0 && now - sent_at_ > std::chrono::milliseconds(150))) {
-      (void)in_.rumble(cue_);
+      (void)in_->rumble(cue_);
       sent_cue_ = cue_;
       sent_at_ = now;
     }
@@ -161,7 +171,7 @@ class LiveLoop {
                  s.engaged ? "[held]" : "[free]");
   }
 
-  OperatorInput& in_;
+  OperatorInput* in_;
   const LiveOptions& lo_;
   const double period_;
   const bool grip_axes_;
@@ -292,26 +302,32 @@ bool writeRecord(const std::string& task_path, const std::vector<std::string>& o
 int runLive(const std::string& task_path, const std::vector<std::string>& overrides,
             const sim::SimTask& task, sim::RunOptions opt, const LiveOptions& lo) {
   std::string err;
-  auto input = OperatorInput::open(lo.input, &err);
-  if (!input) {
-    std::fprintf(stderr, "gcmsc-sim: --live: %s\n", err.c_str());
-    return 2;
+  std::unique_ptr<OperatorInput> input;
+  if (!lo.scripted) {
+    input = OperatorInput::open(lo.input, &err);
+    if (!input) {
+      std::fprintf(stderr, "gcmsc-sim: --live: %s\n", err.c_str());
+      return 2;
+    }
   }
   sim::SimTask st = task;
-  st.scene.operator_script = {};  // the live operator writes it
+  if (input) st.scene.operator_script = {};  // the live operator writes it
   const GcmscParams& p = st.task.params;
   const double period =
       opt.cartesian_period_s > 0 ? opt.cartesian_period_s : p.system.cartesianPeriod;
-  std::fprintf(stderr, "live: %s, %s mode%s; %.3gx wall clock\n", input->description().c_str(),
-               toString(p.teleop.teleMode),
-               p.fusion.teleop ? "" : " (the task does not teleoperate: the device moves nothing)",
-               lo.speed);
-  LiveLoop loop(*input, lo, p, period);
+  if (input) {
+    std::fprintf(
+        stderr, "live: %s, %s mode%s; %.3gx wall clock\n", input->description().c_str(),
+        toString(p.teleop.teleMode),
+        p.fusion.teleop ? "" : " (the task does not teleoperate: the device moves nothing)",
+        lo.speed);
+  }
+  LiveLoop loop(input.get(), lo, p, period);
   opt.progress = false;
   opt.between_ticks = [&loop](sim::SimRunner& r, bool cycle) { loop(r, cycle); };
   const sim::RunResult rr = sim::runTask(st, opt);
   loop.finish(rr);
-  if (!lo.record.empty() && !writeRecord(task_path, overrides, loop, lo.record)) return 2;
+  if (input && !lo.record.empty() && !writeRecord(task_path, overrides, loop, lo.record)) return 2;
   std::printf("%s", sim::resultJson(task.task.name, st.scene.env, rr, period).c_str());
   if (rr.result == "sim_diverged") return 3;
   if (!rr.started) {

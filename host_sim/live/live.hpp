@@ -52,6 +52,9 @@ class LiveView {
 
 struct LiveOptions {
   InputOptions input;
+  /// true (gcmsc-sim --paced): no device, the task's own [operator] script, paced and shown
+  /// (status line, view) as a live run; nothing recorded.
+  bool scripted = false;
   double speed = 1.0;        ///< wall-clock pace: simulated seconds per wall second (> 0)
   double trans_mm_s = 50.0;  ///< grip speed at full deflection [mm/s]
   double rot_deg_s = 10.0;   ///< grip rotation rate at full deflection [deg/s]

@@ -46,7 +46,7 @@ struct Args {
   double period_ms = 0.0;
   gcmsc::sim::RemoteOptions ro;
   bool remote_opt = false;  // a remote-mode option was given
-  bool live = false;
+  bool live = false, paced = false;
   gcmsc::live::LiveOptions lo;
   bool live_opt = false;  // a live-mode option was given
 };
@@ -171,6 +171,7 @@ void printHelp() {
       "       gcmsc-sim --remote --world WORLD.toml --key1 FILE [the same options]\n"
       "       gcmsc-sim TASK.toml --live [--live-* options below] [--record-operator FILE]\n"
       "                 [--out DIR] [--direct] [--cartesian-period-ms N] [--set ...]\n"
+      "       gcmsc-sim TASK.toml --paced [--live-speed X] [--live-quiet] [the options above]\n"
       "\n"
       "Runs one task file (tasks/README.md) on the simulated PUMA 560 in its scene and prints\n"
       "its result.json.\n"
@@ -190,6 +191,8 @@ void printHelp() {
       "                            controller (a 3D mouse is a 6-axis joystick), else from the\n"
       "                            terminal's keys; writes log.csv and result.json as a scripted\n"
       "                            run (CAN path by default, --direct as usual)\n"
+      "  --paced                   the task's own [operator] script, paced to the wall clock and\n"
+      "                            shown as a live run (status line; --live-speed, --live-quiet)\n"
       "  --live-speed X            simulated seconds per wall second (default 1; tests run "
       "faster)\n"
       "  --live-device N           SDL joystick index N (default 0)\n"
@@ -244,6 +247,8 @@ int parseArgs(int argc, char** argv, Args& g) {
     }
     if (a == "--live") {
       g.live = true;
+    } else if (a == "--paced") {
+      g.paced = true;
     } else if (a == "--remote") {
       g.remote = true;
     } else if (a == "--out" && i + 1 < argc) {
@@ -266,12 +271,17 @@ int parseArgs(int argc, char** argv, Args& g) {
       return 2;
     }
   }
-  if (g.live_opt && !g.live) {
+  if (g.live_opt && !g.live && !g.paced) {
     std::fprintf(stderr, "gcmsc-sim: --live-*, --record-operator need --live\n");
     return 2;
   }
-  if (g.live && g.remote) {
-    std::fprintf(stderr, "gcmsc-sim: --live and --remote exclude each other\n");
+  if ((g.live || g.paced) && g.remote) {
+    std::fprintf(stderr, "gcmsc-sim: --live and --paced exclude --remote\n");
+    return 2;
+  }
+  if (g.paced && (g.live || !g.lo.record.empty())) {
+    std::fprintf(
+        stderr, "gcmsc-sim: --paced runs the task's own script: no --live, no --record-operator\n");
     return 2;
   }
   if (g.remote_opt && !g.remote) {
@@ -325,8 +335,10 @@ int runOneTask(const Args& g, const gcmsc::taskfile::LoadResult& loaded) {
   opt.can_log = g.can_log;
   opt.progress = true;
   opt.cartesian_period_s = g.period_ms / 1000.0;
-  if (g.live) {
-    return gcmsc::live::runLive(g.path, g.overrides, *gcmsc::sim::simTaskOf(loaded), opt, g.lo);
+  if (g.live || g.paced) {
+    gcmsc::live::LiveOptions lo = g.lo;
+    lo.scripted = g.paced;
+    return gcmsc::live::runLive(g.path, g.overrides, *gcmsc::sim::simTaskOf(loaded), opt, lo);
   }
   const auto r = gcmsc::sim::runTask(*gcmsc::sim::simTaskOf(loaded), opt);
   const double period =

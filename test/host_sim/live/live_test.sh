@@ -61,6 +61,13 @@ grep -vE '"(wall_s|speed_x_real_time)"' "$tmp/live/result.json" >"$tmp/a.json"
 grep -vE '"(wall_s|speed_x_real_time)"' "$tmp/replay/result.json" >"$tmp/b.json"
 check "replayed result.json equal but for wall-clock fields" 'cmp -s "$tmp/a.json" "$tmp/b.json"'
 
+# --paced (the task's own script, paced as a live run, what a view of a scripted task uses): the
+# same log as the plain run.
+"$bin" "$task" --paced --live-speed 1000 --out "$tmp/paced" >/dev/null 2>"$tmp/paced.err"; rc=$?
+"$bin" "$task" --out "$tmp/plain" >/dev/null 2>&1
+check "--paced: exit 0, the scripted run's log.csv" \
+  '[ $rc = 0 ] && cmp -s "$tmp/paced/log.csv" "$tmp/plain/log.csv" && grep -q "^paced: .*result end_time" "$tmp/paced.err"'
+
 # 3. Stop and abort buttons, direct path.
 live "$task" --direct --live-virtual "$here/stop.virtual" --out "$tmp/stop" >/dev/null 2>&1
 check "stop button: operator_stop" '[ "$(result_of "$tmp/stop")" = operator_stop ]'
