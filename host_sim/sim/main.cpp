@@ -12,6 +12,13 @@
 // task file, its [scene] values and --set values included (nothing simulated), 3 the simulation
 // diverged (log kept), 4 it could not start.
 //
+// gcmsc-sim TASK.toml --live [--live-speed X] [--live-device N] [--live-virtual FILE]
+//     [--live-axes MAP] [--live-buttons MAP] [--live-deadband F] [--live-trans MM_S]
+//     [--live-rot DEG_S] [--live-cue-force N] [--live-no-keys] [--live-quiet]
+//     [--record-operator FILE] [the options above]
+// Live shared control (host_sim/live): the hand controller from an input device, paced to the
+// wall clock.
+//
 // gcmsc-sim SCENE.toml --remote --key1 FILE [--key2 FILE] [--listen HOST:PORT] [--speed K]
 //     [--status-period S] [--link-timeout S] [--rto S] [--delay S] [--jitter S] [--loss P]
 //     [--seed N] [--exit-after S] [--direct] [--out DIR]
@@ -24,13 +31,17 @@
 #include <cstdlib>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "host_sim/live/live.hpp"
 #include "host_sim/sim/remote.hpp"
 #include "host_sim/sim/runner.hpp"
 #include "host_sim/sim/world.hpp"
 #include "host_sim/taskfile/taskfile.hpp"
+#include "host_sim/view/scene_state.hpp"
 #include "host_sim/view/sim_view.hpp"
+#include "host_sim/view/view.hpp"
 
 namespace {
 
@@ -46,7 +57,57 @@ struct Args {
   double states_fps = 25.0;
   gcmsc::sim::RemoteOptions ro;
   bool remote_opt = false;  // a remote-mode option was given
+  bool live = false, paced = false;
+  gcmsc::live::LiveOptions lo;
+  bool live_opt = false;  // a live-mode option was given
 };
+
+/// A live-mode option at argv[i] (host_sim/live): false if a is none; ok: its value was valid.
+bool liveOption(const std::string& a, int& i, int argc, char** argv, Args& g, bool& ok) {
+  auto text = [&](std::string& out) {
+    if (i + 1 >= argc) return false;
+    out = argv[++i];
+    return true;
+  };
+  auto num = [&](double& out, double lo, double hi) {
+    if (i + 1 >= argc) return false;
+    char* end = nullptr;
+    const char* v = argv[++i];
+    out = std::strtod(v, &end);
+    return end != v && *end == '\0' && out >= lo && out <= hi;
+  };
+  gcmsc::live::LiveOptions& lo = g.lo;
+  double dev = 0;
+  ok = true;
+  if (a == "--live-speed")
+    ok = num(lo.speed, 1e-3, 1e6);
+  else if (a == "--live-device") {
+    ok = num(dev, 0, 64) && dev == static_cast<double>(static_cast<int>(dev));
+    lo.input.device_index = static_cast<int>(dev);
+  } else if (a == "--live-virtual")
+    ok = text(lo.input.virtual_script);
+  else if (a == "--live-axes")
+    ok = text(lo.input.axis_map);
+  else if (a == "--live-buttons")
+    ok = text(lo.input.button_map);
+  else if (a == "--live-deadband")
+    ok = num(lo.input.deadband, 0.0, 0.9);
+  else if (a == "--live-trans")
+    ok = num(lo.trans_mm_s, 0.0, 1000.0);
+  else if (a == "--live-rot")
+    ok = num(lo.rot_deg_s, 0.0, 180.0);
+  else if (a == "--live-cue-force")
+    ok = num(lo.cue_force_n, 0.0, 10000.0);
+  else if (a == "--live-no-keys")
+    lo.input.keyboard = false;
+  else if (a == "--live-quiet")
+    lo.status_line = false;
+  else if (a == "--record-operator")
+    ok = text(lo.record);
+  else
+    return false;
+  return true;
+}
 
 /// A remote-mode option at argv[i] (its value taken, i advanced): false if a is none; ok: its
 /// value was there and valid.
@@ -122,6 +183,9 @@ void printHelp() {
       "                 [--delay S] [--jitter S] [--loss P] [--seed N] [--exit-after S]\n"
       "                 [--direct] [--out DIR]\n"
       "       gcmsc-sim --remote --world WORLD.toml --key1 FILE [the same options]\n"
+      "       gcmsc-sim TASK.toml --live [--live-* options below] [--record-operator FILE]\n"
+      "                 [--out DIR] [--direct] [--cartesian-period-ms N] [--set ...]\n"
+      "       gcmsc-sim TASK.toml --paced [--live-speed X] [--live-quiet] [the options above]\n"
       "\n"
       "Runs one task file (tasks/README.md) on the simulated PUMA 560 in its scene and prints\n"
       "its result.json.\n"
@@ -146,6 +210,46 @@ void printHelp() {
       "                            --set 'sensor.force.forceSetpoints=[0,0,-20,0,0,0]';\n"
       "                            checked like the file (an invalid value exits 2); repeatable\n"
       "  --remote                  a remote site over UDP (docs/uplink.md) with its options\n"
+      "Live shared control (host_sim/live/README.md): the hand controller from an input device\n"
+      "instead of the task's [operator] script, paced to the wall clock:\n"
+      "  --live                    take the hand controller from the first SDL joystick or game\n"
+      "                            controller (a 3D mouse is a 6-axis joystick), else from the\n"
+      "                            terminal's keys; writes log.csv and result.json as a scripted\n"
+      "                            run (CAN path by default, --direct as usual)\n"
+      "  --paced                   the task's own [operator] script, paced to the wall clock and\n"
+      "                            shown as a live run (status line; --live-speed, --live-quiet)\n"
+      "  --live-speed X            simulated seconds per wall second (default 1; tests run "
+      "faster)\n"
+      "  --live-device N           SDL joystick index N (default 0)\n"
+      "  --live-virtual FILE       an SDL virtual joystick (6 axes, 4 buttons, no hardware) "
+      "played\n"
+      "                            from FILE: lines 'T a<N>=V b<N>=0|1 ...', T in task seconds\n"
+      "  --live-axes MAP           grip DOFs from device axes/buttons, e.g. the game controller's\n"
+      "                            default 'x=a0,y=-a1,z=-a3,rx=a5-a4,ry=b10-b2,rz=a2'; a "
+      "joystick's\n"
+      "                            'x=a0,y=a1,z=a2,rx=a3,ry=a4,rz=a5'. DOFs are the grip's axes "
+      "in\n"
+      "                            tool mode, HC-BASE (the operator's) in world and camera mode\n"
+      "  --live-buttons MAP        controls, e.g. 'deadman=b0,end=b1,stop=b2,abort=b3' (a "
+      "joystick's\n"
+      "                            default; game controller: 'deadman=b9,end=b6,stop=b1,abort=b4'\n"
+      "                            = left shoulder, start, B, back); '=none': no such button\n"
+      "                            (deadman=none: always engaged)\n"
+      "  --live-deadband F         deflection below F (0..0.9 of full, default 0.1) is zero\n"
+      "  --live-trans MM_S         grip speed at full deflection [mm/s] (default 50)\n"
+      "  --live-rot DEG_S          grip rotation rate at full deflection [deg/s] (default 10)\n"
+      "  --live-cue-force N        contact force of a full rumble [N] (default: the task's\n"
+      "                            forceThreshold if monitored, else 50)\n"
+      "  --live-no-keys            do not read the terminal's keys\n"
+      "  --live-quiet              no status line\n"
+      "  --record-operator FILE    write the session as a task file: TASK.toml with its "
+      "[operator]\n"
+      "                            replaced by the recorded script (gcmsc-sim FILE replays it "
+      "with\n"
+      "                            the same log.csv)\n"
+      "  Keys (terminal): without a device a/d w/s f/r k/i j/l q/e step x y z rx ry rz by a\n"
+      "  quarter deflection, space zeroes them, Tab toggles the deadman; always Enter = end\n"
+      "  (operator_end), x = stop (operator_stop), X = abort (aborted), Ctrl-C aborts.\n"
       "Exit status: 0 ran (any result code), 2 bad arguments or an invalid task file, [scene]\n"
       "and --set values included (nothing simulated), 3 diverged, 4 could not start.\n");
 }
@@ -155,15 +259,22 @@ int parseArgs(int argc, char** argv, Args& g) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     bool ok = true;
-    if (remoteOption(a, i, argc, argv, g, ok)) {
-      g.remote_opt = true;
+    bool* mode_opt = remoteOption(a, i, argc, argv, g, ok) ? &g.remote_opt
+                     : liveOption(a, i, argc, argv, g, ok) ? &g.live_opt
+                                                           : nullptr;
+    if (mode_opt) {
+      *mode_opt = true;
       if (!ok) {
-        std::fprintf(stderr, "gcmsc-sim: %s: missing or bad value\n", a.c_str());
+        std::fprintf(stderr, "gcmsc-sim: %s: missing or bad value (see --help)\n", a.c_str());
         return 2;
       }
       continue;
     }
-    if (a == "--remote") {
+    if (a == "--live") {
+      g.live = true;
+    } else if (a == "--paced") {
+      g.paced = true;
+    } else if (a == "--remote") {
       g.remote = true;
     } else if (a == "--out" && i + 1 < argc) {
       g.out = argv[++i];
@@ -212,6 +323,19 @@ int parseArgs(int argc, char** argv, Args& g) {
     std::fprintf(stderr, "gcmsc-sim: --view and --states run one task file, not --remote\n");
     return 2;
   }
+  if (g.live_opt && !g.live && !g.paced) {
+    std::fprintf(stderr, "gcmsc-sim: --live-*, --record-operator need --live\n");
+    return 2;
+  }
+  if ((g.live || g.paced) && g.remote) {
+    std::fprintf(stderr, "gcmsc-sim: --live and --paced exclude --remote\n");
+    return 2;
+  }
+  if (g.paced && (g.live || !g.lo.record.empty())) {
+    std::fprintf(
+        stderr, "gcmsc-sim: --paced runs the task's own script: no --live, no --record-operator\n");
+    return 2;
+  }
   if (g.remote_opt && !g.remote) {
     std::fprintf(stderr, "gcmsc-sim: --listen, --key1, --speed, --world, ... need --remote\n");
     return 2;
@@ -251,6 +375,42 @@ int runWorldFile(Args& g) {
   return gcmsc::sim::runRemote(*w.world, g.ro);
 }
 
+/// The view's window as the live loop's display (--live or --paced with --view): opened at the
+/// first frame, from the runner's own model; Esc, Q or closing the window ends the run.
+class LiveWindow final : public gcmsc::live::LiveView {
+ public:
+  LiveWindow(std::string task, const gcmsc::view::ViewRun& v) : task_(std::move(task)), v_(v) {}
+  void frame(const gcmsc::live::LiveFrame& f) override {
+    if (!view_ && error_.empty()) {
+      gcmsc::view::ViewOptions o;
+      o.width = v_.width;
+      o.height = v_.height;
+      view_ = gcmsc::view::View::open(f.runner->plant()->mjcf(), o, &error_);
+    }
+    if (!view_) {
+      quit_ = true;
+      return;
+    }
+    if (view_->frame(gcmsc::view::sampleState(*f.runner, task_)).quit) quit_ = true;
+  }
+  [[nodiscard]] bool closeRequested() const override { return quit_; }
+  [[nodiscard]] const std::string& error() const { return error_; }
+  /// --view-screenshot: the window's last picture as a PPM; false when it could not be written.
+  bool writeScreenshot() {
+    if (v_.screenshot.empty() || !view_) return true;
+    int w = 0, h = 0;
+    const std::vector<unsigned char> rgb = view_->screenshot(&w, &h);
+    return gcmsc::view::writePpm(v_.screenshot, rgb, w, h);
+  }
+
+ private:
+  std::string task_;
+  gcmsc::view::ViewRun v_;
+  std::unique_ptr<gcmsc::view::View> view_;
+  std::string error_;
+  bool quit_ = false;
+};
+
 /// gcmsc-sim TASK.toml: one task, its result.json on stdout.
 int runOneTask(const Args& g, const gcmsc::taskfile::LoadResult& loaded) {
   if (g.direct && !g.can_log.empty()) {
@@ -270,6 +430,23 @@ int runOneTask(const Args& g, const gcmsc::taskfile::LoadResult& loaded) {
       return 2;
     }
     opt.observe = gcmsc::view::statesObserver(states, g.out, loaded.task->name, g.states_fps);
+  }
+  if (g.live || g.paced) {
+    gcmsc::live::LiveOptions lo = g.lo;
+    lo.scripted = g.paced;
+    LiveWindow window(loaded.task->name, g.vr);
+    if (g.view) lo.view = &window;
+    const int rc =
+        gcmsc::live::runLive(g.path, g.overrides, *gcmsc::sim::simTaskOf(loaded), opt, lo);
+    states->close();
+    if (!window.writeScreenshot())
+      std::fprintf(stderr, "gcmsc-sim: --view-screenshot: cannot write %s\n",
+                   g.vr.screenshot.c_str());
+    if (!window.error().empty()) {
+      std::fprintf(stderr, "gcmsc-sim: --view: %s\n", window.error().c_str());
+      return 4;
+    }
+    return rc;
   }
   gcmsc::sim::RunResult r;
   if (g.view) {

@@ -156,6 +156,8 @@ bool SimRunner::Impl::cartesianCycle(const Sample& smp, double t_task) {
   in.hand_valid = smp.hand_ok;
   in.hand_age = smp.hand_age;
   in.operator_stop = op.stop_time.has_value() && t_task >= *op.stop_time;
+  in.operator_end = (smp.hand_buttons & can::protocol::kHandButtonEnd) != 0;
+  if (op.abort_time && t_task >= *op.abort_time) prim->abort(GcmscResult::kAborted);
   res = prim->step(in, out);
   if (opt.on_cartesian) opt.on_cartesian(in, out, res);
   const GcmscStatus& st = prim->status();
@@ -201,7 +203,8 @@ void SimRunner::Impl::recordCycle(const GcmscInputs& in, const GcmscStatus& st) 
 void SimRunner::Impl::actuate(const Sample& smp) {
   JointVec<6> tau;
   (void)servo->step(smp.q, tau);
-  const JointVec<6> applied = io->command(tau);
+  const bool reflect = hand_in_use && prim->running() && prim->params().teleop.forceReflection;
+  const JointVec<6> applied = io->command(tau, out.hand_torque, reflect);
   gripperTick();
   if (opt.on_tick) opt.on_tick(*plant, plant->time());
   fault = plant->tick(applied);
@@ -276,6 +279,12 @@ ValidationError SimRunner::start(const GcmscParams& p) {
 }
 void SimRunner::setOperator(const taskfile::OperatorScript& script) {
   impl_->op = script;
+}
+taskfile::OperatorScript& SimRunner::operatorScript() {
+  return impl_->op;
+}
+JointVec<6> SimRunner::handTorques() const {
+  return impl_->io->handTorques();
 }
 void SimRunner::setGripper(const std::string& action) {
   impl_->env->setGripper(action);
@@ -371,7 +380,8 @@ RunResult runTask(const SimTask& task, const RunOptions& opt) {
     }
   }
   while (r.running()) {
-    (void)r.tick();
+    const bool cycle = r.tick();
+    if (opt.between_ticks && r.running()) opt.between_ticks(r, cycle);
     if (opt.observe && !opt.observe(r)) r.abort(GcmscResult::kOperatorStop);
   }
   return r.finish();

@@ -78,6 +78,10 @@ struct RunOptions {
   /// executive's frame and its simulated-time accounting (a view renders from here, a recorder
   /// samples states.csv). Returning false ends the running primitive with operator_stop.
   std::function<bool(const SimRunner&)> observe;
+  /// runTask: called after every tick() while the primitive still runs, with whether the tick
+  /// was a Cartesian cycle: a live operator's moment (host_sim/live: wall-clock pacing, the
+  /// input device sampled at the cycle boundary into SimRunner::operatorScript()).
+  std::function<void(SimRunner& r, bool cartesian_cycle)> between_ticks;
 };
 
 struct RunResult {
@@ -169,6 +173,14 @@ class SimRunner {
   /// [operator] until then): what the scripted operator does at the simulated hand controller,
   /// offsets at the primitive's own time.
   void setOperator(const taskfile::OperatorScript& script);
+  /// The hand-controller script the running primitive reads, for an operator who writes it as
+  /// the primitive runs (gcmsc-sim --live, host_sim/live): a change made between tick()s takes
+  /// effect at the next Cartesian cycle whose primitive time it covers.
+  taskfile::OperatorScript& operatorScript();
+  /// The force-reflection torques the hand controller applies now [N m] (zero unless the
+  /// running primitive has teleop.forceReflection; CAN path: sent in the hand controller's
+  /// RPDO, applied by its emulator while fresh and the dead-man switch is held).
+  [[nodiscard]] JointVec<6> handTorques() const;
   /// The gripper action ("none", "close", "open") of the primitives started from now on
   /// (TaskEnv::setGripper; the scene task's [task] gripper until then).
   void setGripper(const std::string& action);

@@ -72,8 +72,23 @@ key q
 wait "$spid"; rc=$?; spid=""
 check "Q quits: exit 0, the run ends with operator_stop" \
   '[ $rc = 0 ] && grep -q "\"result\": \"operator_stop\"" "$tmp/k/result.json"'
+# --live with --view: an SDL virtual joystick (no hardware) drives door_open_teleop over CAN in
+# the window; the door opens by at least 10 deg, the end button ends it, the window shows it.
+SDL_VIDEODRIVER=dummy SDL_AUDIODRIVER=dummy "$bin" tasks/paper/door_open_teleop.toml --live \
+  --live-virtual "$here/../live/door_open.virtual" --live-speed 10 --live-no-keys --live-quiet \
+  --live-rot 5 --view --view-size 480x360 --view-screenshot "$tmp/live.ppm" --out "$tmp/lv" \
+  </dev/null >"$tmp/lv.json" 2>"$tmp/lv.err"; rc=$?
+check "live in the window: exit 0 ($(tail -1 "$tmp/lv.err"))" '[ $rc = 0 ]'
+check "live in the window: result operator_end" \
+  'grep -q "\"result\": \"operator_end\"" "$tmp/lv/result.json"'
+check "live in the window: the door opened >= 10 deg" \
+  'python3 -c "import json,sys; sys.exit(0 if json.load(open(\"$tmp/lv/result.json\"))[\"env_max\"] >= 10 else 1)"'
+check "live in the window: the picture shows the scene" \
+  'python3 "$here/pixels.py" "$tmp/live.ppm" --min-arm 1000'
+
 DISPLAY=:999 "$bin" $task --view --view-close --out "$tmp/nd" >/dev/null 2>"$tmp/e"; rc=$?
 check "no display: exit 4 with the reason, nothing run" \
   '[ $rc = 4 ] && grep -q "view:.*display" "$tmp/e" && [ ! -e "$tmp/nd" ]'
 echo "$pass passed, $fail failed"
 [ "$fail" = 0 ]
+
