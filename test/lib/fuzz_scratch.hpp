@@ -16,14 +16,19 @@
 
 namespace gcmsc::fuzz {
 
-/// mkdtemp under $TMPDIR (or /tmp), holding tasks -> the tree's tasks/ (a symlink) and the
-/// input at a/b/c/NAME: the project's sequence and world files say task_dir =
+/// mkdtemp under $TMPDIR (or /dev/shm, or /tmp), holding tasks -> the tree's tasks/ (a
+/// symlink) and the input at a/b/c/NAME: the project's sequence and world files say task_dir =
 /// "../../../tasks/paper", which then resolves from the input's directory as from theirs.
+/// /dev/shm (memory) before /tmp: every input is a file written and read again, and on a disk
+/// file system that is disk traffic the fuzzer would wait for behind every other job.
 class Scratch {
  public:
   Scratch() {
     const char* t = std::getenv("TMPDIR");
-    std::string tmpl = std::string(t != nullptr && *t != '\0' ? t : "/tmp") + "/gcmsc-fuzz-XXXXXX";
+    const char* dir = t != nullptr && *t != '\0'             ? t
+                      : access("/dev/shm", W_OK | X_OK) == 0 ? "/dev/shm"
+                                                             : "/tmp";
+    std::string tmpl = std::string(dir) + "/gcmsc-fuzz-XXXXXX";
     if (mkdtemp(tmpl.data()) == nullptr) std::abort();
     root_ = tmpl;
     std::filesystem::create_directories(root_ + "/a/b/c");
@@ -37,9 +42,11 @@ class Scratch {
   Scratch(const Scratch&) = delete;
   Scratch& operator=(const Scratch&) = delete;
 
-  /// Writes the input to a/b/c/name; its path.
+  /// Writes the input to a/b/c/name (a new file: ext4 writes a file that is truncated and
+  /// written again out to disk when it is closed, a new one it need not); its path.
   std::string write(const char* name, const std::uint8_t* data, std::size_t size) const {
     const std::string p = root_ + "/a/b/c/" + name;
+    (void)unlink(p.c_str());
     std::FILE* f = std::fopen(p.c_str(), "wb");
     if (f == nullptr) std::abort();
     if (size > 0 && std::fwrite(data, 1, size, f) != size) std::abort();
