@@ -15,7 +15,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
-#include <memory>
+#include <optional>
 #include <vector>
 
 #include "core/uplink/messages.hpp"
@@ -85,12 +85,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static const bool init = sodiumInit();
   if (!init || size < 1) return 0;
   static SodiumMac k1(key(1)), k2(key(2));
+  // A fresh remote or station for every input, built in place in storage kept across inputs:
+  // a RemoteSite is over 200 KB, and a new one on the heap each time costs an mmap, page faults
+  // and an munmap per input for no more checking.
+  static std::optional<RemoteSite> remote;
+  static std::optional<Station> st;
   const std::uint8_t mode = data[0] % 4;
   const auto parts = chunks(data + 1, size - 1);
   Null port;
   double now = 0;
   if (mode == 0 || mode == 1) {
-    auto remote = std::make_unique<RemoteSite>(k1, k2, RemoteConfig{}, 0x5e55);
+    remote.emplace(k1, k2, RemoteConfig{}, 0x5e55);
     CheckingHost host;
     host.allow_start = mode == 1;
     for (const auto& p : parts) {
@@ -119,7 +124,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     tryDecode<ResultReport>(m);
     tryDecode<AuthorityNotice>(m);
   } else {
-    auto st = std::make_unique<Station>(kStation1, k1, LinkConfig{});
+    st.emplace(kStation1, k1, LinkConfig{});
     for (const auto& p : parts) {
       auto f = p;
       sign(f, k1);
