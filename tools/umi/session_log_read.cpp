@@ -1,6 +1,7 @@
 // The session log read back: replay and resend (session_log.hpp).
 #include "tools/umi/session_log.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -20,14 +21,18 @@ std::string logField(const std::string& l, const std::string& key) {
   if (p == std::string::npos) return "";
   std::size_t i = p + k.size();
   if (i < l.size() && l[i] == '"') {
+    // Copied a run at a time up to the next quote or escape (a payload is kilobytes of hex).
     std::string out;
-    for (++i; i < l.size() && l[i] != '"'; ++i) {
-      if (l[i] == '\\' && i + 1 < l.size()) {
-        ++i;
-        out += l[i] == 'n' ? '\n' : l[i];
-      } else {
-        out += l[i];
+    for (++i;;) {
+      const std::size_t e = std::min(l.find_first_of("\"\\", i), l.size());
+      out.append(l, i, e - i);
+      if (e == l.size() || l[e] == '"') break;
+      if (e + 1 == l.size()) {  // a backslash that ends the line is kept
+        out += '\\';
+        break;
       }
+      out += l[e + 1] == 'n' ? '\n' : l[e + 1];
+      i = e + 2;
     }
     return out;
   }
