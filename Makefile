@@ -24,10 +24,12 @@ SHELL := /bin/bash
 .DEFAULT_GOAL := all
 # SAN=1: every host object and program with ASan and UBSan (-fno-sanitize-recover=all: the first
 # report fails the program), at -O1 so that reports point at the source, in a build directory of
-# its own. The cross and firmware builds are the same as without.
+# its own. The cross and firmware builds are the same as without, so they stay in build/ (shared
+# with the plain build, not built twice): CROSS_O is where they go.
 # SAN=thread: the same with ThreadSanitizer, in build/tsan (make test-tsan).
 ifeq ($(SAN),1)
 O ?= build/san
+CROSS_O ?= build
 HOST_OPT ?= -O1 -g -fno-omit-frame-pointer
 endif
 ifeq ($(SAN),thread)
@@ -35,6 +37,7 @@ O ?= build/tsan
 HOST_OPT ?= -O1 -g -fno-omit-frame-pointer
 endif
 O ?= build
+CROSS_O ?= $(O)
 HOST := $(O)/host
 # A -j on the command line overrides this.
 MAKEFLAGS += -j$(shell nproc)
@@ -71,6 +74,18 @@ include host_sim/module.mk
 include board/module.mk
 include tools/module.mk
 include test/module.mk
+
+# SAN=1 runs the host's code under the sanitizers and leaves out what would only repeat the plain
+# make test: the libFuzzer targets (built with ASan and UBSan whatever SAN says, mk/fuzz.mk; their
+# brief runs are in the plain suite), the benchmarks (built, never run, by make test) and the
+# scripts that run only cross-built programs under qemu (test/board, the WCET counts, the
+# SocketCAN guest, whose program is static: the same binaries as in the plain run).
+ifeq ($(SAN),1)
+HOST_BINS := $(filter-out $(HOST)/fuzz/%,$(HOST_BINS))
+BENCH_BINS :=
+TEST_SCRIPTS := $(filter-out test/board/%.sh test/tools/wcet/wcet_test.sh \
+  test/drivers/qemu/socketcan_qemu_test.sh %fuzz_brief_test.sh,$(TEST_SCRIPTS))
+endif
 
 .PHONY: all deps test bench sim clean format-check
 all: deps-check $(HOST_LIBS) $(HOST_BINS) $(TEST_BINS) $(BENCH_BINS)

@@ -1,6 +1,6 @@
 # The arm controller card: aarch64 Linux, static binaries (Debian 12 g++-aarch64-linux-gnu, GCC 12).
 # Same language level and per-folder flags as the host (FLAGS_core etc. from toolchain-host.mk).
-A64 := $(O)/aarch64
+A64 := $(CROSS_O)/aarch64
 A64_CXX ?= aarch64-linux-gnu-g++
 A64_AR ?= aarch64-linux-gnu-ar
 A64_NM ?= aarch64-linux-gnu-nm

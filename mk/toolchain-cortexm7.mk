@@ -1,6 +1,6 @@
 # Firmware: bare-metal Cortex-M7 with the double-precision FPU (Debian 12 gcc-arm-none-eabi 12,
 # newlib nano). Board: Arm MPS2 with the AN500 FPGA image (qemu-system-arm -M mps2-an500).
-CM7 := $(O)/cortex-m7
+CM7 := $(CROSS_O)/cortex-m7
 CM7_CXX ?= arm-none-eabi-g++
 CM7_CC ?= arm-none-eabi-gcc
 CM7_NM ?= arm-none-eabi-nm

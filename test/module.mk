@@ -8,10 +8,7 @@ include test/board/module.mk
 include test/tools/module.mk
 include test/bench/module.mk
 TEST_SCRIPTS += $(sort $(shell find test -name '*_test.sh'))
-# SAN=1 leaves out the SocketCAN test in the qemu guest: its program is static (test/drivers).
-ifeq ($(SAN),1)
-TEST_SCRIPTS := $(filter-out test/drivers/qemu/socketcan_qemu_test.sh,$(TEST_SCRIPTS))
-endif
+# SAN=1 leaves some scripts out (the root Makefile says which and why).
 
 # make mutation: plant each one-line bug of test/mutation/mutants.txt in a copy of the tree and
 # expect the host unit suites to fail on it (minutes; not part of make test).
