@@ -7,10 +7,14 @@
 #   $(eval $(call fuzz_program,NAME,SRCS,DEPS,LDLIBS,SEEDS))
 # builds $(HOST)/fuzz/NAME and $(HOST)/fuzz/NAME-seed/ (a copy of SEEDS, files of the tree, with
 # test/fuzz/regressions/NAME/, the inputs that once failed). `make fuzz-NAME` runs it for
-# FUZZ_TIME seconds (niced) on $(O)/fuzz/NAME-corpus seeded from both; `make fuzz` runs every
-# target one after the other; test/fuzz/fuzz_brief_test.sh (make test) runs each briefly.
+# FUZZ_TIME seconds (niced) on $(O)/fuzz/NAME-corpus seeded from both, or FUZZ_RUNS executions
+# when that is set; `make fuzz` runs every target one after the other;
+# test/fuzz/fuzz_brief_test.sh (make test) runs each briefly.
 FUZZ_CXX ?= $(CCACHE) clang++
 FUZZ_TIME ?= 600
+FUZZ_RUNS ?=
+# libFuzzer's limit of a long run: FUZZ_RUNS executions if set, else $(1) seconds.
+fuzz_limit = $(if $(FUZZ_RUNS),-runs=$(FUZZ_RUNS),-max_total_time=$(1))
 FUZZ_SAN := -fsanitize=address,undefined -fno-sanitize-recover=all
 FUZZ_CXXFLAGS := -std=c++17 -g -O1 -I. $(EIGEN_INC) -MMD -MP -DTOML_HEADER_ONLY=0 \
   -DTOML_SHARED_LIB=1 $(FUZZ_SAN) -fsanitize=fuzzer-no-link
@@ -43,7 +47,7 @@ FUZZ_NAMES += $(1)
 .PHONY: fuzz-$(1)
 fuzz-$(1): $(HOST)/fuzz/$(1) $(HOST)/fuzz/$(1)-seed/.stamp
 	@mkdir -p $(O)/fuzz/$(1)-corpus
-	nice -n 19 $(HOST)/fuzz/$(1) -max_total_time=$(FUZZ_TIME) -print_final_stats=1 \
+	nice -n 19 $(HOST)/fuzz/$(1) $$(call fuzz_limit,$(FUZZ_TIME)) -print_final_stats=1 \
 	  -artifact_prefix=$(O)/fuzz/$(1)- $(O)/fuzz/$(1)-corpus $(HOST)/fuzz/$(1)-seed
 endef
 

@@ -42,5 +42,5 @@ UPLINK_FUZZ_TIME ?= $(FUZZ_TIME)
 FUZZ_NAMES += uplink
 fuzz-uplink: $(UPLINK_FUZZ)
 	@mkdir -p $(O)/fuzz/uplink-corpus
-	nice -n 19 $(UPLINK_FUZZ) -max_total_time=$(UPLINK_FUZZ_TIME) -print_final_stats=1 \
+	nice -n 19 $(UPLINK_FUZZ) $(call fuzz_limit,$(UPLINK_FUZZ_TIME)) -print_final_stats=1 \
 	  -artifact_prefix=$(O)/fuzz/uplink- $(O)/fuzz/uplink-corpus test/fuzz/seeds/uplink

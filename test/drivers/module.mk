@@ -35,5 +35,5 @@ CAN_FUZZ_TIME ?= $(FUZZ_TIME)
 FUZZ_NAMES += can
 fuzz-can: $(CAN_FUZZ)
 	@mkdir -p $(O)/fuzz/can-corpus
-	nice -n 19 $(CAN_FUZZ) -max_total_time=$(CAN_FUZZ_TIME) -print_final_stats=1 \
+	nice -n 19 $(CAN_FUZZ) $(call fuzz_limit,$(CAN_FUZZ_TIME)) -print_final_stats=1 \
 	  -artifact_prefix=$(O)/fuzz/can- $(O)/fuzz/can-corpus test/fuzz/seeds/can
