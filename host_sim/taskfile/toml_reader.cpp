@@ -445,8 +445,10 @@ void Section::finish() {
       if (p.first == 0) p = pos(&v);
       const std::string from = originOf(&v, file_);
       if (!from.empty()) p = {0, 0};
+      // An empty key (`[""]`, `"" = 1`) is named as TOML spells it, not as nothing.
+      const std::string name = k.str().empty() ? "\"\"" : std::string(k.str());
       errors_->push_back(
-          {from.empty() ? file_ : from, p.first, p.second, dotted(k.str()), "unknown key"});
+          {from.empty() ? file_ : from, p.first, p.second, dotted(name), "unknown key"});
     }
   }
 }

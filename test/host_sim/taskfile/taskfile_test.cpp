@@ -172,6 +172,16 @@ TEST(TaskFileErrors, UnknownSection) {
   expectOneError(r, "monitors", lineOf(t, "[monitors]"), "unknown key");
 }
 
+// An empty key is legal TOML; as an unknown key it is named "" (alone or inside a section).
+TEST(TaskFileErrors, UnknownEmptyKey) {
+  std::string t = kFull + "\n[\"\"]\na = 1\n";
+  LoadResult r = loadString(t, "t.toml");
+  expectOneError(r, "\"\"", lineOf(t, "[\"\"]"), "unknown key");
+  t = kFull + "\n[sensor.\"\"]\n";
+  r = loadString(t, "t.toml");
+  expectOneError(r, "sensor.\"\"", lineOf(t, "[sensor.\"\"]"), "unknown key");
+}
+
 TEST(TaskFileErrors, MissingRequiredKey) {
   std::string t = dropLine(kFull, "forceGains");
   LoadResult r = loadString(t, "t.toml");
