@@ -12,11 +12,12 @@
 #   make cross         the aarch64 card's binaries and cross-built unit tests
 #   make firmware      the Cortex-M7 self-test image
 #   make wcet          instruction counts and stack per executive task
-#   make fuzz          the libFuzzer targets, FUZZ_TIME seconds each
+#   make fuzz          the libFuzzer targets, FUZZ_TIME seconds (or FUZZ_RUNS executions) each
 #   make mutation      plant one-line bugs in a copy of the tree; the unit suites must catch each
 #   make format-check  clang-format dry run over the tree
-#   make test SAN=1    the same suite with every host program built with AddressSanitizer and
-#                      UndefinedBehaviorSanitizer, in build/san (docs/testing.md)
+#   make test SAN=1    the host suite with every host program built with AddressSanitizer and
+#                      UndefinedBehaviorSanitizer, in build/san (docs/testing.md; what it
+#                      leaves out: below)
 #   make test-tsan     the host's one threaded program under ThreadSanitizer, in build/tsan
 #   make clean
 # Builds in parallel on every core unless -j is given (make -j1 builds serially).
