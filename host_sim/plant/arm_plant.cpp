@@ -1,5 +1,7 @@
 #include "host_sim/plant/arm_plant.hpp"
 
+#include <cstdio>
+
 #include "core/arm/kinematics.hpp"
 
 namespace gcmsc::sim {
@@ -25,12 +27,42 @@ Vec3 TaskEnv::loadCom(const ArmModel<6>& arm) const {
   return Vec3(0.0, 0.0, t.sensor_offset_m) + t.gripper_com_m;
 }
 
+namespace {
+
+/// The arm whose drive trains have spec's friction factors (the model's where they are 1).
+ArmModel<6> variedArm(const ArmModel<6>& arm, const ArmVariation& v) {
+  ArmModel<6> a = arm;
+  for (std::size_t i = 0; i < 6; ++i) {
+    if (v.friction_scale[i] == 1.0) continue;
+    LinkDynamics& d = a.dyn[i];
+    d.coulomb_pos *= v.friction_scale[i];
+    d.coulomb_neg *= v.friction_scale[i];
+    d.viscous *= v.friction_scale[i];
+  }
+  return a;
+}
+
+/// The scene with v's payload in the gripper: a body without geoms, rigid with it.
+SceneSpec sceneWithPayload(SceneSpec scene, const ArmVariation& v) {
+  if (v.payload_mass_kg <= 0.0 || !scene.tool.present) return scene;
+  const Vec3 c = scene.tool.gripper_com_m + v.payload_com_m;
+  char b[240];
+  std::snprintf(b, sizeof b,
+                "      <body name=\"payload\" pos=\"%.17g %.17g %.17g\"><inertial pos=\"0 0 0\" "
+                "mass=\"%.17g\" diaginertia=\"1e-5 1e-5 1e-5\"/></body>\n",
+                c.x(), c.y(), c.z(), v.payload_mass_kg);
+  scene.tool.payload_xml += b;
+  return scene;
+}
+
+}  // namespace
+
 std::unique_ptr<ArmPlant> ArmPlant::create(const ArmModel<6>& arm, TaskEnv& env,
                                            const PlantSpec& spec, std::string* error) {
   std::unique_ptr<ArmPlant> p(new ArmPlant(env));
   SceneSpec scene = env.scene(arm);
   scene.timestep_s = spec.servo_period_s / spec.substeps;
-  p->mjcf_ = armMjcf(arm, scene);
+  p->mjcf_ = armMjcf(variedArm(arm, spec.arm), sceneWithPayload(scene, spec.arm));
   p->sim_ = MujocoSim::fromXml(p->mjcf_, error);
   if (!p->sim_) return nullptr;
   p->spec_ = spec;

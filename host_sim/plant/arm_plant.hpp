@@ -19,12 +19,28 @@
 
 namespace gcmsc::sim {
 
+/// What the real arm carries and how its joints drag beyond the model that the controller, the
+/// task file and the scene know (a Monte-Carlo sample's draw: tools/umi/uncertainty.hpp). The
+/// defaults change nothing.
+struct ArmVariation {
+  /// A point mass fixed to the gripper (so the wrist sensor measures its weight and inertia; no
+  /// massProp, scene or servo load model includes it) [kg]; 0: none.
+  double payload_mass_kg = 0.0;
+  /// Its centre relative to the gripper's centre of mass (ToolSpec::gripper_com_m), SENSOR
+  /// axes [m].
+  Vec3 payload_com_m = Vec3::Zero();
+  /// Factor on each joint's dry (frictionloss) and viscous (damping) friction of the drive
+  /// train (arm_mjcf.hpp); 1: the arm model's.
+  std::array<double, 6> friction_scale{1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
+};
+
 struct PlantSpec {
   double servo_period_s = 0.001;         ///< one tick()
   int substeps = 1;                      ///< MuJoCo steps per tick (timestep = period / substeps)
   double counts_per_motor_rev = 1000.0;  ///< encoder resolution (250 lines x4 quadrature)
   double amplifier_bandwidth_hz = 500.0;
-  FtSensorSpec ft;  ///< range/noise/bias/rate of the wrist sensor
+  FtSensorSpec ft;   ///< range/noise/bias/rate of the wrist sensor
+  ArmVariation arm;  ///< payload and joint friction beyond the models
 };
 
 /// Defaults used by gcmsc-sim: a JR3-class 6-axis sensor (assumed values, see README).

@@ -71,6 +71,9 @@ struct RunOptions {
   /// The wrist F/T sensor's bias, noise, gain and range (absent: defaultPlantSpec's); its seed
   /// is noise_seed's.
   std::optional<FtSensorSpec> ft;
+  /// A payload and joint friction the plant has beyond every model (PlantSpec::arm; the
+  /// defaults change nothing).
+  ArmVariation arm;
   /// Test hook: called every servo tick with the joint angles the drivers decoded [rad], before
   /// anything reads them (e.g. to make one not finite, as a corrupted sample would be).
   std::function<void(JointVec<6>& q, double t)> on_sensed;

@@ -49,6 +49,7 @@ bool SimRunner::Impl::buildScene() {
   PlantSpec spec = defaultPlantSpec();
   if (opt.ft) spec.ft = *opt.ft;
   spec.ft.seed = opt.noise_seed;
+  spec.arm = opt.arm;
   plant = ArmPlant::create(arm, *env, spec, &err);
   if (!plant) return fail(err, "env_unavailable");
   rr.env_unit = env->envUnit();

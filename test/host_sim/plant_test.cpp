@@ -1,5 +1,7 @@
 // Plant against core: MuJoCo's gravity forces equal core's gravityTorques; device models; the
-// joint servo on the MuJoCo arm (step response, torque limits); the door scene holds still.
+// joint servo on the MuJoCo arm (step response, torque limits); the door scene holds still; the
+// arm beyond its models (ArmVariation: a payload's weight on the sensor, a joint's friction
+// factor).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -110,10 +112,10 @@ struct ServoRig {
   std::unique_ptr<TaskEnv> env = makeDoorEnv();
   std::unique_ptr<ArmPlant> plant;
   std::unique_ptr<JointServo<6>> servo;
-  ServoRig() {
+  explicit ServoRig(const PlantSpec& spec = defaultPlantSpec()) {
     std::string err;
     const auto arm = puma560::model();
-    plant = ArmPlant::create(arm, *env, defaultPlantSpec(), &err);
+    plant = ArmPlant::create(arm, *env, spec, &err);
     EXPECT_NE(plant, nullptr) << err;
     auto gains = servoGainsForBandwidth(arm, env->startJoints(), 10.0, 0.8);
     const auto loaded = withPayload(arm, env->loadMass(arm) + 0.3, env->loadCom(arm));
@@ -162,6 +164,61 @@ TEST(ServoOnPlant, StepResponseOfTheWristSettlesWithoutLargeOvershoot) {
   EXPECT_LT(std::abs(err(1)), 0.05 * kDeg);
   EXPECT_LT(peak4, 1.35 * kDeg);  // < 35 % overshoot
   EXPECT_GT(peak4, 0.9 * kDeg);
+}
+
+TEST(ArmVariation, APayloadWeighsOnTheSensorAtItsCentre) {
+  // Held by the servo at the door's start posture with the grasp released: the payload that no
+  // model knows adds its weight, at its centre, to the wrench the sensor measures.
+  PlantSpec heavy = defaultPlantSpec();
+  heavy.arm.payload_mass_kg = 2.0;
+  heavy.arm.payload_com_m = Vec3(0.05, 0.0, 0.02);
+  ServoRig nominal, loaded(heavy);
+  ASSERT_NE(nominal.plant, nullptr);
+  ASSERT_NE(loaded.plant, nullptr);
+  for (ServoRig* r : {&nominal, &loaded}) {
+    MujocoSim& s = r->plant->sim();
+    s.setEqualityActive(s.equalityId("grasp"), false);
+    r->run(0.5);
+  }
+  const Vec6 dw = loaded.plant->ftTruth() - nominal.plant->ftTruth();
+  const Vec3 f = loaded.plant->sensorPose().linear().transpose() * Vec3(0, 0, -9.81 * 2.0);
+  const auto arm = puma560::model();
+  const Vec3 c = loaded.env->scene(arm).tool.gripper_com_m + heavy.arm.payload_com_m;
+  const Vec3 t = c.cross(f);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(dw(i), f(i), 0.02 * f.norm()) << "force axis " << i;
+    EXPECT_NEAR(dw(3 + i), t(i), 0.02 * t.norm()) << "torque axis " << i;
+  }
+}
+
+TEST(ArmVariation, AFrictionFactorScalesOneJointsDriveTrainAndSlowsItsFall) {
+  // Unpowered and released, the shoulder falls under gravity; three times its friction
+  // (dry and viscous) makes it fall slower, and the other joints keep the model's terms.
+  PlantSpec sticky = defaultPlantSpec();
+  sticky.arm.friction_scale[1] = 3.0;
+  const auto arm = puma560::model();
+  double fall[2] = {0, 0};
+  std::unique_ptr<ArmPlant> plants[2];
+  for (int v = 0; v < 2; ++v) {
+    auto env = makeDoorEnv();
+    std::string err;
+    plants[v] = ArmPlant::create(arm, *env, v ? sticky : defaultPlantSpec(), &err);
+    ASSERT_NE(plants[v], nullptr) << err;
+    MujocoSim& s = plants[v]->sim();
+    s.setEqualityActive(s.equalityId("grasp"), false);
+    const double q0 = plants[v]->trueJoints()(1);
+    for (int k = 0; k < 100; ++k) ASSERT_EQ(plants[v]->tick(JointVec<6>::Zero()), SimFault::kNone);
+    fall[v] = std::abs(plants[v]->trueJoints()(1) - q0);
+  }
+  const MujocoSim &a = plants[0]->sim(), &b = plants[1]->sim();
+  for (int d = 0; d < 6; ++d) {
+    const double k = d == 1 ? 3.0 : 1.0;
+    EXPECT_DOUBLE_EQ(b.dofFrictionLoss(d), k * a.dofFrictionLoss(d)) << "joint " << d + 1;
+    EXPECT_DOUBLE_EQ(b.dofDamping(d), k * a.dofDamping(d)) << "joint " << d + 1;
+  }
+  EXPECT_GT(a.dofFrictionLoss(1), 0.0);
+  EXPECT_GT(fall[0], 0.5 * kDeg);
+  EXPECT_LT(fall[1], 0.8 * fall[0]) << fall[1] / kDeg << " deg of " << fall[0] / kDeg;
 }
 
 TEST(ServoOnPlant, TorquesNeverExceedTheLimitsOnAHugeStep) {

@@ -286,6 +286,7 @@ int simulateMujoco(const Sequence& seq, const PredictOptions& opt,
   ro.max_sim_time_s = 1e12;  // the primitives' own time limits end them
   ro.ft = opt.ft;
   ro.noise_seed = opt.noise_seed;
+  ro.arm = opt.arm;
   sim::WorldRunner runner(*world, ro);
   printPlant(*world, opt);
   if (!runner.setup()) {

@@ -35,6 +35,7 @@ struct PredictOptions {
   std::function<void(sim::World&)> edit_world;
   std::optional<sim::FtSensorSpec> ft;  ///< the wrist sensor (absent: the plant's default)
   std::uint32_t noise_seed = 1;         ///< the sensor noise's seed
+  sim::ArmVariation arm;                ///< payload and joint friction of the plant
 };
 
 /// What one step of a prediction came to (simulateMujoco's outcomes).

@@ -23,7 +23,7 @@ struct KeyInfo {
   const char* unit;
   double to_si;
   double lo, hi;  ///< every value a distribution can draw must be within
-  int axes;
+  int axes;       ///< 1; 3: x, y, z; 6: one per joint j1 .. j6
 };
 
 const std::map<std::string, KeyInfo>& sensorKeys() {
@@ -34,6 +34,17 @@ const std::map<std::string, KeyInfo>& sensorKeys() {
       {"torque_noise_nmm", {"N-mm", 1e-3, 0.0, 2000.0, 3}},
       {"force_scale", {"", 1.0, 0.5, 1.5, 3}},
       {"torque_scale", {"", 1.0, 0.5, 1.5, 3}},
+  };
+  return k;
+}
+
+// The arm beyond its models (sim::ArmVariation): a payload at the gripper, a factor on each
+// joint's drive-train friction.
+const std::map<std::string, KeyInfo>& armKeys() {
+  static const std::map<std::string, KeyInfo> k = {
+      {"payload_mass_kg", {"kg", 1.0, 0.0, 5.0, 1}},
+      {"payload_com_mm", {"mm", 1e-3, -200.0, 200.0, 3}},
+      {"friction_scale", {"", 1.0, 0.0, 5.0, 6}},
   };
   return k;
 }
@@ -79,17 +90,16 @@ class Loader {
       if (auto n = (*u)["name"].value<std::string>()) out_.u.name = *n;
     }
     if (out_.u.name.empty()) out_.u.name = "uncertainty";
-    refuseClass(root, "arm",
-                "not done: the plant cannot vary the arm's payload or joint friction yet (the "
-                "ORU's mass is the oru scene's key oru_mass_kg)");
     refuseClass(root, "link",
                 "not done: the prediction runs the primitives back to back without the uplink, "
                 "so a link's delay and loss cannot be drawn");
     section(root, "scene");
     section(root, "sensor");
     section(root, "operator");
+    section(root, "arm");
+    payloadCentreNeedsMass(root);
     if (out_.u.params.empty() && e_.errors.empty())
-      e_.error("declares no distribution ([scene.KEY], [sensor.KEY] or [operator.KEY])");
+      e_.error("declares no distribution ([scene.KEY], [sensor.KEY], [operator.KEY] or [arm.KEY])");
     return finish();
   }
 
@@ -97,6 +107,15 @@ class Loader {
   UncertaintyLoad finish() {
     out_.errors = e_.errors;
     return std::move(out_);
+  }
+
+  /// A payload's centre alone would move nothing: it needs the payload's mass beside it.
+  void payloadCentreNeedsMass(const toml::table& root) {
+    const toml::node* c = root.at_path("arm.payload_com_mm").node();
+    if (c && !root.at_path("arm.payload_mass_kg").node())
+      e_.error(*c,
+               "arm.payload_com_mm: needs [arm.payload_mass_kg] (a centre without a mass "
+               "moves nothing)");
   }
 
   void refuseClass(const toml::table& root, const char* cls, const char* why) {
@@ -186,7 +205,9 @@ class Loader {
     if (p.cls == "scene") {
       if (!sceneKeyFits(p, lo, hi, v)) return;
     } else {
-      const auto& keys = p.cls == "sensor" ? sensorKeys() : operatorKeys();
+      const auto& keys = p.cls == "sensor" ? sensorKeys()
+                         : p.cls == "arm"  ? armKeys()
+                                           : operatorKeys();
       const auto it = keys.find(key);
       if (it == keys.end()) {
         std::string list;
@@ -196,8 +217,9 @@ class Loader {
       }
       if (lo < it->second.lo || hi > it->second.hi) {
         char b[200];
-        std::snprintf(b, sizeof b, ": draws from %g to %g %s; must stay within %g .. %g%s", lo, hi,
-                      it->second.unit, it->second.lo, it->second.hi,
+        const std::string u = *it->second.unit ? std::string(" ") + it->second.unit : "";
+        std::snprintf(b, sizeof b, ": draws from %g to %g%s; must stay within %g .. %g%s%s", lo, hi,
+                      u.c_str(), it->second.lo, it->second.hi, u.c_str(),
                       p.dist == Dist::kNormal ? " (a normal's 6 std: use truncated_normal)" : "");
         e_.error(v, name + b);
         return;
@@ -276,8 +298,10 @@ std::vector<std::string> Uncertainty::variables() const {
     const std::string n = p.cls + "." + p.key;
     if (p.axes == 1)
       v.push_back(n);
-    else
+    else if (p.axes == 3)
       for (const char* a : {".x", ".y", ".z"}) v.push_back(n + a);
+    else
+      for (int j = 1; j <= p.axes; ++j) v.push_back(n + ".j" + std::to_string(j));
   }
   return v;
 }
@@ -313,6 +337,7 @@ void Uncertainty::apply(const std::vector<double>& values, std::uint64_t sample_
   std::map<std::string, double> scene;
   double time_scale = 1.0, amplitude_scale = 1.0;
   sim::FtSensorSpec ft = sim::defaultPlantSpec().ft;
+  sim::ArmVariation arm;
   std::size_t i = 0;
   for (const auto& p : params) {
     for (int a = 0; a < p.axes; ++a, ++i) {
@@ -327,9 +352,13 @@ void Uncertainty::apply(const std::vector<double>& values, std::uint64_t sample_
       if (p.key == "torque_noise_nmm") ft.noise_std(t) = 1e-3 * x;
       if (p.key == "force_scale") ft.gain(f) = x;
       if (p.key == "torque_scale") ft.gain(t) = x;
+      if (p.key == "payload_mass_kg") arm.payload_mass_kg = x;
+      if (p.key == "payload_com_mm") arm.payload_com_m(a) = 1e-3 * x;
+      if (p.key == "friction_scale") arm.friction_scale[static_cast<std::size_t>(a)] = x;
     }
   }
   po.ft = ft;
+  po.arm = arm;
   po.noise_seed = static_cast<std::uint32_t>(splitmix(sample_seed) & 0xFFFFFFFFu);
   po.edit_world = [scene, time_scale, amplitude_scale](sim::World& w) {
     std::set<std::string> seen;
@@ -366,7 +395,11 @@ std::string Uncertainty::describe() const {
     else
       std::snprintf(b, sizeof b, "truncated normal mean %g std %g in %g .. %g", p.mean, p.std,
                     p.min, p.max);
-    s += "  " + p.cls + "." + p.key + (p.axes == 3 ? " (per axis)" : "") + ": " + b + "\n";
+    s += "  " + p.cls + "." + p.key +
+         (p.axes == 3   ? " (per axis)"
+          : p.axes == 6 ? " (per joint)"
+                        : "") +
+         ": " + b + "\n";
   }
   return s;
 }

@@ -15,12 +15,17 @@
 //   dist = "uniform"                        #   segment's times and the stop time: timing
 //   min = 0.9                               #   jitter), amplitude_scale (factor on every
 //   max = 1.1                               #   segment's motion)
+//   [arm.payload_mass_kg]                   # the arm beyond its models (sim::ArmVariation):
+//   dist = "uniform"                        #   payload_mass_kg (a mass rigid with the gripper
+//   min = 0.0                               #   that no massProp knows), payload_com_mm (its
+//   max = 1.0                               #   centre from the gripper's, SENSOR axes, per
+//                                           #   axis), friction_scale (factor on a joint's dry
+//                                           #   and viscous friction, per joint j1 .. j6)
 //
 // A scene key is drawn for the first scene of the world that knows it (the one the arm first
 // meets; a later scene of the same env keeps its own values). Units as in task files (mm, deg, N,
-// N-mm); scene keys in their own unit (host_sim/envs/*.md). Classes the plant cannot vary yet are
-// refused with their reason: arm (payload, joint friction: the ORU's mass is the scene key
-// oru_mass_kg) and link (the prediction runs the primitives back to back, without the uplink).
+// N-mm, kg); scene keys in their own unit (host_sim/envs/*.md). The class link is refused with
+// its reason (the prediction runs the primitives back to back, without the uplink).
 // Every error names file:line:column; a bad file runs nothing.
 #pragma once
 
@@ -41,13 +46,14 @@ struct PredictOptions;
 
 enum class Dist { kUniform, kNormal, kTruncatedNormal };
 
-/// One declared distribution; sensor parameters stand for three variables (x, y, z).
+/// One declared distribution; a per-axis parameter stands for three variables (x, y, z), a
+/// per-joint one for six (j1 .. j6).
 struct UncertainParam {
-  std::string cls;  ///< "scene", "sensor", "operator"
+  std::string cls;  ///< "scene", "sensor", "operator", "arm"
   std::string key;  ///< e.g. door_hinge_friction_nm, force_bias_n, time_scale
   Dist dist = Dist::kUniform;
   double mean = 0, std = 0, min = 0, max = 0;
-  int axes = 1;       ///< 3 for the sensor's per-axis parameters
+  int axes = 1;       ///< 3: per axis (x, y, z); 6: per joint
   std::string where;  ///< file:line:column of its table
 };
 
@@ -61,7 +67,8 @@ struct Uncertainty {
   /// The variables' values of the sample with this seed (a pure function of the seed).
   [[nodiscard]] std::vector<double> draw(std::uint64_t sample_seed) const;
   /// Puts the drawn values into a prediction's options: the world's scene values and operator
-  /// scripts (edit_world), the wrist sensor (ft) and its noise seed.
+  /// scripts (edit_world), the wrist sensor (ft) and its noise seed, the arm's payload and
+  /// friction (arm).
   void apply(const std::vector<double>& values, std::uint64_t sample_seed,
              PredictOptions& po) const;
   /// One-line description of each parameter ("scene.door_mass_kg: uniform 2 .. 4").

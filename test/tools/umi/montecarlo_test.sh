@@ -53,8 +53,14 @@ printf '[scene.oru_hold_friction_n]\ndist = "gamma"\nmin = 5.0\nmax = 6.0\n' >"$
 bad_file "an unknown distribution" "bad.toml:2:8: scene.oru_hold_friction_n.dist: must be"
 printf '[scene.oru_hold_friction_n]\ndist = "uniform"\nmin = 8.0\nmax = 6.0\n' >"$w/bad.toml"
 bad_file "max below min" "bad.toml:4:7: scene.oru_hold_friction_n: max must be above min"
-printf '[arm.payload_mass_kg]\ndist = "uniform"\nmin = 1.0\nmax = 2.0\n' >"$w/bad.toml"
-bad_file "arm parameters (not done) refused, saying so" "arm.payload_mass_kg: not done"
+printf '[arm.payload_mass_kg]\ndist = "uniform"\nmin = 1.0\nmax = 8.0\n' >"$w/bad.toml"
+bad_file "an arm payload beyond its range" "bad.toml:1:1: arm.payload_mass_kg: draws from 1 to 8 kg; must stay within 0 .. 5 kg"
+printf '[arm.friction_scale]\ndist = "uniform"\nmin = -1.0\nmax = 2.0\n' >"$w/bad.toml"
+bad_file "a negative joint friction factor" "bad.toml:1:1: arm.friction_scale: draws from -1 to 2; must stay within 0 .. 5"
+printf '[arm.payload_com_mm]\ndist = "normal"\nmean = 0.0\nstd = 5.0\n' >"$w/bad.toml"
+bad_file "a payload centre without its mass" "bad.toml:1:1: arm.payload_com_mm: needs .arm.payload_mass_kg."
+printf '[arm.payload_kg]\ndist = "uniform"\nmin = 1.0\nmax = 2.0\n' >"$w/bad.toml"
+bad_file "an unknown arm key" "arm.payload_kg: unknown .known: friction_scale, payload_com_mm, payload_mass_kg."
 printf '[link.delay_s]\ndist = "uniform"\nmin = 1.0\nmax = 2.0\n' >"$w/bad.toml"
 bad_file "link parameters (not done) refused, saying so" "link.delay_s: not done"
 printf '[operator.time_scale]\ndist = "uniform"\nmin = 0.9\nmax = 1.1\n' >"$w/bad.toml"
@@ -96,6 +102,28 @@ rc=$?; cat "$w/py"
 check "report: counts, Wilson interval, failures, success iff hold < 15 N, rho < -0.5" "[ $rc = 0 ]"
 check "report.md lists the failing samples with seeds and causes" \
   "grep -qE '^- sample [0-9]+ \\(seed [0-9a-f]{16}\\): step 1 pull: end_time' '$w/c/report.md'"
+
+# 2b. the arm beyond its models: three to five times every joint's friction slows the pull, so
+# every sample stops on its posThreshold with the ORU less far out than the nominal prediction
+$umi simulate "$pull" --out "$w/nominal" >"$w/nominal.txt" 2>&1
+printf '[arm.friction_scale]\ndist = "uniform"\nmin = 3.0\nmax = 5.0\n' >"$w/friction.toml"
+$umi simulate "$pull" --samples 2 --uncertainty "$w/friction.toml" --seed 3 --jobs 2 \
+  --out "$w/f" >"$w/f.txt" 2>&1
+python3 - "$w/f" "$w/nominal.txt" >"$w/py" 2>&1 <<'P'
+import glob, re, sys, tomllib
+nominal = float(re.search(r"^predict 1 pull: pos_threshold .* env ([0-9.]+) mm",
+                          open(sys.argv[2]).read(), re.M).group(1))
+s = [tomllib.load(open(f, "rb")) for f in sorted(glob.glob(sys.argv[1] + "/samples/*.toml"))]
+assert len(s) == 2, s
+for x in s:
+    assert len(x["values"]) == 6 and all(3.0 <= v <= 5.0 for v in x["values"]), x
+    st = x["step"][0]
+    assert st["result"] == "pos_threshold" and st["env"] < nominal - 0.2, (x, nominal)
+print("nominal %.3f mm; friction x3..5: %s mm" % (nominal, [round(x["step"][0]["env"], 3) for x in s]))
+P
+rc=$?; cat "$w/py"
+check "arm.friction_scale: six variables a sample, every sample's pull slower than nominal" \
+  "[ $rc = 0 ] && grep -q 'arm.friction_scale.j6' '$w/f/report.json'"
 
 # 3. one sample alone
 k=$(python3 -c "import json; print(json.load(open('$w/c/report.json'))['failures'][0]['sample'])")
