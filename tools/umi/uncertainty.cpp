@@ -90,9 +90,17 @@ class Loader {
       if (auto n = (*u)["name"].value<std::string>()) out_.u.name = *n;
     }
     if (out_.u.name.empty()) out_.u.name = "uncertainty";
+    // The link acts on an outcome only through the uplink's own state machines (a supervising
+    // station's silence past link_timeout, the station's wait for results before a gripper
+    // step, a lost command frame's retransmission): a draw has to reach them, not a formula.
     refuseClass(root, "link",
-                "not done: the prediction runs the primitives back to back without the uplink, "
-                "so a link's delay and loss cannot be drawn");
+                "not done: the prediction runs the primitives back to back on the plant without "
+                "the uplink. A link's delay and loss change an outcome only through core's "
+                "Station, the card's RemoteSite and a link emulator run in lockstep with the "
+                "plant (an outage of the supervising station longer than the card's link_timeout "
+                "ends the running primitive with link_loss and flushes the queue; a delay or a "
+                "lost command frame holds the arm still before a gripper step or a late queued "
+                "primitive), which the prediction does not run (tools/umi/README.md)");
     section(root, "scene");
     section(root, "sensor");
     section(root, "operator");

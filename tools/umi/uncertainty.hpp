@@ -25,7 +25,8 @@
 // A scene key is drawn for the first scene of the world that knows it (the one the arm first
 // meets; a later scene of the same env keeps its own values). Units as in task files (mm, deg, N,
 // N-mm, kg); scene keys in their own unit (host_sim/envs/*.md). The class link is refused with
-// its reason (the prediction runs the primitives back to back, without the uplink).
+// its reason (the prediction runs the primitives back to back, without the uplink through which
+// alone a link's delay and loss act: tools/umi/README.md).
 // Every error names file:line:column; a bad file runs nothing.
 #pragma once
 

@@ -62,7 +62,7 @@ bad_file "a payload centre without its mass" "bad.toml:1:1: arm.payload_com_mm: 
 printf '[arm.payload_kg]\ndist = "uniform"\nmin = 1.0\nmax = 2.0\n' >"$w/bad.toml"
 bad_file "an unknown arm key" "arm.payload_kg: unknown .known: friction_scale, payload_com_mm, payload_mass_kg."
 printf '[link.delay_s]\ndist = "uniform"\nmin = 1.0\nmax = 2.0\n' >"$w/bad.toml"
-bad_file "link parameters (not done) refused, saying so" "link.delay_s: not done"
+bad_file "link parameters (not done) refused, saying why" "link.delay_s: not done: .*ends the running primitive with link_loss"
 printf '[operator.time_scale]\ndist = "uniform"\nmin = 0.9\nmax = 1.1\n' >"$w/bad.toml"
 bad_file "operator jitter without a scripted operator" "has no scripted operator"
 printf '[sensor.force_scale]\ndist = "uniform"\nmin = 0.9\nmax = 1.1\nmean = 1\n' >"$w/bad.toml"
