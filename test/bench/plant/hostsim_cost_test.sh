@@ -64,5 +64,7 @@ assert p["setup"] == 40, p      # setup (100 inclusive) - its plant tick (60)
 assert p["other"] == 10, p      # main's own
 assert p["primitive"] == p["servo"] == p["logging"] == p["executive"] == 0, p
 PY
-python3 "$here/hostsim_cost.py" "$tmp/callgrind.out" --label demo | grep -q "rest/mj_step 51.7 %"
+# The report to a file first: grep -q closing a pipe early would break the writer's pipe.
+python3 "$here/hostsim_cost.py" "$tmp/callgrind.out" --label demo >"$tmp/report.txt"
+grep -q "rest/mj_step 51.7 %" "$tmp/report.txt"
 echo "hostsim_cost_test: ok"
