@@ -46,8 +46,12 @@ MAKEFLAGS += -j$(shell nproc)
 include mk/toolchain-host.mk
 # No vptr check: it needs the RTTI that core/, drivers/, executive/ and board/ are built without
 # (a test's check of a driver's class would name its missing typeinfo).
+# No maybe-uninitialized warning: under ASan at -O1 GCC 12 reports one inside libstdc++'s
+# std::regex (a std::function moved in _NFA::_M_insert_subexpr_end), which the plain build does
+# not; the plain build keeps the warning for the project's own code.
 ifeq ($(SAN),1)
-SAN_FLAGS := -fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-recover=all
+SAN_FLAGS := -fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-recover=all \
+  -Wno-maybe-uninitialized
 endif
 ifeq ($(SAN),thread)
 SAN_FLAGS := -fsanitize=thread

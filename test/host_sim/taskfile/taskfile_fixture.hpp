@@ -135,10 +135,11 @@ inline int lineOf(const std::string& text, const std::string& s) {
   return line;
 }
 
-inline const gcmsc::GcmscParams& params(const LoadResult& r) {
+/// A copy, so that `const auto& p = params(loadString(...))` holds the set after the load's
+/// result (a temporary) is gone.
+inline gcmsc::GcmscParams params(const LoadResult& r) {
   EXPECT_TRUE(r.ok()) << r.errorText();
-  static gcmsc::GcmscParams empty;
-  return r.ok() ? r.task->params : empty;
+  return r.ok() ? r.task->params : gcmsc::GcmscParams{};
 }
 
 /// Expects exactly one error, on `key` at `line`, whose message contains `what`.
