@@ -170,7 +170,7 @@ DecodeStatus Link::onDatagram(const std::uint8_t* data, std::size_t len, double 
 }
 
 // An authentic frame of another epoch. The remote: owe the station a challenge. A station: a
-// kSession frame answering one of its packets of this session gives the remote's current epoch.
+// kSession frame answering one of its own current packets gives the remote's current epoch.
 DecodeStatus Link::onStale(const Message& m, double now) {
   if (self_ == kRemote) {
     if (heard_ && m.header.packet > replay_.highest()) endPeerSession(m.header.packet);
@@ -223,7 +223,7 @@ void Link::clearStreams() {
   peer_acked_ = 0;
 }
 
-// The remote's side: the station runs again (packet: the new run's first frame). Its old session
+// The remote's side: the station runs again (packet: the next run's first frame). Its old session
 // ends here: nothing of it is delivered, acknowledged or accepted any more.
 void Link::endPeerSession(std::uint64_t packet) {
   ++peer_restarts_;

@@ -19,10 +19,10 @@
 // caller (the station) decides what to send again (restarts()).
 // A station restart (docs/uplink.md, "A station restarted"): the remote's link, in session
 // with a station, gets an authentic frame of another epoch whose packet number is above every
-// one it accepted from that station: only a new run of the station sends one (a station's
+// one it accepted from that station: only a later run of the station sends one (a station's
 // packet numbers only grow; a replay carries an old one). The link ends the old station session
 // at once: both streams start again empty, the replay window is sealed up to that packet, and
-// the link counts as not heard (alive() false) until the new session's first frame, so the
+// the link counts as not heard (alive() false) until the next session's first frame, so the
 // remote's link-loss rule stops what the old session supervised (peerRestarts()).
 // Link loss: alive() is false when no authenticated frame arrived for `link_timeout` seconds.
 // No heap, no clock: `now` [s] is a parameter of every call, from any monotonic time base.
@@ -113,7 +113,7 @@ class Link {
   /// restarted), and the reliable messages unacknowledged at those times (dropped, not sent again).
   [[nodiscard]] std::uint32_t restarts() const { return restarts_; }
   [[nodiscard]] std::uint32_t droppedAtRestart() const { return dropped_at_restart_; }
-  /// The remote's side: how often the station restarted (a new station session began).
+  /// The remote's side: how often the station restarted (a fresh station session began).
   [[nodiscard]] std::uint32_t peerRestarts() const { return peer_restarts_; }
 
   [[nodiscard]] bool alive(double now) const;

@@ -57,7 +57,7 @@ DecodeStatus RemoteSite::onDatagram(const std::uint8_t* data, std::size_t len, d
 }
 
 // The station restarted (Link::peerRestarts): what waited for its old session is dropped (the
-// new run's command ids may repeat the old ones, so none of it may reach it). Its link is not
+// next run's command ids may repeat the old ones, so none of it may reach it). Its link is not
 // alive, so the next tick's link-loss rule stops what the old session supervised.
 void RemoteSite::endStationSession(std::uint8_t s) {
   ++counters_.station_restarts;

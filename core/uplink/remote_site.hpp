@@ -15,8 +15,8 @@
 //  * Link loss: no authenticated frame from the supervising station (the holder, else the
 //    station that commanded the running primitive) for LinkConfig::link_timeout ends the
 //    running primitive with kLinkLoss, flushes, holds, and frees the authority. A station
-//    that restarts (its new run's first frame: Link::peerRestarts) ends its old session at
-//    once, the same way; the new run then takes the session back (authority, commands).
+//    that restarts (its next run's first frame: Link::peerRestarts) ends its old session at
+//    once, the same way; the next run then takes the session back (authority, commands).
 // The same object runs in the board executive and in host_sim's remote mode; the caller steps
 // the primitive and calls tick() once per Cartesian cycle after it.
 //
