@@ -158,6 +158,13 @@ bool loadLoggedSequence(const std::string& path, bool all, Sequence& seq,
             ": logged parameter set invalid: " + toString(e.field) + ": " + toString(e.reason);
       return false;
     }
+    if (pc.accept_mask == 0) {
+      // A sequence step accepts at least one result (the sequence reader refuses an empty
+      // accept list): with none, the remote would hold after it whatever it ended with.
+      err = path + ":" + std::to_string(lineno) +
+            ": logged command accepts no result (accept mask 0; the sequence could never continue)";
+      return false;
+    }
     Step s;
     s.label = logField(line, "step");
     if (s.label.empty()) s.label = "command " + std::to_string(pc.command_id);

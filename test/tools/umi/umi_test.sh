@@ -121,6 +121,12 @@ timeout 60 $umi resend "$w/refused.jsonl" --remote 127.0.0.1:$((port + 2)) --key
 kill "$r3pid"; wait "$r3pid" 2>/dev/null
 check "resend of the edited log runs the accepted step only" \
   "[ $rsrc = 0 ] && [ \$(grep -c '\"event\":\"tx\",\"type\":\"\(start\|queue\)\"' '$w/session3.jsonl') = 1 ] && grep -q '1 primitives run' '$w/remote3.log'"
+# the queued command's accept mask (payload bytes 4..7) set to 0: a step that accepts nothing
+sed -E 's/("type":"queue","command_id":3,.*"payload_hex":"03000000)[0-9a-f]{8}/\100000000/' \
+  "$w/session.jsonl" >"$w/nomask.jsonl"
+$umi resend "$w/nomask.jsonl" --remote 127.0.0.1:1 --key "$w/k1" >"$w/rs5" 2>&1; rc=$?
+check "resend refuses a logged command that accepts no result, naming its line" \
+  "! cmp -s '$w/session.jsonl' '$w/nomask.jsonl' && [ $rc = 2 ] && grep -qE 'nomask.jsonl:[0-9]+: logged command accepts no result' '$w/rs5'"
 printf '{"t":0,"event":"tx","type":"start","payload_hex":"00ff","text":"x"}\n' >"$w/badlog.jsonl"
 $umi resend "$w/badlog.jsonl" --remote 127.0.0.1:1 --key "$w/k1" 2>"$w/e"; brc=$?
 check "resend refuses a log whose command does not decode" "[ $brc = 2 ] && grep -q 'badlog.jsonl:1: logged command does not decode' '$w/e'"
