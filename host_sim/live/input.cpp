@@ -13,6 +13,14 @@
 #include <cstdlib>
 #include <sstream>
 
+#if defined(__SANITIZE_ADDRESS__)
+// In the ASan build (SAN=1): SDL's joystick subsystem asks D-Bus for devices, and libdbus keeps
+// a buffer it never frees; LeakSanitizer leaves out blocks libdbus allocated, nothing else.
+extern "C" const char* __lsan_default_suppressions() {
+  return "leak:libdbus-1.so\n";
+}
+#endif
+
 namespace gcmsc::live {
 
 namespace {

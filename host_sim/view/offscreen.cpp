@@ -5,6 +5,7 @@
 
 #include <cstdlib>
 
+#include "host_sim/view/driver_pin.hpp"
 #include "host_sim/view/renderer.hpp"
 
 namespace gcmsc::view {
@@ -63,6 +64,7 @@ std::unique_ptr<Offscreen> Offscreen::open(const std::string& mjcf, int w, int h
   e.ctx = eglCreateContext(e.dpy, cfg, EGL_NO_CONTEXT, nullptr);
   if (e.ctx == EGL_NO_CONTEXT) return fail("eglCreateContext");
   if (!eglMakeCurrent(e.dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, e.ctx)) return fail("eglMakeCurrent");
+  pinGraphicsDrivers();
   o->r_ = Renderer::create(mjcf, w, h, error);
   if (!o->r_) return nullptr;
   o->r_->useOffscreen(true);

@@ -4,6 +4,7 @@
 
 #include <cstring>
 
+#include "host_sim/view/driver_pin.hpp"
 #include "host_sim/view/renderer.hpp"
 
 namespace gcmsc::view {
@@ -96,6 +97,7 @@ std::unique_ptr<View> View::open(const std::string& mjcf, const ViewOptions& o,
     return nullptr;
   }
   glfwMakeContextCurrent(m.win);
+  pinGraphicsDrivers();
   glfwSwapInterval(0);  // the caller paces by the wall clock
   m.r = Renderer::create(mjcf, 0, 0, error);
   if (!m.r) return nullptr;

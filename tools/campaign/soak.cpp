@@ -187,6 +187,16 @@ void compare(const Run& ref, Run& run, int round, double env_tol) {
 
 }  // namespace
 
+#if defined(__SANITIZE_ADDRESS__)
+// In the ASan build (SAN=1) freed blocks go back to the allocator at once instead of into
+// ASan's quarantine (256 MB by default), which would otherwise show as resident memory growing
+// round after round and fail the soak's flat-memory check for what is ASan's own bookkeeping.
+// ASAN_OPTIONS given at run time still apply after this default.
+extern "C" const char* __asan_default_options() {
+  return "quarantine_size_mb=0";
+}
+#endif
+
 int main(int argc, char** argv) {
   Options o;
   int rc = 0;

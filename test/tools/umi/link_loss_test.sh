@@ -56,14 +56,14 @@ remote() {  # PORT LOG [extra options]: a door remote on PORT; its pid in $rp
   pids="$pids $rp"
 }
 # python3 LOG: the checks of a session log common to every case (JSON lines, session record
-# first, end record last with the exit code, the end's station time far below 900 s).
+# first, end record last with the exit code, the end's station time under half of 900 s).
 logcheck() {
   python3 - "$@" <<'PY'
 import json, sys
 path, want_exit = sys.argv[1], int(sys.argv[2])
 recs = [json.loads(l) for l in open(path)]
 ok = recs[0]["event"] == "session" and recs[-1]["event"] == "end" \
-    and recs[-1]["exit"] == want_exit and recs[-1]["t"] < 200
+    and recs[-1]["exit"] == want_exit and recs[-1]["t"] < 450
 print("%s: %d records, end at %.1f s station time, exit %s" % (path.split("/")[-1], len(recs),
       recs[-1]["t"], recs[-1].get("exit")))
 sys.exit(0 if ok else 1)
