@@ -8,7 +8,7 @@ SOAK_CYCLES ?= 10000000
 .PHONY: soak
 soak: deps-check $(SOAK_BIN)
 	nice -n 19 $(SOAK_BIN) --cycles $(SOAK_CYCLES) --out $(O)/soak
-$(eval $(call host_program,$(FAULTS_BIN),tools/campaign/faults.cpp tools/campaign/fault_plan.cpp tools/campaign/uplink_faults.cpp tools/campaign/campaign.cpp,simrun uplinkport))
+$(eval $(call host_program,$(FAULTS_BIN),tools/campaign/faults.cpp tools/campaign/fault_plan.cpp tools/campaign/uplink_faults.cpp tools/campaign/campaign.cpp,simrun uplink_host))
 HOST_BINS += $(FAULTS_BIN)
 
 N ?= 1000

@@ -1,13 +1,13 @@
 // The uplink classes of gcmsc-faults (README.md): the task's primitive is the sequence of a
-// station (core's Station, as gcmsc-umi runs it) sent over an in-process link (a fixed one-way
-// delay, lockstep with the plant) to core's RemoteSite on the runner, the remote ticking every
-// servo cycle after the frame as the card's command task does; the remote's PrimitiveHost stops
+// station (core's Station, as gcmsc-umi runs it) sent over the in-process lockstep uplink
+// (host_sim/uplink/lockstep_uplink.hpp: a fixed one-way delay, lockstep with the plant) to core's
+// RemoteSite on the runner, the remote ticking every servo cycle after the frame as the card's
+// command task does; the remote's PrimitiveHost stops
 // the arm as the card's does (SimRunner::stopArm). The link's timings are scaled down from the
 // ground link's (link timeout 0.3 s, heartbeat 0.05 s) so that an outage and its detection fit
 // in a task.
 #include <algorithm>
 #include <cmath>
-#include <deque>
 #include <memory>
 #include <vector>
 
@@ -15,6 +15,7 @@
 #include "core/uplink/station.hpp"
 #include "drivers/uplink/sodium_mac.hpp"
 #include "executive/executive.hpp"
+#include "host_sim/uplink/lockstep_uplink.hpp"
 #include "tools/campaign/fault_run.hpp"
 
 namespace gcmsc::campaign {
@@ -45,43 +46,12 @@ Key keyOf(std::uint64_t seed) {
   return k;
 }
 
-/// Datagrams one way: each arrives kDelay after it was sent, in order; while the link is cut,
-/// nothing is sent or delivered.
-struct Wire {
-  struct Datagram {
-    double t;
-    std::vector<std::uint8_t> bytes;
-  };
-  std::deque<Datagram> q;
-  void push(double now, const std::uint8_t* d, std::size_t n) {
-    q.push_back({now + kDelay, std::vector<std::uint8_t>(d, d + n)});
-  }
-  bool pop(double now, std::vector<std::uint8_t>& out) {
-    if (q.empty() || q.front().t > now) return false;
-    out = std::move(q.front().bytes);
-    q.pop_front();
-    return true;
-  }
-};
-
-struct Net {
-  Wire up, down;
-  double now = 0.0;
-  bool cut = false;
-};
-
-struct UpPort final : DatagramPort {
-  Net* net = nullptr;
-  void send(std::uint8_t, const std::uint8_t* d, std::size_t n) override {
-    if (!net->cut) net->up.push(net->now, d, n);
-  }
-};
-struct DownPort final : DatagramPort {
-  Net* net = nullptr;
-  void send(std::uint8_t dst, const std::uint8_t* d, std::size_t n) override {
-    if (dst == kStation1 && !net->cut) net->down.push(net->now, d, n);
-  }
-};
+/// The link both ways: each datagram arrives kDelay after it was sent, in order.
+linkemu::LinkEmuConfig campaignWire() {
+  linkemu::LinkEmuConfig c;
+  c.delay = kDelay;
+  return c;
+}
 
 /// The remote's primitive: the runner's, stopped as the card's uplink host stops it.
 class CampaignHost final : public PrimitiveHost {
@@ -178,14 +148,14 @@ class UplinkRun {
     sim_ = std::make_unique<sim::SimRunner>(t.task, o);
     host_ = std::make_unique<CampaignHost>(*sim_);
     newRemote();
-    up_.net = &net_;
-    down_.net = &net_;
     op_.st = std::make_unique<Station>(kStation1, mac_, campaignLink(), packet_base_);
   }
   sim::SimRunner& sim() { return *sim_; }
   RemoteSite& remote() { return *remote_; }
   Operator& op() { return op_; }
-  Net& net() { return net_; }
+  host::LockstepUplink& net() { return net_; }
+  /// Link time [s]: plant time since start().
+  double now() const { return now_; }
   int tick() const { return tick_; }
   bool station_up = true;
 
@@ -204,19 +174,14 @@ class UplinkRun {
   void cycle() {
     (void)sim_->tick();
     ++tick_;
-    net_.now = sim_->time() - t0_;
-    std::vector<std::uint8_t> b;
-    while (net_.up.pop(net_.now, b)) {
-      if (net_.cut) continue;
-      std::uint8_t src = 0;
-      (void)remote_->onDatagram(b.data(), b.size(), net_.now, src);
-    }
+    now_ = sim_->time() - t0_;
+    net_.remoteCycle(now_, *remote_, *host_);
     if (known_restart_ < 0 && remote_->counters().station_restarts > 0) known_restart_ = tick_;
-    remote_->tick(net_.now, *host_, down_);
-    while (net_.down.pop(net_.now, b)) {
-      if (!net_.cut && station_up) op_.receive(b, net_.now);
+    std::vector<std::uint8_t> b;
+    while (net_.popDown(now_, b)) {
+      if (station_up) op_.receive(b, now_);
     }
-    if (station_up) op_.act(net_.now, up_, t_.task.task.params);
+    if (station_up) op_.act(now_, net_.stationPort(now_), t_.task.task.params);
   }
   void start() { t0_ = sim_->time(); }
   int knownRestart() const { return known_restart_; }
@@ -233,10 +198,9 @@ class UplinkRun {
   std::unique_ptr<CampaignHost> host_;
   std::unique_ptr<RemoteSite> remote_;
   Operator op_;
-  Net net_;
-  UpPort up_;
-  DownPort down_;
+  host::LockstepUplink net_{campaignWire(), campaignWire()};
   double t0_ = 0.0;
+  double now_ = 0.0;
   int tick_ = 0;
   int known_restart_ = -1;
   std::uint64_t epoch_ = 0;
@@ -265,7 +229,7 @@ Outcome runUplinkDraw(const Draw& d, const NamedTask& t, const Standalone& s,
   }
   run.start();
   // The sequence's step starts (authority, start: a few round trips).
-  while (!sim.running() && run.net().now < 2.0) run.cycle();
+  while (!sim.running() && run.now() < 2.0) run.cycle();
   if (!sim.running()) {
     out.note = "the sequence's step did not start";
     return out;
@@ -276,7 +240,7 @@ Outcome runUplinkDraw(const Draw& d, const NamedTask& t, const Standalone& s,
   bool amps_off_after_restart = true;
   // The end of an outage: the link back, or the station's new run up.
   const auto comeBack = [&] {
-    if (run.net().now < back_at) return;
+    if (run.now() < back_at) return;
     back_at = 1e300;
     if (c.inject == Inject::kStationRestart) {
       run.restartStation();
@@ -293,11 +257,11 @@ Outcome runUplinkDraw(const Draw& d, const NamedTask& t, const Standalone& s,
         case Inject::kLinkLossReturn:
         case Inject::kLinkLossPermanent:
           run.net().cut = true;
-          back_at = run.net().now + tm.len;
+          back_at = run.now() + tm.len;
           break;
         case Inject::kStationRestart:
           run.station_up = false;
-          back_at = run.net().now + tm.len;
+          back_at = run.now() + tm.len;
           break;
         case Inject::kCardRestartSequence: {
           sim.restartCard();
@@ -315,7 +279,7 @@ Outcome runUplinkDraw(const Draw& d, const NamedTask& t, const Standalone& s,
     run.cycle();
     comeBack();
     if (known_tick < 0 && inject_tick >= 0 && c.inject != Inject::kStationRestart &&
-        !run.remote().link(kStation1).alive(run.net().now))
+        !run.remote().link(kStation1).alive(run.now()))
       known_tick = run.tick();
   }
   stop_tick = c.inject == Inject::kCardRestartSequence ? inject_tick : run.tick();
@@ -326,7 +290,7 @@ Outcome runUplinkDraw(const Draw& d, const NamedTask& t, const Standalone& s,
   run.cycle();
   const JointVec<6> ref = sim.servoReference();
   bool moved = false, ran = false;
-  const double hold_end = run.net().now + kAfterStop;
+  const double hold_end = run.now() + kAfterStop;
   for (int k = 0; !sim.faulted(); ++k) {
     comeBack();
     const bool station_done = [&] {
@@ -342,7 +306,7 @@ Outcome runUplinkDraw(const Draw& d, const NamedTask& t, const Standalone& s,
           return true;
       }
     }();
-    if (k >= kHoldTicks && (station_done || run.net().now > hold_end)) break;
+    if (k >= kHoldTicks && (station_done || run.now() > hold_end)) break;
     run.cycle();
     moved = moved || !(sim.servoReference() == ref);
     ran = ran || sim.primitive().running() || sim.executive().state() == board::ExecState::kRunning;
