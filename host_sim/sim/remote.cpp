@@ -11,11 +11,11 @@
 
 #include <cstdio>
 #include <cstdlib>
-#include <utility>
 
 #include "core/uplink/remote_site.hpp"
 #include "host_sim/sim/runner.hpp"
 #include "host_sim/sim/world.hpp"
+#include "host_sim/sim/world_hosts.hpp"
 #include "host_sim/uplink/remote_transport.hpp"
 
 namespace gcmsc::sim {
@@ -23,81 +23,6 @@ namespace {
 
 using namespace gcmsc::uplink;
 using host::wallNow;
-
-/// The remote's PrimitiveHost: the world runner's primitive on the MuJoCo plant.
-class RunnerHost final : public PrimitiveHost {
- public:
-  explicit RunnerHost(WorldRunner& r) : r_(r) {}
-  [[nodiscard]] ValidationError start(const GcmscParams& p) override {
-    // The previous primitive's final status, for the result line printed after this tick.
-    prev_ = r_.status();
-    prev_env_ = r_.envValue();
-    prev_unit_ = r_.progress().env_unit;
-    started_ = true;
-    const ValidationError e = r_.start(p);
-    if (!r_.lastChange().empty()) change_ = r_.lastChange();
-    return e;
-  }
-  /// The scene change of the last start (printed by the loop), then cleared.
-  std::string takeChange() { return std::exchange(change_, std::string()); }
-  void abort(GcmscResult cause) override { r_.abort(cause); }
-  [[nodiscard]] const GcmscStatus& status() const override { return r_.status(); }
-  /// The status of the primitive that ended last: the one before a start() during the tick
-  /// (then cleared), else the current one.
-  const GcmscStatus& ended() const { return started_ ? prev_ : r_.status(); }
-  /// Its environment value and unit (the scene may have changed since).
-  double endedEnv() const { return started_ ? prev_env_ : r_.envValue(); }
-  const std::string& endedUnit() const { return started_ ? prev_unit_ : r_.progress().env_unit; }
-  void clearStarted() { started_ = false; }
-
- private:
-  WorldRunner& r_;
-  GcmscStatus prev_;
-  double prev_env_ = 0.0;
-  std::string prev_unit_;
-  std::string change_;
-  bool started_ = false;
-};
-
-/// The remote's GripperHost: the executive's gripper command on the live scene's CAN gripper
-/// (none on the direct path or in a scene without fingers: kNoGripper).
-class RunnerGripper final : public GripperHost {
- public:
-  explicit RunnerGripper(WorldRunner& r) : r_(r) {}
-  [[nodiscard]] ReplyCode start(const GripperOrder& o) override {
-    SimRunner& s = r_.runner();
-    if (!s.gripperFitted()) return ReplyCode::kNoGripper;
-    switch (s.startGripper(gripperRequestOf(o))) {
-      case board::GripperRequestError::kOk:
-        return ReplyCode::kAccepted;
-      case board::GripperRequestError::kWidth:
-        return ReplyCode::kBadGripperWidth;
-      case board::GripperRequestError::kForceLimit:
-        return ReplyCode::kBadGripperForceLimit;
-      case board::GripperRequestError::kSpeed:
-        return ReplyCode::kBadGripperSpeed;
-      case board::GripperRequestError::kTimeout:
-        return ReplyCode::kBadGripperTimeout;
-      case board::GripperRequestError::kBusy:
-        break;
-    }
-    return ReplyCode::kBusy;
-  }
-  void abort() override { r_.runner().abortGripper(); }
-  [[nodiscard]] GripperReport report() const override {
-    const board::GripperCommand& g = r_.runner().gripper();
-    GripperReport rep;
-    rep.result = gripperResultCodeOf(g.result());
-    rep.faults = g.faults();
-    rep.width_m = g.finalWidth();
-    rep.force_n = g.finalForce();
-    rep.elapsed_s = g.elapsed();
-    return rep;
-  }
-
- private:
-  WorldRunner& r_;
-};
 
 int fail(const std::string& msg) {
   std::fprintf(stderr, "gcmsc-sim --remote: %s\n", msg.c_str());
@@ -129,7 +54,8 @@ void printListening(const World& world, const host::RemoteTransport& link, const
 /// then (paced to speed times the wall clock), the remote's tick, and a line for what changed.
 class Serve {
  public:
-  Serve(WorldRunner& runner, host::RemoteTransport& link, RunnerHost& host, const RemoteOptions& o)
+  Serve(WorldRunner& runner, host::RemoteTransport& link, WorldPrimitiveHost& host,
+        const RemoteOptions& o)
       : runner_(runner), link_(link), host_(host), o_(o), remote_(link.site()) {}
 
   /// Until a stop signal or exit_after. Exit code: 0, or 3 when the plant diverged.
@@ -209,7 +135,7 @@ class Serve {
 
   WorldRunner& runner_;
   host::RemoteTransport& link_;
-  RunnerHost& host_;
+  WorldPrimitiveHost& host_;
   const RemoteOptions& o_;
   RemoteSite& remote_;
   const double sim0_ = runner_.time();
@@ -239,8 +165,8 @@ int runRemote(const World& world, const RemoteOptions& o) {
                  runner.progress().error.c_str());
     return 4;
   }
-  RunnerHost host(runner);
-  RunnerGripper gripper(runner);
+  WorldPrimitiveHost host(runner);
+  WorldGripperHost gripper(runner);
   link.site().setGripper(&gripper);
   host::installStopSignals();
   printListening(world, link, o);
