@@ -93,13 +93,15 @@ bool writeSample(const std::string& dir, const SampleRecord& r) {
   toml::array values, steps;
   for (double v : r.values) values.push_back(v);
   for (const StepOutcome& s : r.steps) {
-    steps.push_back(toml::table{{"label", s.label},
-                                {"ran", s.ran},
-                                {"result", s.result},
-                                {"accepted", s.accepted},
-                                {"time_s", s.time_s},
-                                {"env", s.env},
-                                {"peak_force_n", s.peak_force_n}});
+    toml::table st{{"label", s.label},
+                   {"ran", s.ran},
+                   {"result", s.result},
+                   {"accepted", s.accepted},
+                   {"time_s", s.time_s},
+                   {"env", s.env},
+                   {"peak_force_n", s.peak_force_n}};
+    if (s.wait_s) st.insert("wait_s", *s.wait_s);  // a sample over the link
+    steps.push_back(st);
   }
   toml::table t{
       {"k", r.k},         {"seed", hex(r.seed)}, {"exit", r.exit_code}, {"success", r.success},
@@ -138,6 +140,7 @@ bool readSample(const std::string& path, SampleRecord& r, std::string& err) {
     o.time_s = (*s)["time_s"].value_or(0.0);
     o.env = (*s)["env"].value_or(0.0);
     o.peak_force_n = (*s)["peak_force_n"].value_or(0.0);
+    o.wait_s = (*s)["wait_s"].value<double>();
     r.steps.push_back(o);
   }
   return true;

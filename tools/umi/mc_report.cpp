@@ -42,7 +42,8 @@ std::vector<double> ranks(const std::vector<double>& x) {
 struct StepStats {
   std::string label;
   std::vector<double> time, env, force;
-  std::vector<int> k;  ///< sample index of each entry
+  std::vector<double> wait;  ///< samples over the link: the hold before the step (one per entry)
+  std::vector<int> k;        ///< sample index of each entry
   std::map<std::string, int> results;
 };
 
@@ -191,7 +192,10 @@ int collectCampaign(const std::string& dir, bool plot, CampaignReport* out) {
       st[i].env.push_back(o.env);
       st[i].force.push_back(o.peak_force_n);
       st[i].k.push_back(r.k);
+      if (o.wait_s) st[i].wait.push_back(*o.wait_s);
     }
+  // Samples over the link (link.* draws) have each step's hold before it started.
+  const bool waits = c.unc.hasLink();
   // Sensitivity: rho of each variable with success, and with each step's outcomes.
   std::vector<double> succ;
   for (const auto& r : rs) succ.push_back(r.success ? 1.0 : 0.0);
@@ -216,6 +220,10 @@ int collectCampaign(const std::string& dir, bool plot, CampaignReport* out) {
       ps.insert("rho_time", std::isfinite(a) ? a : 0.0);
       ps.insert("rho_env", std::isfinite(b) ? b : 0.0);
       ps.insert("rho_peak_force", std::isfinite(f) ? f : 0.0);
+      if (waits) {
+        const double w = spearman(xv, st[i].wait);
+        ps.insert("rho_wait", std::isfinite(w) ? w : 0.0);
+      }
       per.push_back(ps);
     }
     e.insert("steps", per);
@@ -244,12 +252,14 @@ int collectCampaign(const std::string& dir, bool plot, CampaignReport* out) {
                          {"max", s.back()},
                          {"mean", mean}};
     };
-    steps.push_back(toml::table{{"step", static_cast<int64_t>(i + 1)},
-                                {"label", st[i].label},
-                                {"results", res},
-                                {"time_s", stats(st[i].time)},
-                                {"env", stats(st[i].env)},
-                                {"peak_force_n", stats(st[i].force)}});
+    toml::table step{{"step", static_cast<int64_t>(i + 1)},
+                     {"label", st[i].label},
+                     {"results", res},
+                     {"time_s", stats(st[i].time)},
+                     {"env", stats(st[i].env)},
+                     {"peak_force_n", stats(st[i].force)}};
+    if (waits) step.insert("wait_s", stats(st[i].wait));
+    steps.push_back(step);
   }
   toml::array vars;
   for (const auto& n : names) vars.push_back(n);
@@ -287,8 +297,9 @@ int collectCampaign(const std::string& dir, bool plot, CampaignReport* out) {
                        : "")
      << ".\n\nUncertainty:\n\n```\n"
      << c.unc.describe() << "```\n\n## Steps\n\n"
-     << "| step | results | time s (min / median / max) | env | peak force N "
-        "|\n|---|---|---|---|---|\n";
+     << "| step | results | time s (min / median / max) | env | peak force N |"
+     << (waits ? " held still before it s |\n|---|---|---|---|---|---|\n"
+               : "\n|---|---|---|---|---|\n");
   for (std::size_t i = 0; i < nsteps; ++i) {
     std::string res;
     for (const auto& kv : st[i].results) res += kv.first + " " + std::to_string(kv.second) + "; ";
@@ -298,7 +309,8 @@ int collectCampaign(const std::string& dir, bool plot, CampaignReport* out) {
       return num(v.front()) + " / " + num(v[v.size() / 2]) + " / " + num(v.back());
     };
     md << "| " << i + 1 << " " << st[i].label << " | " << res << " | " << mmm(st[i].time) << " | "
-       << mmm(st[i].env) << " | " << mmm(st[i].force) << " |\n";
+       << mmm(st[i].env) << " | " << mmm(st[i].force) << " |"
+       << (waits ? " " + mmm(st[i].wait) + " |\n" : "\n");
   }
   md << "\nHistograms: `hist_step<N>.png`.\n\n## Failing samples (" << fails.size() << ")\n\n";
   int shown = 0;

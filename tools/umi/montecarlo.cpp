@@ -45,6 +45,13 @@ std::string absolute(const std::string& p) {
   return p.empty() ? p : fs::absolute(p).lexically_normal().string();
 }
 
+/// A sample's prediction: over the drawn link when it has one (simulateUplink), else the steps
+/// back to back (simulateMujoco); send_end: how the link's send session ended ("" without one).
+int predictSample(const Sequence& seq, const PredictOptions& po, std::vector<StepOutcome>& steps,
+                  std::string& send_end) {
+  return po.link ? simulateUplink(seq, po, &steps, &send_end) : simulateMujoco(seq, po, &steps);
+}
+
 /// Runs sample k of c with stdout (the printed prediction) to log; fills r.
 void runOne(const Campaign& c, int k, SampleRecord& r) {
   r.k = k;
@@ -54,7 +61,8 @@ void runOne(const Campaign& c, int k, SampleRecord& r) {
   c.unc.apply(r.values, r.seed, po);
   po.write_csv = false;
   po.plot = false;
-  r.exit_code = simulateMujoco(c.seq, po, &r.steps);
+  std::string send_end;
+  r.exit_code = predictSample(c.seq, po, r.steps, send_end);
   r.success = r.exit_code == 0;
   r.cause.clear();
   if (r.success) return;
@@ -66,8 +74,12 @@ void runOne(const Campaign& c, int k, SampleRecord& r) {
       return;
     }
   }
-  r.cause = r.exit_code == 4 ? "the scene could not be built or the plant diverged"
-                             : "exit " + std::to_string(r.exit_code);
+  if (r.exit_code == 4)
+    r.cause = "the scene could not be built or the plant diverged";
+  else if (!send_end.empty())
+    r.cause = "not every step ran: send ended with exit " + send_end;
+  else
+    r.cause = "exit " + std::to_string(r.exit_code);
 }
 
 /// The sample's files: its log while it runs, then its record (renamed into place).
@@ -241,7 +253,8 @@ int rerunSample(const Campaign& c, int k) {
   PredictOptions po = c.base;
   c.unc.apply(r.values, r.seed, po);
   po.out_dir = c.dir + "/sample-" + std::to_string(k);
-  return simulateMujoco(c.seq, po, &r.steps);
+  std::string send_end;
+  return predictSample(c.seq, po, r.steps, send_end);
 }
 
 }  // namespace gcmsc::umi

@@ -11,6 +11,7 @@
 #include "core/uplink/messages.hpp"
 #include "host_sim/sim/runner.hpp"
 #include "host_sim/sim/world.hpp"
+#include "tools/umi/predict_out.hpp"
 
 namespace gcmsc::umi {
 namespace {
@@ -128,19 +129,6 @@ std::optional<sim::World> worldFor(const Sequence& seq, const PredictOptions& op
   return sim::worldOfScene(*scene);
 }
 
-/// What the prediction runs on (printed before the scene is built).
-void printPlant(const sim::World& world, const PredictOptions& opt) {
-  const taskfile::Scene& first = world.parts.front().scene->scene;
-  if (opt.world_file.empty()) {
-    std::printf("predict: scene '%s' from %s, MuJoCo plant, %s path\n", first.env.c_str(),
-                first.file.c_str(), opt.direct ? "direct" : "CAN");
-  } else {
-    std::printf("predict: world '%s' from %s, %zu parts, MuJoCo plant, %s path\n%s",
-                world.name.c_str(), world.file.c_str(), world.parts.size(),
-                opt.direct ? "direct" : "CAN", world.describe().c_str());
-  }
-}
-
 /// How a step ended for the sequence.
 enum class StepEnd { kNext, kStop, kFail };
 
@@ -195,7 +183,7 @@ StepEnd predictGripper(sim::WorldRunner& runner, const Step& s, std::size_t i, S
 }
 
 StepEnd predictStep(sim::WorldRunner& runner, const Step& s, std::size_t i, double t0,
-                    std::ofstream& f, StepOutcome& out) {
+                    PredictFiles& files, StepOutcome& out) {
   if (s.is_gripper) return predictGripper(runner, s, i, out);
   out.ran = true;
   const ValidationError e = runner.start(s.task.params);
@@ -215,14 +203,7 @@ StepEnd predictStep(sim::WorldRunner& runner, const Step& s, std::size_t i, doub
     if (!runner.tick() || !runner.running()) continue;
     const GcmscStatus& st = runner.status();
     out.peak_force_n = std::max(out.peak_force_n, st.contact_force.head<3>().norm());
-    if (!f.is_open()) continue;
-    char line[256];
-    std::snprintf(line, sizeof line, "%.4f,%zu,%u,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n",
-                  runner.time() - t0, i + 1, unsigned(st.cycle), st.contact_force(0),
-                  st.contact_force(1), st.contact_force(2), st.trDel.translation().x() * 1e3,
-                  st.trDel.translation().y() * 1e3, st.trDel.translation().z() * 1e3,
-                  runner.progress().env_final);
-    f << line;
+    files.cycle(runner.time() - t0, i, st, runner.progress().env_final);
   }
   if (runner.faulted()) {
     std::printf(
@@ -265,28 +246,9 @@ int simulateMujoco(const Sequence& seq, const PredictOptions& opt,
   std::optional<sim::World> world = worldFor(seq, opt);
   if (!world) return 2;
   if (opt.edit_world) opt.edit_world(*world);
-  const std::string out = opt.out_dir.empty() ? seq.name + "-predict" : opt.out_dir;
-  if (opt.write_csv && !makeDirs(out)) {
-    std::fprintf(stderr, "gcmsc-umi simulate: cannot create %s\n", out.c_str());
-    return 2;
-  }
-  const std::string csv = out + "/predict.csv", png = out + "/predict.png";
-  std::ofstream f;
-  if (opt.write_csv) {
-    f.open(csv);
-    if (!f) {
-      std::fprintf(stderr, "gcmsc-umi simulate: cannot write %s\n", csv.c_str());
-      return 2;
-    }
-    f << "t,step,cycle,fx,fy,fz,trdel_x,trdel_y,trdel_z,env\n";
-  }
-
-  sim::RunOptions ro;
-  ro.direct = opt.direct;
-  ro.max_sim_time_s = 1e12;  // the primitives' own time limits end them
-  ro.ft = opt.ft;
-  ro.noise_seed = opt.noise_seed;
-  ro.arm = opt.arm;
+  PredictFiles files;
+  if (!files.open(seq, opt)) return 2;
+  const sim::RunOptions ro = runOptionsOf(opt);
   sim::WorldRunner runner(*world, ro);
   printPlant(*world, opt);
   if (!runner.setup()) {
@@ -295,31 +257,86 @@ int simulateMujoco(const Sequence& seq, const PredictOptions& opt,
     return 4;
   }
   const double t0 = runner.time();
-  std::vector<double> boundaries;
   int exit_code = 0;
   std::vector<StepOutcome> local(seq.steps.size());
   std::vector<StepOutcome>& outs = outcomes ? *outcomes : local;
   outs.assign(seq.steps.size(), StepOutcome{});
   for (std::size_t i = 0; i < seq.steps.size(); ++i) outs[i].label = seq.steps[i].label;
   for (std::size_t i = 0; i < seq.steps.size(); ++i) {
-    if (i > 0) boundaries.push_back(runner.time() - t0);
-    const StepEnd end = predictStep(runner, seq.steps[i], i, t0, f, outs[i]);
+    if (i > 0) files.boundary(runner.time() - t0);
+    const StepEnd end = predictStep(runner, seq.steps[i], i, t0, files, outs[i]);
     if (end == StepEnd::kFail) return 4;
     if (end == StepEnd::kStop) {
       exit_code = 1;
       break;
     }
   }
-  if (!opt.write_csv) return exit_code;
-  f.close();
-  std::printf("predict: per-cycle force and translation in %s\n", csv.c_str());
-  if (opt.plot) {
-    if (plot(csv, png, seq.name, boundaries))
-      std::printf("predict: plot %s\n", png.c_str());
-    else
-      std::printf("predict: gnuplot failed; no plot (the predictions above stand)\n");
-  }
+  files.finish();
   return exit_code;
+}
+
+sim::RunOptions runOptionsOf(const PredictOptions& opt) {
+  sim::RunOptions ro;
+  ro.direct = opt.direct;
+  ro.max_sim_time_s = 1e12;  // the primitives' own time limits end them
+  ro.ft = opt.ft;
+  ro.noise_seed = opt.noise_seed;
+  ro.arm = opt.arm;
+  return ro;
+}
+
+/// What the prediction runs on (printed before the scene is built).
+void printPlant(const sim::World& world, const PredictOptions& opt) {
+  const taskfile::Scene& first = world.parts.front().scene->scene;
+  if (opt.world_file.empty()) {
+    std::printf("predict: scene '%s' from %s, MuJoCo plant, %s path\n", first.env.c_str(),
+                first.file.c_str(), opt.direct ? "direct" : "CAN");
+  } else {
+    std::printf("predict: world '%s' from %s, %zu parts, MuJoCo plant, %s path\n%s",
+                world.name.c_str(), world.file.c_str(), world.parts.size(),
+                opt.direct ? "direct" : "CAN", world.describe().c_str());
+  }
+}
+
+bool PredictFiles::open(const Sequence& seq, const PredictOptions& opt) {
+  if (!opt.write_csv) return true;
+  const std::string out = opt.out_dir.empty() ? seq.name + "-predict" : opt.out_dir;
+  if (!makeDirs(out)) {
+    std::fprintf(stderr, "gcmsc-umi simulate: cannot create %s\n", out.c_str());
+    return false;
+  }
+  name_ = seq.name;
+  csv_ = out + "/predict.csv";
+  png_ = out + "/predict.png";
+  plot_ = opt.plot;
+  f_.open(csv_);
+  if (!f_) {
+    std::fprintf(stderr, "gcmsc-umi simulate: cannot write %s\n", csv_.c_str());
+    return false;
+  }
+  f_ << "t,step,cycle,fx,fy,fz,trdel_x,trdel_y,trdel_z,env\n";
+  return true;
+}
+
+void PredictFiles::cycle(double t, std::size_t i, const GcmscStatus& st, double env) {
+  if (!f_.is_open()) return;
+  char line[256];
+  std::snprintf(line, sizeof line, "%.4f,%zu,%u,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", t, i + 1,
+                unsigned(st.cycle), st.contact_force(0), st.contact_force(1), st.contact_force(2),
+                st.trDel.translation().x() * 1e3, st.trDel.translation().y() * 1e3,
+                st.trDel.translation().z() * 1e3, env);
+  f_ << line;
+}
+
+void PredictFiles::finish() {
+  if (!f_.is_open()) return;
+  f_.close();
+  std::printf("predict: per-cycle force and translation in %s\n", csv_.c_str());
+  if (!plot_) return;
+  if (plot(csv_, png_, name_, boundaries_))
+    std::printf("predict: plot %s\n", png_.c_str());
+  else
+    std::printf("predict: gnuplot failed; no plot (the predictions above stand)\n");
 }
 
 }  // namespace gcmsc::umi

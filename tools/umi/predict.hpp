@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "host_sim/linkemu/link_emu.hpp"
 #include "host_sim/plant/devices.hpp"
 #include "tools/umi/sequence.hpp"
 
@@ -36,6 +37,9 @@ struct PredictOptions {
   std::optional<sim::FtSensorSpec> ft;  ///< the wrist sensor (absent: the plant's default)
   std::uint32_t noise_seed = 1;         ///< the sensor noise's seed
   sim::ArmVariation arm;                ///< payload and joint friction of the plant
+  /// The link to the remote (both directions; the downlink's seed downlinkSeed(seed)): the
+  /// sequence is sent over it as `send` sends it (simulateUplink). Absent: no link.
+  std::optional<linkemu::LinkEmuConfig> link;
 };
 
 /// What one step of a prediction came to (simulateMujoco's outcomes).
@@ -47,6 +51,9 @@ struct StepOutcome {
   double time_s = 0.0;        ///< the step's duration (primitive time, gripper elapsed)
   double env = 0.0;           ///< the env value at its end (primitive steps)
   double peak_force_n = 0.0;  ///< the largest |contact force| in FORCE during the step
+  /// simulateUplink: how long the arm held still before the step started on the remote, since
+  /// the previous step ended (the first step: since the session started) [s].
+  std::optional<double> wait_s;
 };
 
 /// Loads the world file and checks that step k of seq is a task of the env the world has live for
@@ -64,5 +71,20 @@ std::optional<sim::World> predictionWorld(const Sequence& seq, const PredictOpti
 /// outcomes (if not null) gets one entry per step of seq.
 int simulateMujoco(const Sequence& seq, const PredictOptions& opt,
                    std::vector<StepOutcome>* outcomes = nullptr);
+
+/// The sequence sent over opt.link as `gcmsc-umi send` sends it (its session, SendStepper: the
+/// authority request, the steps queued as the window allows, a gripper step once every result
+/// before it is back, the link's timers and link-loss rules) to core's RemoteSite on the same
+/// world runner as simulateMujoco's, which it ticks every servo cycle in lockstep with the
+/// plant, as the card's command task does (host_sim/uplink/lockstep_uplink.hpp); the link's
+/// delay, loss and outages act only through those state machines. The outcomes are what the
+/// remote ran (a step the remote never started: not ran), each with its wait_s. Prints the
+/// session's lines and each step's prediction; predict.csv and predict.png as simulateMujoco.
+/// Exit code: 0 every step ran and ended with an accepted result; 1 not; 2 bad scene, files or
+/// link; 4 the scene could not be built or the plant diverged. send_end (if not null): the
+/// session's exit code and the first clause of why it ended ("4 (link lost at 20 s (remote
+/// never heard) and not back within 20.301 s)").
+int simulateUplink(const Sequence& seq, const PredictOptions& opt,
+                   std::vector<StepOutcome>* outcomes = nullptr, std::string* send_end = nullptr);
 
 }  // namespace gcmsc::umi

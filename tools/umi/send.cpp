@@ -18,7 +18,7 @@ using namespace gcmsc::uplink;
 // refused, a plain release after it), then the status requests sent as link probes when the
 // remote is heard again after a loss.
 constexpr std::uint32_t kAuthId = 1;
-constexpr std::uint32_t kFirstStepId = 2;
+constexpr std::uint32_t kFirstStepId = kFirstStepCommandId;
 
 class SendSession {
  public:
@@ -32,25 +32,34 @@ class SendSession {
         next_probe_id_(plain_release_id_ + 1) {}
 
   int run() {
+    if (!begin()) return 2;
+    for (;;)
+      if (const std::optional<int> code = step(sl_.now(), 0.002)) return *code;
+  }
+
+  /// The session record and the authority request; false if it could not be sent.
+  bool begin() {
     sayStart();
     SimpleCommand req{kAuthId, 0};
-    if (!sendCommand(MsgType::kAuthorityRequest, kAuthId, nullptr, &req)) return 2;
-    while (true) {
-      const double t = sl_.now();
-      if (const std::optional<int> code = endEarly(t)) return *code;
-      if (sl_.takeRestart())
-        if (const std::optional<int> code = onRestart(t)) return *code;
-      probeIfDue();
-      sendSteps();
-      sendReleases();
-      if ((released_ || refused_) && st_.link().unacked() == 0) break;
-      if (refused_) break;
-      sl_.exchange(t, 0.002, [&](const Message& m) { dispatchMessage(t, m, *this); });
-      sl_.poll(t);
-    }
-    return sl_.sayEnd(exit_code_, exit_code_ == 0     ? "every step accepted"
-                                  : fail_why_.empty() ? "done"
-                                                      : fail_why_);
+    return sendCommand(MsgType::kAuthorityRequest, kAuthId, nullptr, &req);
+  }
+
+  /// One turn at station time t: the ways to end, the commands due, then up to wait_s for the
+  /// remote's datagrams and the link's own work. The exit code once the session has ended.
+  std::optional<int> step(double t, double wait_s) {
+    if (const std::optional<int> code = endEarly(t)) return code;
+    if (sl_.takeRestart())
+      if (const std::optional<int> code = onRestart(t)) return code;
+    probeIfDue();
+    sendSteps();
+    sendReleases();
+    if (((released_ || refused_) && st_.link().unacked() == 0) || refused_)
+      return sl_.sayEnd(exit_code_, exit_code_ == 0     ? "every step accepted"
+                                    : fail_why_.empty() ? "done"
+                                                        : fail_why_);
+    sl_.exchange(t, wait_s, [&](const Message& m) { dispatchMessage(t, m, *this); });
+    sl_.poll(t);
+    return std::nullopt;
   }
 
  private:
@@ -366,6 +375,22 @@ int sendSequence(const Sequence& seq, const SendOptions& opt) {
   StationLink sl;
   if (!sl.open(opt)) return 2;
   return SendSession(seq, opt, sl).run();
+}
+
+struct SendStepper::Impl {
+  SendSession s;
+};
+
+SendStepper::SendStepper(const Sequence& seq, const SendOptions& opt, StationLink& sl)
+    : impl_(std::make_unique<Impl>(Impl{SendSession(seq, opt, sl)})) {}
+SendStepper::~SendStepper() = default;
+
+bool SendStepper::begin() {
+  return impl_->s.begin();
+}
+
+std::optional<int> SendStepper::step(double t) {
+  return impl_->s.step(t, 0.0);
 }
 
 }  // namespace gcmsc::umi

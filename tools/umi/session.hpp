@@ -5,10 +5,20 @@
 // the command bookkeeping and live progress lines of each.
 #pragma once
 
+#include <cstdint>
+#include <memory>
+#include <optional>
+
 #include "tools/umi/sequence.hpp"
 #include "tools/umi/station_options.hpp"
 
 namespace gcmsc::umi {
+
+class StationLink;
+
+/// The command id send gives step i (0-based) of its sequence: kFirstStepCommandId + i (1 is its
+/// authority request).
+inline constexpr std::uint32_t kFirstStepCommandId = 2;
 
 /// Runs a sequence on a remote site. Returns the process exit code: 0 every step ran and ended
 /// with an accepted result; 1 a step ended otherwise (the rest were flushed); 2 bad options;
@@ -18,6 +28,27 @@ namespace gcmsc::umi {
 /// remote is heard again) for opt.reconnect_wait: if the stream resumes, the remote's results
 /// (link_loss, flushed) end it as usual (1); otherwise it ends with 4 at the end of that wait.
 int sendSequence(const Sequence& seq, const SendOptions& opt);
+
+/// sendSequence's session stepped by its caller, over a link the caller opened (a prediction in
+/// lockstep with a simulated remote: StationLink::openLockstep, tools/umi/predict_uplink.cpp).
+/// The same commands, order, waits, timers and exit codes as sendSequence; the end record's
+/// reason is StationLink::endWhy().
+class SendStepper {
+ public:
+  SendStepper(const Sequence& seq, const SendOptions& opt, StationLink& sl);
+  ~SendStepper();
+  SendStepper(const SendStepper&) = delete;
+  SendStepper& operator=(const SendStepper&) = delete;
+  /// The session record and the authority request; false if it could not be sent (exit 2).
+  bool begin();
+  /// One turn at station time t (what is due, then the datagrams due by t, not waiting): the
+  /// exit code once the session has ended.
+  std::optional<int> step(double t);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 /// The operator console for dual local sites (tools/umi/console.cpp): one station's session
 /// that shows the remote's telemetry, results and authority changes without holding control

@@ -33,6 +33,43 @@ StationLink::StationLink() {
 }
 StationLink::~StationLink() = default;
 
+void StationLink::makeStation(const SendOptions& opt, std::uint64_t first_packet) {
+  // Retransmit above the emulated round trip; declare the link lost well above it.
+  LinkConfig lc;
+  const auto& e = opt.emu;
+  const double rtt = 2 * (e.delay + e.jitter + e.reorder * e.reorder_hold);
+  lc.rto = std::max(0.3, 1.25 * rtt + 0.2);
+  lc.link_timeout = std::max(20.0, 3 * rtt);
+  link_timeout_ = lc.link_timeout;
+  // Reconnect wait (default): the link timeout again (max(20 s, 3 round trips)) for the link
+  // to come back, plus one retransmission timeout and one round trip for a live remote's
+  // retransmitted results to arrive (the remote retransmits on its own timer, the same
+  // estimator as this station's, and does not know when the link returns): 44 s at the 8 s
+  // ground round trip, 20.3 s on loopback. By then the remote's own link timeout (20 s by
+  // default) has ended a running primitive with link_loss and it holds; a longer wait mostly
+  // waits for a link that is not coming back.
+  reconnect_wait_ = opt.reconnect_wait >= 0 ? opt.reconnect_wait : link_timeout_ + lc.rto + rtt;
+  st_ = std::make_unique<Station>(opt.station, *mac_, lc, first_packet);
+}
+
+bool StationLink::openLockstep(const SendOptions& opt, const Key& key,
+                               uplink::host::LockstepUplink& net) {
+  opt_ = &opt;
+  if (const std::string e = linkemu::check(opt.emu); !e.empty()) {
+    std::fprintf(stderr, "gcmsc-umi: link emulation: %s\n", e.c_str());
+    return false;
+  }
+  if (!log_.open(opt.log_file)) {
+    std::fprintf(stderr, "gcmsc-umi: cannot write session log %s\n", opt.log_file.c_str());
+    return false;
+  }
+  mac_ = std::make_unique<SodiumMac>(key);
+  makeStation(opt, 1);
+  net_ = &net;
+  emulate_ = true;
+  return true;
+}
+
 void StationLink::EmuPort::send(std::uint8_t dst, const std::uint8_t* d, std::size_t n) {
   if (self->emulate_)
     self->up_->push(now, d, n);
@@ -72,31 +109,17 @@ bool StationLink::open(const SendOptions& opt) {
     return false;
   }
   mac_ = std::make_unique<SodiumMac>(*key);
-  // Retransmit above the emulated round trip; declare the link lost well above it.
-  LinkConfig lc;
-  const auto& e = opt.emu;
-  const double rtt = 2 * (e.delay + e.jitter + e.reorder * e.reorder_hold);
-  lc.rto = std::max(0.3, 1.25 * rtt + 0.2);
-  lc.link_timeout = std::max(20.0, 3 * rtt);
   // Packet numbers continue above any earlier session under the same key (replay window).
   const auto first_packet =
       static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::microseconds>(
                                      std::chrono::system_clock::now().time_since_epoch())
                                      .count());
-  link_timeout_ = lc.link_timeout;
-  // Reconnect wait (default): the link timeout again (max(20 s, 3 round trips)) for the link
-  // to come back, plus one retransmission timeout and one round trip for a live remote's
-  // retransmitted results to arrive (the remote retransmits on its own timer, the same
-  // estimator as this station's, and does not know when the link returns): 44 s at the 8 s
-  // ground round trip, 20.3 s on loopback. By then the remote's own link timeout (20 s by
-  // default) has ended a running primitive with link_loss and it holds; a longer wait mostly
-  // waits for a link that is not coming back.
-  reconnect_wait_ = opt.reconnect_wait >= 0 ? opt.reconnect_wait : link_timeout_ + lc.rto + rtt;
-  st_ = std::make_unique<Station>(opt.station, *mac_, lc, first_packet);
+  makeStation(opt, first_packet);
   direct_ = std::make_unique<UdpStationPort>(*sock_, *remote);
+  const auto& e = opt.emu;
   emulate_ = linkemu::impairs(e);
   linkemu::LinkEmuConfig upc = e, downc = e;
-  downc.seed = e.seed + 7919;  // each direction its own random stream
+  downc.seed = downlinkSeed(e.seed);  // each direction its own random stream
   up_ = std::make_unique<linkemu::LinkEmu>(upc);
   down_ = std::make_unique<linkemu::LinkEmu>(downc);
   std::signal(SIGINT, onSignal);
@@ -106,21 +129,16 @@ bool StationLink::open(const SendOptions& opt) {
 }
 
 double StationLink::now() const {
-  return (wallNow() - t0_) * opt_->time_scale;
+  return net_ ? lockstep_now_ : (wallNow() - t0_) * opt_->time_scale;
 }
 
 DatagramPort& StationLink::port(double t) {
+  if (net_) return net_->stationPort(t);
   port_.now = t;
   return port_;
 }
 
 void StationLink::exchange(double t, double wait_s, const std::function<void(const Message&)>& on) {
-  if (emulate_) {
-    while (up_->pop(t, b_)) direct_->send(kRemote, b_.data(), b_.size());
-  }
-  std::uint8_t buf[kMaxFrame + 64];
-  sockaddr_in from{};
-  const long n = sock_->receive(buf, sizeof buf, from, wait_s);
   auto handle = [&](const std::uint8_t* d, std::size_t len) {
     Message m;
     bool got = false;
@@ -131,6 +149,16 @@ void StationLink::exchange(double t, double wait_s, const std::function<void(con
     if (got) on(m);
     while (st_->popDelivered(m)) on(m);
   };
+  if (net_) {
+    while (net_->popDown(t, b_)) handle(b_.data(), b_.size());
+    return;
+  }
+  if (emulate_) {
+    while (up_->pop(t, b_)) direct_->send(kRemote, b_.data(), b_.size());
+  }
+  std::uint8_t buf[kMaxFrame + 64];
+  sockaddr_in from{};
+  const long n = sock_->receive(buf, sizeof buf, from, wait_s);
   if (emulate_) {
     if (n >= 0) down_->push(t, buf, static_cast<std::size_t>(n));
     while (down_->pop(t, b_)) handle(b_.data(), b_.size());
@@ -247,14 +275,16 @@ void StationLink::sayStart(const std::string& fields, const std::string& text, b
 }
 
 int StationLink::sayEnd(int exit_code, const std::string& why) {
+  end_why_ = why;
   const auto& c = st_->link().counters();
+  const linkemu::LinkEmuCounters& up = net_ ? net_->upCounters() : up_->counters();
+  const linkemu::LinkEmuCounters& down = net_ ? net_->downCounters() : down_->counters();
   std::ostringstream e;
   e << "\"tx_frames\":" << c.tx_frames << ",\"retransmissions\":" << c.retransmissions
-    << ",\"rx_rejected\":" << c.rx.rejected() << ",\"emu_dropped_up\":" << up_->counters().dropped
-    << ",\"emu_dropped_down\":" << down_->counters().dropped
-    << ",\"emu_outage_up\":" << up_->counters().outage
-    << ",\"emu_outage_down\":" << down_->counters().outage << ",\"exit\":" << exit_code
-    << ",\"why\":\"" << jsonEscape(why) << "\"";
+    << ",\"rx_rejected\":" << c.rx.rejected() << ",\"emu_dropped_up\":" << up.dropped
+    << ",\"emu_dropped_down\":" << down.dropped << ",\"emu_outage_up\":" << up.outage
+    << ",\"emu_outage_down\":" << down.outage << ",\"exit\":" << exit_code << ",\"why\":\""
+    << jsonEscape(why) << "\"";
   say(now(), "end", e.str(),
       "end: " + why + ", exit " + std::to_string(exit_code) + ", " + std::to_string(c.tx_frames) +
           " frames sent, " + std::to_string(c.retransmissions) + " retransmissions, " +

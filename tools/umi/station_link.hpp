@@ -4,7 +4,10 @@
 // (--delay --jitter --loss --dup --reorder --seed), the link's timers derived from the emulated
 // round trip, the session log (JSON lines; `gcmsc-umi replay` prints it back) with the same
 // fields for every command and telemetry message, link-loss notes, and Ctrl-C/SIGTERM turned
-// into a flag so that an interrupted session still ends its log with an "end" record.
+// into a flag so that an interrupted session still ends its log with an "end" record. The same
+// session runs in lockstep with a simulated remote (openLockstep: a Monte-Carlo sample's link,
+// tools/umi/predict_uplink.cpp): the link is then an in-process LockstepUplink and the clock the
+// caller's.
 #pragma once
 
 #include <cstdint>
@@ -19,11 +22,18 @@
 #include "drivers/uplink/sodium_mac.hpp"
 #include "drivers/uplink/udp_port.hpp"
 #include "host_sim/linkemu/link_emu.hpp"
+#include "host_sim/uplink/lockstep_uplink.hpp"
 #include "tools/umi/session_log.hpp"
 
 namespace gcmsc::umi {
 
 struct SendOptions;
+
+/// The downlink emulator's seed of a station link emulated with seed: each direction its own
+/// random stream (the uplink's is seed).
+inline std::uint64_t downlinkSeed(std::uint64_t seed) {
+  return seed + 7919;
+}
 
 /// Hands m, decoded, to h.onStatus(t, StatusReport), h.onReply(t, CommandReply),
 /// h.onResult(t, ResultReport) or h.onAuthority(t, AuthorityNotice): the remote's messages that
@@ -59,8 +69,16 @@ class StationLink {
   /// (gcmsc-umi: ...) and returns false: the caller exits 2 with nothing sent. Installs the
   /// SIGINT/SIGTERM handler (interrupted()).
   bool open(const SendOptions& opt);
+  /// The session over net (opt.emu is the emulation net's emulators apply; it sets the link's
+  /// timers as for open()), with key, log from opt.log_file, packet numbers from 1, the clock
+  /// set by the caller (setNow), no socket and no signal handlers. False (printed) for a bad
+  /// emulation or log.
+  bool openLockstep(const SendOptions& opt, const uplink::Key& key,
+                    uplink::host::LockstepUplink& net);
+  /// Lockstep: the station's time from now on [s].
+  void setNow(double t) { lockstep_now_ = t; }
 
-  /// Station seconds since open() (opt.time_scale times the wall clock).
+  /// Station seconds since open() (opt.time_scale times the wall clock); lockstep: setNow's.
   [[nodiscard]] double now() const;
   uplink::Station& station() { return *st_; }
   /// The port for the station's sends at time t: the emulated uplink, or the socket.
@@ -107,16 +125,24 @@ class StationLink {
   void sayStart(const std::string& fields, const std::string& text, bool print);
   /// The "end" record with the link's counters; returns exit_code.
   int sayEnd(int exit_code, const std::string& why);
+  /// The reason of the end record ("" before sayEnd).
+  [[nodiscard]] const std::string& endWhy() const { return end_why_; }
   /// The signal (SIGINT, SIGTERM) that asked this process to stop, or 0.
   [[nodiscard]] static int interrupted();
 
  private:
+  /// The link's timers from the emulated round trip, the reconnect wait, the station.
+  void makeStation(const SendOptions& opt, std::uint64_t first_packet);
+
   const SendOptions* opt_ = nullptr;
   std::unique_ptr<uplink::SodiumMac> mac_;
   std::unique_ptr<uplink::UdpSocket> sock_;
   std::unique_ptr<uplink::UdpStationPort> direct_;
   std::unique_ptr<uplink::Station> st_;
   std::unique_ptr<linkemu::LinkEmu> up_, down_;
+  uplink::host::LockstepUplink* net_ = nullptr;  ///< lockstep: the link (else null)
+  double lockstep_now_ = 0;
+  std::string end_why_;
   struct EmuPort final : uplink::DatagramPort {
     StationLink* self = nullptr;
     double now = 0;

@@ -49,6 +49,23 @@ const std::map<std::string, KeyInfo>& armKeys() {
   return k;
 }
 
+// The link between the station and the remote (host_sim/linkemu's parameters, both directions
+// alike, as send's --delay --jitter --loss --dup --reorder --outage): times in seconds as send's
+// options, probabilities as fractions.
+const std::map<std::string, KeyInfo>& linkKeys() {
+  static const std::map<std::string, KeyInfo> k = {
+      {"delay_s", {"s", 1.0, 0.0, 60.0, 1}},
+      {"jitter_s", {"s", 1.0, 0.0, 10.0, 1}},
+      {"loss", {"", 1.0, 0.0, 1.0, 1}},
+      {"dup", {"", 1.0, 0.0, 1.0, 1}},
+      {"reorder", {"", 1.0, 0.0, 1.0, 1}},
+      {"reorder_hold_s", {"s", 1.0, 0.0, 10.0, 1}},
+      {"outage_start_s", {"s", 1.0, 0.0, 3600.0, 1}},
+      {"outage_length_s", {"s", 1.0, 0.0, 3600.0, 1}},
+  };
+  return k;
+}
+
 const std::map<std::string, KeyInfo>& operatorKeys() {
   static const std::map<std::string, KeyInfo> k = {
       {"time_scale", {"", 1.0, 0.5, 2.0, 1}},
@@ -75,6 +92,17 @@ std::uint64_t splitmix(std::uint64_t x) {
   return x ^ (x >> 31);
 }
 
+void setLink(linkemu::LinkEmuConfig& c, const std::string& key, double x) {
+  if (key == "delay_s") c.delay = x;
+  if (key == "jitter_s") c.jitter = x;
+  if (key == "loss") c.loss = x;
+  if (key == "dup") c.dup = x;
+  if (key == "reorder") c.reorder = x;
+  if (key == "reorder_hold_s") c.reorder_hold = x;
+  if (key == "outage_start_s") c.outage_start = x;
+  if (key == "outage_length_s") c.outage_length = x;
+}
+
 class Loader {
  public:
   Loader(const std::string& file, const sim::World& world) : e_(file), world_(world) {
@@ -90,24 +118,18 @@ class Loader {
       if (auto n = (*u)["name"].value<std::string>()) out_.u.name = *n;
     }
     if (out_.u.name.empty()) out_.u.name = "uncertainty";
-    // The link acts on an outcome only through the uplink's own state machines (a supervising
-    // station's silence past link_timeout, the station's wait for results before a gripper
-    // step, a lost command frame's retransmission): a draw has to reach them, not a formula.
-    refuseClass(root, "link",
-                "not done: the prediction runs the primitives back to back on the plant without "
-                "the uplink. A link's delay and loss change an outcome only through core's "
-                "Station, the card's RemoteSite and a link emulator run in lockstep with the "
-                "plant (an outage of the supervising station longer than the card's link_timeout "
-                "ends the running primitive with link_loss and flushes the queue; a delay or a "
-                "lost command frame holds the arm still before a gripper step or a late queued "
-                "primitive), which the prediction does not run (tools/umi/README.md)");
     section(root, "scene");
     section(root, "sensor");
     section(root, "operator");
     section(root, "arm");
-    payloadCentreNeedsMass(root);
+    section(root, "link");
+    needs(root, "arm.payload_com_mm", "arm.payload_mass_kg", "a centre without a mass");
+    needs(root, "link.outage_start_s", "link.outage_length_s", "a start without a length");
+    needs(root, "link.reorder_hold_s", "link.reorder", "a hold without a reordering");
     if (out_.u.params.empty() && e_.errors.empty())
-      e_.error("declares no distribution ([scene.KEY], [sensor.KEY], [operator.KEY] or [arm.KEY])");
+      e_.error(
+          "declares no distribution ([scene.KEY], [sensor.KEY], [operator.KEY], [arm.KEY] or "
+          "[link.KEY])");
     return finish();
   }
 
@@ -117,19 +139,11 @@ class Loader {
     return std::move(out_);
   }
 
-  /// A payload's centre alone would move nothing: it needs the payload's mass beside it.
-  void payloadCentreNeedsMass(const toml::table& root) {
-    const toml::node* c = root.at_path("arm.payload_com_mm").node();
-    if (c && !root.at_path("arm.payload_mass_kg").node())
-      e_.error(*c,
-               "arm.payload_com_mm: needs [arm.payload_mass_kg] (a centre without a mass "
-               "moves nothing)");
-  }
-
-  void refuseClass(const toml::table& root, const char* cls, const char* why) {
-    if (const auto* t = root[cls].as_table())
-      for (auto&& [k, v] : *t)
-        e_.error(v, std::string(cls) + "." + std::string(k.str()) + ": " + why);
+  /// A key that alone would move nothing: it needs the other beside it.
+  void needs(const toml::table& root, const char* key, const char* other, const char* why) {
+    const toml::node* c = root.at_path(key).node();
+    if (c && !root.at_path(other).node())
+      e_.error(*c, std::string(key) + ": needs [" + other + "] (" + why + " moves nothing)");
   }
 
   void section(const toml::table& root, const char* cls) {
@@ -215,6 +229,7 @@ class Loader {
     } else {
       const auto& keys = p.cls == "sensor" ? sensorKeys()
                          : p.cls == "arm"  ? armKeys()
+                         : p.cls == "link" ? linkKeys()
                                            : operatorKeys();
       const auto it = keys.find(key);
       if (it == keys.end()) {
@@ -300,6 +315,12 @@ std::uint64_t sampleSeed(std::uint64_t campaign_seed, std::uint64_t k) {
   return splitmix(splitmix(campaign_seed) ^ (k * 0xD1B54A32D192ED03ull));
 }
 
+bool Uncertainty::hasLink() const {
+  for (const auto& p : params)
+    if (p.cls == "link") return true;
+  return false;
+}
+
 std::vector<std::string> Uncertainty::variables() const {
   std::vector<std::string> v;
   for (const auto& p : params) {
@@ -346,6 +367,7 @@ void Uncertainty::apply(const std::vector<double>& values, std::uint64_t sample_
   double time_scale = 1.0, amplitude_scale = 1.0;
   sim::FtSensorSpec ft = sim::defaultPlantSpec().ft;
   sim::ArmVariation arm;
+  linkemu::LinkEmuConfig link;
   std::size_t i = 0;
   for (const auto& p : params) {
     for (int a = 0; a < p.axes; ++a, ++i) {
@@ -363,7 +385,12 @@ void Uncertainty::apply(const std::vector<double>& values, std::uint64_t sample_
       if (p.key == "payload_mass_kg") arm.payload_mass_kg = x;
       if (p.key == "payload_com_mm") arm.payload_com_m(a) = 1e-3 * x;
       if (p.key == "friction_scale") arm.friction_scale[static_cast<std::size_t>(a)] = x;
+      if (p.cls == "link") setLink(link, p.key, x);
     }
+  }
+  if (hasLink()) {
+    link.seed = splitmix(splitmix(sample_seed) ^ 0x6c696e6bull);  // the link's own stream
+    po.link = link;
   }
   po.ft = ft;
   po.arm = arm;

@@ -21,12 +21,18 @@
 //   max = 1.0                               #   centre from the gripper's, SENSOR axes, per
 //                                           #   axis), friction_scale (factor on a joint's dry
 //                                           #   and viscous friction, per joint j1 .. j6)
+//   [link.delay_s]                          # the link station <-> remote, both ways alike
+//   dist = "uniform"                        #   (host_sim/linkemu, send's options): delay_s (one
+//   min = 3.5                               #   way; the paper's 8 s round trip is 4), jitter_s,
+//   max = 4.5                               #   loss, dup, reorder (probabilities),
+//                                           #   reorder_hold_s, outage_start_s and
+//                                           #   outage_length_s (station time) [s]
 //
 // A scene key is drawn for the first scene of the world that knows it (the one the arm first
 // meets; a later scene of the same env keeps its own values). Units as in task files (mm, deg, N,
-// N-mm, kg); scene keys in their own unit (host_sim/envs/*.md). The class link is refused with
-// its reason (the prediction runs the primitives back to back, without the uplink through which
-// alone a link's delay and loss act: tools/umi/README.md).
+// N-mm, kg); scene keys in their own unit (host_sim/envs/*.md); link times in seconds as send's
+// options. A link key makes every sample send the sequence over the drawn link (simulateUplink,
+// predict.hpp): the link keys not drawn are those of a perfect link (0).
 // Every error names file:line:column; a bad file runs nothing.
 #pragma once
 
@@ -50,7 +56,7 @@ enum class Dist { kUniform, kNormal, kTruncatedNormal };
 /// One declared distribution; a per-axis parameter stands for three variables (x, y, z), a
 /// per-joint one for six (j1 .. j6).
 struct UncertainParam {
-  std::string cls;  ///< "scene", "sensor", "operator", "arm"
+  std::string cls;  ///< "scene", "sensor", "operator", "arm", "link"
   std::string key;  ///< e.g. door_hinge_friction_nm, force_bias_n, time_scale
   Dist dist = Dist::kUniform;
   double mean = 0, std = 0, min = 0, max = 0;
@@ -67,9 +73,11 @@ struct Uncertainty {
   [[nodiscard]] std::vector<std::string> variables() const;
   /// The variables' values of the sample with this seed (a pure function of the seed).
   [[nodiscard]] std::vector<double> draw(std::uint64_t sample_seed) const;
+  /// A link key is drawn: the samples run over the link (simulateUplink).
+  [[nodiscard]] bool hasLink() const;
   /// Puts the drawn values into a prediction's options: the world's scene values and operator
   /// scripts (edit_world), the wrist sensor (ft) and its noise seed, the arm's payload and
-  /// friction (arm).
+  /// friction (arm), the link and its seeds (link, if hasLink()).
   void apply(const std::vector<double>& values, std::uint64_t sample_seed,
              PredictOptions& po) const;
   /// One-line description of each parameter ("scene.door_mass_kg: uniform 2 .. 4").
