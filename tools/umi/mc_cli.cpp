@@ -31,8 +31,9 @@ void addCampaignOptions(CLI::App& app, McArgs& a) {
       ->required()
       ->check(CLI::Range(1, 10000000));
   app.add_option("--uncertainty", a.uncertainty,
-                 "the uncertainty file (TOML: [scene.KEY], [sensor.KEY], [operator.KEY] "
-                 "distributions; tools/umi/README.md)")
+                 "the uncertainty file (TOML: [scene.KEY], [sensor.KEY], [operator.KEY], "
+                 "[arm.KEY], [link.KEY] distributions; a link key sends each sample over the "
+                 "drawn link to a simulated remote site; tools/umi/README.md)")
       ->required()
       ->check(CLI::ExistingFile);
   app.add_option("--seed", a.seed,
@@ -113,7 +114,9 @@ int monteCarloSimulate(int argc, char** argv) {
   CLI::App app{
       "gcmsc-umi simulate SEQ --samples N --uncertainty FILE: the Monte-Carlo prediction. Each "
       "sample runs the whole sequence on the MuJoCo plant (as simulate) in a world drawn from "
-      "the uncertainty file with its own seed; the report gives P(every step ended with an "
+      "the uncertainty file with its own seed (with [link.KEY] draws: sent as send sends it, "
+      "over the drawn link, to core's remote site on that plant); the report gives P(every step "
+      "ended with an "
       "accepted result) with its 95 % Wilson score interval, per-step histograms, the failing "
       "samples and a Spearman sensitivity of each uncertain variable.",
       "gcmsc-umi simulate"};

@@ -61,8 +61,6 @@ printf '[arm.payload_com_mm]\ndist = "normal"\nmean = 0.0\nstd = 5.0\n' >"$w/bad
 bad_file "a payload centre without its mass" "bad.toml:1:1: arm.payload_com_mm: needs .arm.payload_mass_kg."
 printf '[arm.payload_kg]\ndist = "uniform"\nmin = 1.0\nmax = 2.0\n' >"$w/bad.toml"
 bad_file "an unknown arm key" "arm.payload_kg: unknown .known: friction_scale, payload_com_mm, payload_mass_kg."
-printf '[link.delay_s]\ndist = "uniform"\nmin = 1.0\nmax = 2.0\n' >"$w/bad.toml"
-bad_file "link parameters (not done) refused, saying why" "link.delay_s: not done: .*ends the running primitive with link_loss"
 printf '[operator.time_scale]\ndist = "uniform"\nmin = 0.9\nmax = 1.1\n' >"$w/bad.toml"
 bad_file "operator jitter without a scripted operator" "has no scripted operator"
 printf '[sensor.force_scale]\ndist = "uniform"\nmin = 0.9\nmax = 1.1\nmean = 1\n' >"$w/bad.toml"
