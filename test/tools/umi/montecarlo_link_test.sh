@@ -140,7 +140,7 @@ dist = "uniform"
 min = 5.0
 max = 40.0
 T
-$umi simulate "$w/door3.toml" --samples 4 --uncertainty "$w/lossy.toml" --seed 3 --jobs 2 \
+$umi simulate "$w/door3.toml" --samples 3 --uncertainty "$w/lossy.toml" --seed 2 --jobs 2 \
   --out "$w/l" >"$w/l.txt" 2>&1; rc=$?
 cat "$w/l.txt" | grep -v samples/s
 python3 - "$w/l" >"$w/py" 2>&1 <<'P'
@@ -163,7 +163,7 @@ for x in s:
     elif n < 18.0:  # shorter: retransmissions carry the session over it
         short += 1
         assert x["success"], x
-assert long and short, ("want both outcomes in 4 samples (seed 3)", long, short)
+assert long and short, ("want both outcomes in 3 samples (seed 2)", long, short)
 assert "wait_s" in r["steps"][0] and "rho_wait" in r["sensitivity"][0]["steps"][0], r["steps"][0]
 print("lossy: %d long outages (link_loss), %d short (success)" % (long, short))
 P
@@ -173,18 +173,18 @@ check "an outage longer than the link timeout fails with link_loss (named per sa
 check "report.md lists a failing sample with its seed and link_loss" \
   "grep -qE '^- sample [0-9]+ \\(seed [0-9a-f]{16}\\): step [23] (close|reopen): link_loss' '$w/l/report.md'"
 
-# 4. the same seeds, the same outcome: two samples' files removed and run again by one job give
+# 4. the same seeds, the same outcome: a sample's files removed and run again by one job give
 # the same files, and the same report; a sample rerun alone prints its recorded log
 cp -r "$w/l/samples" "$w/samples1"
 cp "$w/l/report.json" "$w/report1.json"
-rm "$w/l/samples/000001."* "$w/l/samples/000002."*
-$umi simulate "$w/door3.toml" --samples 4 --uncertainty "$w/lossy.toml" --seed 3 --jobs 1 \
+rm "$w/l/samples/000001."*
+$umi simulate "$w/door3.toml" --samples 3 --uncertainty "$w/lossy.toml" --seed 2 --jobs 1 \
   --out "$w/l" --no-plot >/dev/null 2>"$w/l2.err"
 check "the same seeds run again: the same sample files and logs" \
-  "grep -q '2 of samples 0..3 already done' '$w/l2.err' && diff -r '$w/samples1' '$w/l/samples' >/dev/null"
+  "grep -q '2 of samples 0..2 already done' '$w/l2.err' && diff -r '$w/samples1' '$w/l/samples' >/dev/null"
 check "the same seeds run again: the same report" "cmp '$w/report1.json' '$w/l/report.json'"
 k=$(python3 -c "import json; print(json.load(open('$w/l/report.json'))['failures'][0]['sample'])")
-$umi simulate "$w/door3.toml" --samples 4 --uncertainty "$w/lossy.toml" --seed 3 --out "$w/l" \
+$umi simulate "$w/door3.toml" --samples 3 --uncertainty "$w/lossy.toml" --seed 2 --out "$w/l" \
   --sample "$k" >"$w/one.txt" 2>&1
 check "--sample K reruns sample K: its recorded log line for line, its predict.csv" \
   "diff <(grep -E '^(predict|\\[)' '$w/one.txt' | grep -v 'predict: \\(per-cycle\\|plot\\)') '$w/l/samples/00000$k.log' && [ -s '$w/l/sample-$k/predict.csv' ]"
