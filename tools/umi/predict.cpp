@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <memory>
 #include <optional>
 
 #include "core/uplink/messages.hpp"
@@ -129,6 +130,19 @@ std::optional<sim::World> worldFor(const Sequence& seq, const PredictOptions& op
   return sim::worldOfScene(*scene);
 }
 
+/// What the prediction runs on (printed before the scene is built).
+void printPlant(const sim::World& world, const PredictOptions& opt) {
+  const taskfile::Scene& first = world.parts.front().scene->scene;
+  if (opt.world_file.empty()) {
+    std::printf("predict: scene '%s' from %s, MuJoCo plant, %s path\n", first.env.c_str(),
+                first.file.c_str(), opt.direct ? "direct" : "CAN");
+  } else {
+    std::printf("predict: world '%s' from %s, %zu parts, MuJoCo plant, %s path\n%s",
+                world.name.c_str(), world.file.c_str(), world.parts.size(),
+                opt.direct ? "direct" : "CAN", world.describe().c_str());
+  }
+}
+
 /// How a step ended for the sequence.
 enum class StepEnd { kNext, kStop, kFail };
 
@@ -239,23 +253,11 @@ int checkWorld(const Sequence& seq, const std::string& world_file) {
 
 int simulateMujoco(const Sequence& seq, const PredictOptions& opt,
                    std::vector<StepOutcome>* outcomes) {
-  if (seq.steps.empty()) {
-    std::fprintf(stderr, "gcmsc-umi simulate: the sequence has no steps\n");
-    return 2;
-  }
-  std::optional<sim::World> world = worldFor(seq, opt);
-  if (!world) return 2;
-  if (opt.edit_world) opt.edit_world(*world);
   PredictFiles files;
-  if (!files.open(seq, opt)) return 2;
-  const sim::RunOptions ro = runOptionsOf(opt);
-  sim::WorldRunner runner(*world, ro);
-  printPlant(*world, opt);
-  if (!runner.setup()) {
-    std::printf("predict: the scene cannot be built: %s (%s)\n", runner.progress().result.c_str(),
-                runner.progress().error.c_str());
-    return 4;
-  }
+  int rc = 0;
+  const std::unique_ptr<sim::WorldRunner> prepared = preparePrediction(seq, opt, files, &rc);
+  if (!prepared) return rc;
+  sim::WorldRunner& runner = *prepared;
   const double t0 = runner.time();
   int exit_code = 0;
   std::vector<StepOutcome> local(seq.steps.size());
@@ -275,27 +277,33 @@ int simulateMujoco(const Sequence& seq, const PredictOptions& opt,
   return exit_code;
 }
 
-sim::RunOptions runOptionsOf(const PredictOptions& opt) {
+std::unique_ptr<sim::WorldRunner> preparePrediction(const Sequence& seq, const PredictOptions& opt,
+                                                    PredictFiles& files, int* rc) {
+  *rc = 2;
+  if (seq.steps.empty()) {
+    std::fprintf(stderr, "gcmsc-umi simulate: the sequence has no steps\n");
+    return nullptr;
+  }
+  std::optional<sim::World> world = worldFor(seq, opt);
+  if (!world) return nullptr;
+  if (opt.edit_world) opt.edit_world(*world);
+  if (!files.open(seq, opt)) return nullptr;
   sim::RunOptions ro;
   ro.direct = opt.direct;
   ro.max_sim_time_s = 1e12;  // the primitives' own time limits end them
   ro.ft = opt.ft;
   ro.noise_seed = opt.noise_seed;
   ro.arm = opt.arm;
-  return ro;
-}
-
-/// What the prediction runs on (printed before the scene is built).
-void printPlant(const sim::World& world, const PredictOptions& opt) {
-  const taskfile::Scene& first = world.parts.front().scene->scene;
-  if (opt.world_file.empty()) {
-    std::printf("predict: scene '%s' from %s, MuJoCo plant, %s path\n", first.env.c_str(),
-                first.file.c_str(), opt.direct ? "direct" : "CAN");
-  } else {
-    std::printf("predict: world '%s' from %s, %zu parts, MuJoCo plant, %s path\n%s",
-                world.name.c_str(), world.file.c_str(), world.parts.size(),
-                opt.direct ? "direct" : "CAN", world.describe().c_str());
+  auto runner = std::make_unique<sim::WorldRunner>(*world, ro);
+  printPlant(*world, opt);
+  if (!runner->setup()) {
+    std::printf("predict: the scene cannot be built: %s (%s)\n", runner->progress().result.c_str(),
+                runner->progress().error.c_str());
+    *rc = 4;
+    return nullptr;
   }
+  *rc = 0;
+  return runner;
 }
 
 bool PredictFiles::open(const Sequence& seq, const PredictOptions& opt) {

@@ -1,11 +1,11 @@
 // What both MuJoCo predictions share: simulateMujoco (predict.cpp: the steps back to back on the
 // plant) and simulateUplink (predict_uplink.cpp: the steps sent over a simulated link to a
-// simulated remote site): the runner's options, the line saying what runs, predict.csv and
-// predict.png.
+// simulated remote site): the world runner set up, predict.csv and predict.png.
 #pragma once
 
 #include <cstddef>
 #include <fstream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -15,13 +15,6 @@
 
 namespace gcmsc::umi {
 
-/// The runner's options of a prediction (path, sensor, noise seed, arm; the primitives' own
-/// time limits end them).
-sim::RunOptions runOptionsOf(const PredictOptions& opt);
-
-/// What the prediction runs on (printed before the scene is built).
-void printPlant(const sim::World& world, const PredictOptions& opt);
-
 /// predict.csv (per Cartesian cycle: sequence time, step, cycle, contact force in FORCE, trDel
 /// translation, env) and its plot predict.png; nothing at all when opt.write_csv is false.
 class PredictFiles {
@@ -29,7 +22,6 @@ class PredictFiles {
   /// Creates the directory (opt.out_dir, or <sequence name>-predict) and opens predict.csv;
   /// false (printed) if it cannot.
   bool open(const Sequence& seq, const PredictOptions& opt);
-  [[nodiscard]] bool enabled() const { return f_.is_open(); }
   /// One Cartesian cycle of step i (0-based) at sequence time t [s].
   void cycle(double t, std::size_t i, const GcmscStatus& st, double env);
   /// A step after the first starts at sequence time t [s] (a line on the plot).
@@ -43,5 +35,12 @@ class PredictFiles {
   bool plot_ = true;
   std::vector<double> boundaries_;
 };
+
+/// The world runner of a prediction of seq, set up: the remote's world (predictionWorld) with
+/// opt.edit_world applied, files opened, what it runs on printed, the first scene built. Null
+/// with *rc (printed): 2 no steps, a bad scene or world file, a step that does not fit it, files
+/// that cannot be written; 4 the scene could not be built.
+std::unique_ptr<sim::WorldRunner> preparePrediction(const Sequence& seq, const PredictOptions& opt,
+                                                    PredictFiles& files, int* rc);
 
 }  // namespace gcmsc::umi

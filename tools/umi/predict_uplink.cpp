@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <string>
 #include <limits>
+#include <memory>
 #include <optional>
 
 #include "core/uplink/remote_site.hpp"
@@ -154,10 +155,6 @@ SendOptions stationOptions(const linkemu::LinkEmuConfig& e) {
 
 int simulateUplink(const Sequence& seq, const PredictOptions& opt,
                    std::vector<StepOutcome>* outcomes, std::string* send_end) {
-  if (seq.steps.empty()) {
-    std::fprintf(stderr, "gcmsc-umi simulate: the sequence has no steps\n");
-    return 2;
-  }
   const linkemu::LinkEmuConfig link = opt.link.value_or(linkemu::LinkEmuConfig{});
   if (const std::string e = linkemu::check(link); !e.empty()) {
     std::fprintf(stderr, "gcmsc-umi simulate: link: %s\n", e.c_str());
@@ -167,19 +164,12 @@ int simulateUplink(const Sequence& seq, const PredictOptions& opt,
     std::fprintf(stderr, "gcmsc-umi simulate: libsodium cannot be initialised\n");
     return 2;
   }
-  std::optional<sim::World> world = predictionWorld(seq, opt);
-  if (!world) return 2;
-  if (opt.edit_world) opt.edit_world(*world);
-  PredictFiles files;
-  if (!files.open(seq, opt)) return 2;
-  sim::WorldRunner runner(*world, runOptionsOf(opt));
-  printPlant(*world, opt);
   printLink(link);
-  if (!runner.setup()) {
-    std::printf("predict: the scene cannot be built: %s (%s)\n", runner.progress().result.c_str(),
-                runner.progress().error.c_str());
-    return 4;
-  }
+  PredictFiles files;
+  int rc = 0;
+  const std::unique_ptr<sim::WorldRunner> prepared = preparePrediction(seq, opt, files, &rc);
+  if (!prepared) return rc;
+  sim::WorldRunner& runner = *prepared;
 
   const Key key = lockstepKey();
   SodiumMac mac(key);

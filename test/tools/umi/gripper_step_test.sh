@@ -30,24 +30,11 @@ bad_step "a primitive result name in a gripper step's accept refused" 'gripper =
 bad_step "a task key in a gripper step refused" 'gripper = "open"\noverride = { monitor = { endTime = 1 } }' 'bad.toml:6:.*gripper step: unknown key .override.'
 bad_step "gripper and task together refused" 'gripper = "open"\ntask = "oru_removal.toml"' 'exclusive'
 
-cat >"$w/grip.toml" <<T
-[sequence]
-name = "grip"
-task_dir = "$PWD/tasks/paper"
-[[step]]
-gripper = "close"
-name = "grasp"
-force_n = 20
-timeout_ms = 10000
-[[step]]
-gripper = "open"
-name = "release"
-timeout_ms = 10000
-T
-$umi check "$w/grip.toml" >"$w/c" 2>&1; rc=$?
+grip=$(dirname "$0")/fixtures/grip.toml   # grasp (close, 20 N), release (open)
+$umi check "$grip" >"$w/c" 2>&1; rc=$?
 check "check shows the gripper steps in the paper's units" "[ $rc = 0 ] && grep -q 'grasp .*gripper close .*force=20.0 N .*timeout=10000 ms  accept=closed_on_object' '$w/c'"
 
-$umi simulate "$w/grip.toml" --scene $scene --out "$w/pred" --no-plot >"$w/p.txt" 2>&1; prc=$?
+$umi simulate "$grip" --scene $scene --out "$w/pred" --no-plot >"$w/p.txt" 2>&1; prc=$?
 sed -nE 's/^predict ([0-9]+) ([^:]+): gripper ([a-z_]+) after .*/\2 \3/p' "$w/p.txt" >"$w/p"
 check "prediction: the fingers close on the lug, then open fully" "[ $prc = 0 ] && printf 'grasp closed_on_object\nrelease reached_width\n' | diff - '$w/p' >/dev/null"
 
@@ -56,7 +43,7 @@ $umi keygen "$w/k" >/dev/null
 $sim $scene --remote --listen 127.0.0.1:$port --key1 "$w/k" --speed $SPEED >"$w/remote.log" 2>&1 &
 rpid=$!
 waitfor "$w/remote.log" listening
-timeout 120 $umi send "$w/grip.toml" --remote 127.0.0.1:$port --key "$w/k" --delay 0.5 --loss 0.05 \
+timeout 120 $umi send "$grip" --remote 127.0.0.1:$port --key "$w/k" --delay 0.5 --loss 0.05 \
   --seed 3 --time-scale $SPEED --timeout 300 --log "$w/s.jsonl" >"$w/send.txt" 2>&1; src=$?
 kill -TERM "$rpid"; wait "$rpid" 2>/dev/null; rpid=""
 sed -nE 's/.*gripper result #[0-9]+ ([^:]+): ([a-z_]+) after .*/\1 \2/p' "$w/send.txt" >"$w/r"

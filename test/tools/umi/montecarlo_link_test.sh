@@ -78,22 +78,9 @@ check "8 s round trip, no loss: P = 1, each step as nominal, step 1 held 3..5 on
   "[ $rc = 0 ] && [ $prc = 0 ]"
 
 # 2b. a gripper step waits for the result before it and its order to cross the link
-cat >"$w/grip.toml" <<T
-[sequence]
-name = "grip"
-task_dir = "$PWD/tasks/paper"
-[[step]]
-gripper = "close"
-name = "grasp"
-force_n = 20
-timeout_ms = 10000
-[[step]]
-gripper = "open"
-name = "release"
-timeout_ms = 10000
-T
 printf '[link.delay_s]\ndist = "uniform"\nmin = 1.9\nmax = 2.1\n' >"$w/grip_link.toml"
-$umi simulate "$w/grip.toml" --scene tasks/paper/compliant_grasp.toml --samples 1 \
+grip=$(dirname "$0")/fixtures/grip.toml   # grasp (close, 20 N), release (open)
+$umi simulate "$grip" --scene tasks/paper/compliant_grasp.toml --samples 1 \
   --uncertainty "$w/grip_link.toml" --out "$w/g" --no-plot >/dev/null 2>&1; rc=$?
 python3 - "$w/g/samples/000000.toml" >"$w/py" 2>&1 <<'P'
 import sys, tomllib
@@ -107,21 +94,8 @@ prc=$?; cat "$w/py"
 check "a gripper step starts two one-way delays after the step before it ended" "[ $rc = 0 ] && [ $prc = 0 ]"
 
 # 3. a lossy link with an outage of the signal during the opening: the door opened, closed and
-# opened again (36 s of motion), so that the remote's link timeout (20 s) falls while a step runs
-cat >"$w/door3.toml" <<T
-[sequence]
-name = "door3"
-task_dir = "$PWD/tasks/paper"
-[[step]]
-task = "door_open_auto.toml"
-name = "open"
-[[step]]
-task = "door_close.toml"
-name = "close"
-[[step]]
-task = "door_open_auto.toml"
-name = "reopen"
-T
+# opened again (its comment), so that the remote's link timeout (20 s) falls while a step runs
+door3=$(dirname "$0")/fixtures/door3.toml   # the door opened, closed and opened again
 cat >"$w/lossy.toml" <<'T'
 [link.delay_s]
 dist = "uniform"
@@ -140,7 +114,7 @@ dist = "uniform"
 min = 5.0
 max = 40.0
 T
-$umi simulate "$w/door3.toml" --samples 3 --uncertainty "$w/lossy.toml" --seed 2 --jobs 2 \
+$umi simulate "$door3" --samples 3 --uncertainty "$w/lossy.toml" --seed 2 --jobs 2 \
   --out "$w/l" >"$w/l.txt" 2>&1; rc=$?
 cat "$w/l.txt" | grep -v samples/s
 python3 - "$w/l" >"$w/py" 2>&1 <<'P'
@@ -178,13 +152,13 @@ check "report.md lists a failing sample with its seed and link_loss" \
 cp -r "$w/l/samples" "$w/samples1"
 cp "$w/l/report.json" "$w/report1.json"
 rm "$w/l/samples/000001."*
-$umi simulate "$w/door3.toml" --samples 3 --uncertainty "$w/lossy.toml" --seed 2 --jobs 1 \
+$umi simulate "$door3" --samples 3 --uncertainty "$w/lossy.toml" --seed 2 --jobs 1 \
   --out "$w/l" --no-plot >/dev/null 2>"$w/l2.err"
 check "the same seeds run again: the same sample files and logs" \
   "grep -q '2 of samples 0..2 already done' '$w/l2.err' && diff -r '$w/samples1' '$w/l/samples' >/dev/null"
 check "the same seeds run again: the same report" "cmp '$w/report1.json' '$w/l/report.json'"
 k=$(python3 -c "import json; print(json.load(open('$w/l/report.json'))['failures'][0]['sample'])")
-$umi simulate "$w/door3.toml" --samples 3 --uncertainty "$w/lossy.toml" --seed 2 --out "$w/l" \
+$umi simulate "$door3" --samples 3 --uncertainty "$w/lossy.toml" --seed 2 --out "$w/l" \
   --sample "$k" >"$w/one.txt" 2>&1
 check "--sample K reruns sample K: its recorded log line for line, its predict.csv" \
   "diff <(grep -E '^(predict|\\[)' '$w/one.txt' | grep -v 'predict: \\(per-cycle\\|plot\\)') '$w/l/samples/00000$k.log' && [ -s '$w/l/sample-$k/predict.csv' ]"
