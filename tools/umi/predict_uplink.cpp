@@ -33,9 +33,9 @@ Key lockstepKey() {
 
 constexpr std::uint64_t kEpoch = 0x6c6f636b73746570ull;  // any nonzero epoch: one remote run
 
-// After the session ended the remote is followed until nothing runs on it, at most this long:
-// a primitive nobody supervises any more ends by its own limits or by the remote's link
-// timeout (20 s) [s].
+// After the session ended the remote is followed until nothing runs or waits in its queue, at
+// most this long: a primitive nobody supervises any more ends by its own limits or by the
+// remote's link timeout (20 s) [s].
 constexpr double kAfterSession = 120.0;
 
 /// The steps as the remote runs them: a step starts when the remote's current command is its
@@ -215,7 +215,7 @@ int simulateUplink(const Sequence& seq, const PredictOptions& opt,
       sl.setNow(now);
       end = send.step(now);
       end_at = now;
-    } else if (!watch.busy() || now > end_at + kAfterSession) {
+    } else if ((!watch.busy() && site.queueDepth() == 0) || now > end_at + kAfterSession) {
       break;
     }
   }

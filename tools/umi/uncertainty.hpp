@@ -32,7 +32,8 @@
 // meets; a later scene of the same env keeps its own values). Units as in task files (mm, deg, N,
 // N-mm, kg); scene keys in their own unit (host_sim/envs/*.md); link times in seconds as send's
 // options. A link key makes every sample send the sequence over the drawn link (simulateUplink,
-// predict.hpp): the link keys not drawn are those of a perfect link (0).
+// predict.hpp): the link keys not drawn are those of a perfect link (0; reorder_hold_s 1 s,
+// host_sim/linkemu's).
 // Every error names file:line:column; a bad file runs nothing.
 #pragma once
 
