@@ -79,6 +79,17 @@ inline constexpr CanArmPlan kCan{
     {"housekeeping", 100, 5, 950 * kUs, 25 * kUs, 1000 * kUs, kAlwaysStates},
 };
 
+/// gcmsc-board --can with --uplink: the arm over CAN with the uplink's remote site in the command
+/// task. The command task takes the uplink's 300 us (kUplink) in the sensor window, between the
+/// SYNC and the servo: the devices answer on their own buses meanwhile and the controller's
+/// receive queues hold their PDOs until the servo drains them at 450 us. The other rows are
+/// kCan's.
+inline constexpr CanArmPlan kCanUplink{
+    kCan.sync,      kCan.servo,
+    kCan.cartesian, {"command", 1, 0, 100 * kUs, 300 * kUs, 430 * kUs, kAlwaysStates},
+    kCan.telemetry, kCan.housekeeping,
+};
+
 /// The firmware's CAN self-test through the in-memory loopback (board/firmware/can_selftest.cpp):
 /// SYNC, the device emulators at the far end answering, then the servo on their answers.
 struct LoopbackPlan {

@@ -5,7 +5,8 @@
 //  - can_tasks.cpp: --can IF0,IF1,IF2, the arm over CAN (can_arm.hpp) running the card's guarded
 //    move (move_task.hpp);
 //  - uplink_tasks.cpp: --uplink, the uplink's remote site in the command task, its primitives on
-//    the perfect plant.
+//    the perfect plant, or with --can on the arm over CAN (can_tasks.cpp's servo and Cartesian
+//    tasks).
 // The command task (commands.cpp) and the status line (status.cpp) are the same in every mode.
 // Every task's timing comes from executive/frame_plan.hpp.
 #pragma once
@@ -71,6 +72,9 @@ struct App {
 void commandTask(void* app);
 void startMotion(App* a);
 bool ampsDisabledBeforeStart(void* app);
+/// True in the frames the primitive's Cartesian cycle runs: one per its period (in frames; in
+/// CAN mode in protocol cycles of 1 ms, whatever --frame-us).
+bool cartesianDue(const App& a);
 bool primitiveArmed(void* app);
 
 // ---- status.cpp: the status line, sent by the telemetry task and printed at the end.
@@ -82,8 +86,12 @@ void printSummary(const App& a, const TaskSpec* tasks, std::size_t n_tasks);
 // ---- The modes' task sets: each fills t with its tasks, sets the status line's servo and
 // Cartesian task indices and returns the number of tasks.
 std::size_t plainTasks(App& a, TaskSpec (&t)[kMaxTasks]);
-std::size_t canTasks(App& a, TaskSpec (&t)[kMaxTasks]);
 std::size_t uplinkTasks(App& a, TaskSpec (&t)[kMaxTasks]);
+/// The arm over CAN with the plan's rows and this command body (commandTask for --can,
+/// the uplink's for --can with --uplink: canUplinkTasks).
+std::size_t canTasks(App& a, const frame_plan::CanArmPlan& plan, void (*command)(void*),
+                     TaskSpec (&t)[kMaxTasks]);
+std::size_t canUplinkTasks(App& a, TaskSpec (&t)[kMaxTasks]);
 
 /// The perfect plant's table of the plain and uplink modes: the plan's rows with the servo, the
 /// mode's Cartesian and command bodies, telemetry and housekeeping.
@@ -94,6 +102,8 @@ std::size_t perfectPlantTasks(App& a, const frame_plan::ArmPlan& plan, void (*ca
 void servoTask(void* app);  // the perfect plant's servo (plain and uplink modes)
 void housekeepingTask(void* app);
 bool canHealthy(void* app);
+/// CAN mode: kCanSettleFrames have run since boot (heartbeats seen, samples fresh).
+bool canSettled(void* app);
 /// Runs the mode's servo and one primitive cycle once before the first frame (then resets
 /// them), so that first-touch page faults and (under qemu) code translation do not land in
 /// frame 0.

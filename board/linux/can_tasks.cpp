@@ -3,9 +3,10 @@
 // supervises (a typed fault stops the arm with its own cause and the primitive with its own
 // result code, executive/driver_faults.hpp), runs the joint servo and sends the amplifier RPDOs
 // (CiA 402 enable sequence while the executive has the amplifiers enabled, Shutdown otherwise);
-// the Cartesian task runs the card's guarded move (move_task.hpp) on the encoders' angles and
-// the calibrated wrench. Run against the device emulators (gcmsc-can-emu) on vcan under
-// qemu-system-aarch64 by test/board/board_vcan_test.sh.
+// the Cartesian task runs the primitive (the card's guarded move, move_task.hpp, or with --uplink
+// the stations' primitives) on the encoders' angles and the calibrated wrench. Run against the
+// device emulators (gcmsc-can-emu) on vcan under qemu-system-aarch64 by
+// test/board/board_vcan_test.sh.
 #include "board/linux/app.hpp"
 #include "core/arm/kinematics.hpp"
 #include "executive/driver_faults.hpp"
@@ -44,9 +45,12 @@ void canServoTask(void* p) {
   a->can.command(a->tau, a->arm.enabled);
 }
 
+// One Cartesian cycle per the primitive's period (every frame for the card's own move; a
+// primitive from the uplink brings its own period).
 void canCartesianTask(void* p) {
   auto* a = static_cast<App*>(p);
-  if (!a->prim.running()) return;
+  if (!a->prim.running() || !cartesianDue(*a)) return;
+  if (a->prim.status().cycle == 0) a->tn_start = forwardKinematics(a->model, a->q);
   GcmscInputs in;
   in.q = a->q;
   in.wrench = a->can.wrench();
@@ -56,7 +60,7 @@ void canCartesianTask(void* p) {
   in.sensor_fault = a->can.faults().any();
   GcmscOutputs out;
   const GcmscResult r = a->prim.step(in, out);
-  a->servo_load.setTarget(out.q_cmd, 0.001);
+  a->servo_load.setTarget(out.q_cmd, a->prim.params().system.cartesianPeriod);
   ++a->step;
   if (!a->prim.running()) {
     // Measured (encoders over CAN), in the start TN frame.
@@ -70,6 +74,10 @@ void canCartesianTask(void* p) {
 }
 
 }  // namespace
+
+bool canSettled(void* app) {
+  return static_cast<const App*>(app)->frame >= kCanSettleFrames;
+}
 
 // CAN mode: a bus that went bus-off is restarted here, only while the arm is not moving
 // (idle or fault); a moving arm has already been stopped by the kFaultBusOff fault.
@@ -92,12 +100,12 @@ bool canHealthy(void* p) {
          (a->can.counters().cycles > 0 && !a->can.faults().any() && a->can.allDisabledNoFault());
 }
 
-std::size_t canTasks(App& a, TaskSpec (&t)[kMaxTasks]) {
-  const frame_plan::CanArmPlan& plan = frame_plan::kCan;
+std::size_t canTasks(App& a, const frame_plan::CanArmPlan& plan, void (*command)(void*),
+                     TaskSpec (&t)[kMaxTasks]) {
   t[0] = frame_plan::task(plan.sync, syncTask, &a);
   t[1] = frame_plan::task(plan.servo, canServoTask, &a);
   t[2] = frame_plan::task(plan.cartesian, canCartesianTask, &a);
-  t[3] = frame_plan::task(plan.command, commandTask, &a);
+  t[3] = frame_plan::task(plan.command, command, &a);
   t[4] = frame_plan::task(plan.telemetry, telemetryTask, &a);
   t[5] = frame_plan::task(plan.housekeeping, housekeepingTask, &a);
   a.servo_task = 1;

@@ -1,9 +1,10 @@
 #include <sys/socket.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include "board/linux/app.hpp"
-#include "core/arm/kinematics.hpp"
 
 namespace gcmsc::board {
 
@@ -12,7 +13,6 @@ void startMotion(App* a) {
   a->step = 0;
   if (a->can_mode) {
     a->servo_load.reset(a->q);
-    a->tn_start = forwardKinematics(a->model, a->q);
   } else {
     a->servo.reset(a->q);
   }
@@ -59,6 +59,14 @@ void commandTask(void* p) {
       ++a->udp.rejected;
     }
   }
+}
+
+bool cartesianDue(const App& a) {
+  const double frame_us =
+      a.can_mode ? double{can::protocol::kCyclePeriodUs} : static_cast<double>(a.opt.frame_us);
+  const long div =
+      std::max(1L, std::lround(a.prim.params().system.cartesianPeriod * 1e6 / frame_us));
+  return a.frame % static_cast<std::uint64_t>(div) == 0;
 }
 
 bool ampsDisabledBeforeStart(void* p) {

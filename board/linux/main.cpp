@@ -2,9 +2,10 @@
 // every object is a static instance here, handed to its users by reference. Real-time set-up
 // (realtime.hpp: mlockall, SCHED_FIFO, CPU affinity), the minor frame paced by
 // clock_nanosleep(TIMER_ABSTIME) on CLOCK_MONOTONIC (clock.hpp), a UDP endpoint for commands and
-// telemetry (command_port.hpp, commands.cpp, status.cpp), and one of three task sets (app.hpp):
-// plain (a perfect plant with the firmware's all-sources scenario), --can (the arm over CAN) or
-// --uplink (the uplink's remote site). Options: options.hpp.
+// telemetry (command_port.hpp, commands.cpp, status.cpp), and one of four task sets (app.hpp):
+// plain (a perfect plant with the firmware's all-sources scenario), --can (the arm over CAN),
+// --uplink (the uplink's remote site, its primitives on the perfect plant) or both (the uplink's
+// primitives on the arm over CAN). Options: options.hpp.
 #include <cstdio>
 
 #include "board/linux/app.hpp"
@@ -73,7 +74,8 @@ int main(int argc, char** argv) {
   cfg.watchdog_timeout_ns = 3u * cfg.frame_ns;
   a.can_mode = a.opt.can != nullptr;
   const bool uplink_mode = a.opt.uplink_port != 0;
-  const std::size_t n_tasks = a.can_mode    ? canTasks(a, g_tasks)
+  const std::size_t n_tasks = a.can_mode && uplink_mode ? canUplinkTasks(a, g_tasks)
+                              : a.can_mode  ? canTasks(a, frame_plan::kCan, commandTask, g_tasks)
                               : uplink_mode ? uplinkTasks(a, g_tasks)
                                             : plainTasks(a, g_tasks);
   scaleToFrame(g_tasks, n_tasks, a.opt.frame_us);

@@ -64,8 +64,8 @@ bool parseArgs(int argc, char** argv, Options& o) {
     std::fprintf(stderr, "gcmsc-board: --can takes three interface names: IF0,IF1,IF2\n");
     return false;
   }
-  if (o.uplink_port != 0 && (o.key1 == nullptr || o.can != nullptr || o.autostart)) {
-    std::fprintf(stderr, "gcmsc-board: --uplink needs --key1, and not --can or --autostart\n");
+  if (o.uplink_port != 0 && (o.key1 == nullptr || o.autostart)) {
+    std::fprintf(stderr, "gcmsc-board: --uplink needs --key1, and not --autostart\n");
     return false;
   }
   if (o.frames < 0 || o.frame_us < 1000 || o.frame_us > 100000 || o.prio < 1 || o.prio > 99 ||

@@ -2,6 +2,7 @@
 //   gcmsc-board [--frames N] [--frame-us U] [--prio P] [--cpu C] [--no-rt]
 //               [--udp PORT] [--telemetry PORT] [--can IF0,IF1,IF2] [--autostart]
 //               [--uplink PORT --key1 FILE [--key2 FILE]]
+// --uplink with --can: the uplink's primitives on the arm over CAN; --autostart not with --uplink.
 #pragma once
 
 #include "drivers/devices/protocol.hpp"

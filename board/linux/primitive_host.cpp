@@ -24,6 +24,7 @@ void BoardPrimitiveHost::poll() {
   // Still stopping the previous primitive. A fault is not cleared from here: requestStart()
   // refuses, and the station gets kAborted.
   if (exec_->state() == ExecState::kStopping) return;
+  if (gate_ != nullptr && !gate_(gate_ctx_)) return;
   pending_ = false;
   if (exec_->requestStart() != ExecStatus::kOk) {
     ++refused_;

@@ -18,12 +18,18 @@ class BoardPrimitiveHost final : public uplink::PrimitiveHost {
  public:
   BoardPrimitiveHost(Gcmsc& prim, const JointVec<6>& q) : prim_(prim), q_(q) {}
   void setExecutive(Executive* e) { exec_ = e; }
+  /// A pending start waits while gate(ctx) is false (CAN mode: until the devices have settled
+  /// after boot, as --autostart waits); none: no wait.
+  void setStartGate(bool (*gate)(void*), void* ctx) {
+    gate_ = gate;
+    gate_ctx_ = ctx;
+  }
   [[nodiscard]] ValidationError start(const GcmscParams& p) override;
   void abort(GcmscResult cause) override;
   [[nodiscard]] const GcmscStatus& status() const override { return prim_.status(); }
   /// Each frame, before the remote's tick: a pending start goes to the executive once it is no
-  /// longer stopping; a start the executive refuses (e.g. in fault) ends the primitive with
-  /// kAborted.
+  /// longer stopping and the start gate is open; a start the executive refuses (e.g. in fault) ends
+  /// the primitive with kAborted.
   void poll();
   /// A started primitive waits for the executive.
   bool pending() const { return pending_; }
@@ -33,6 +39,8 @@ class BoardPrimitiveHost final : public uplink::PrimitiveHost {
   Gcmsc& prim_;
   const JointVec<6>& q_;
   Executive* exec_ = nullptr;
+  bool (*gate_)(void*) = nullptr;
+  void* gate_ctx_ = nullptr;
   bool pending_ = false;
   std::uint32_t refused_ = 0;
 };

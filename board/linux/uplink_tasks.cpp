@@ -44,9 +44,8 @@ namespace {
 // One Cartesian cycle per the primitive's period, on the perfect plant with a zero,
 // valid wrench and a still hand controller (as the kinematic plant).
 void uplinkCartesian(App* a) {
-  const double period_us = a->prim.params().system.cartesianPeriod * 1e6;
-  const long div = std::max(1L, std::lround(period_us / static_cast<double>(a->opt.frame_us)));
-  if (a->frame % static_cast<std::uint64_t>(div) != 0) return;
+  if (!cartesianDue(*a)) return;
+  const double period_s = a->prim.params().system.cartesianPeriod;
   GcmscInputs in;
   in.q = a->q;
   in.wrench_valid = true;
@@ -55,7 +54,7 @@ void uplinkCartesian(App* a) {
   const GcmscResult r = a->prim.step(in, out);
   ++a->step;
   if (r == GcmscResult::kRunning) {
-    a->servo.setTarget(out.q_cmd, period_us * 1e-6);
+    a->servo.setTarget(out.q_cmd, period_s);
     a->q = out.q_cmd;
   } else {
     a->exec->reportFault(StopCause::kPrimitiveEnded, static_cast<std::uint32_t>(r));
@@ -155,6 +154,10 @@ std::size_t uplinkTasks(App& a, TaskSpec (&t)[kMaxTasks]) {
   return perfectPlantTasks(a, frame_plan::kUplink, uplinkCartesianTask, uplinkCommandTask, t);
 }
 
+std::size_t canUplinkTasks(App& a, TaskSpec (&t)[kMaxTasks]) {
+  return canTasks(a, frame_plan::kCanUplink, uplinkCommandTask, t);
+}
+
 bool openUplink(App& a, UplinkSite& u) {
   // The remote site (about 200 kB, static). Packet numbers start above anything sent before
   // under the same keys: the wall clock in microseconds (docs/uplink.md, "Known limit").
@@ -191,8 +194,12 @@ bool openUplink(App& a, UplinkSite& u) {
   std::printf("uplink: session epoch %016llx\n", static_cast<unsigned long long>(epoch));
   gcmsc::uplink::RemoteSite& remote = *u.remote;
   u.t0_ns = a.clock.nowNs();
-  a.q = puma560::homeQ();
-  a.servo.reset(a.q);
+  if (a.can_mode) {
+    u.host.setStartGate(canSettled, &a);  // the joints are the encoders' from the first cycle
+  } else {
+    a.q = puma560::homeQ();
+    a.servo.reset(a.q);
+  }
   u.host.setExecutive(a.exec);
   remote.tick(0.0, u.host, u.port);
   std::printf("uplink: remote site on 127.0.0.1:%d\n", a.opt.uplink_port);

@@ -1,10 +1,12 @@
-// gcmsc-board --uplink PORT --key1 FILE [--key2 FILE] (without --can): the remote site of the
-// uplink (docs/uplink.md) over the Linux uplink port (drivers/uplink: UDP socket, libsodium MAC):
-// core's RemoteSite, the same code as in gcmsc-sim
-// --remote, serves the stations' authenticated commands in the command task; the primitives
-// they start run on the perfect plant with a zero, valid wrench and a still hand controller from
-// the kinematic plant's home posture (puma560::homeQ(), as host_sim/uplink/kinematic_plant.hpp),
-// each stepped once per its Cartesian period. The task timing is frame_plan::kUplink.
+// gcmsc-board --uplink PORT --key1 FILE [--key2 FILE]: the remote site of the uplink
+// (docs/uplink.md) over the Linux uplink port (drivers/uplink: UDP socket, libsodium MAC): core's
+// RemoteSite, the same code as in gcmsc-sim --remote, serves the stations' authenticated commands
+// in the command task. Without --can the primitives they start run on the perfect plant with a
+// zero, valid wrench and a still hand controller from the kinematic plant's home posture
+// (puma560::homeQ(), as host_sim/uplink/kinematic_plant.hpp), each stepped once per its
+// Cartesian period; the task timing is frame_plan::kUplink. With --can they run on the arm over
+// CAN (can_tasks.cpp: encoders, F/T sensor, amplifiers), a start waiting until the devices have
+// settled after boot; the task timing is frame_plan::kCanUplink.
 #pragma once
 
 #include <cstdint>

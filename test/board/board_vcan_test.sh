@@ -4,7 +4,7 @@
 # clock_nanosleep) against gcmsc-can-emu (host_sim's 14 device emulators in front of a
 # rigid-body plant, test/board/emu/) as a second process. The board's tasks drive the CAN
 # drivers: SYNC, encoder/amplifier/F-T/hand-controller TPDOs, supervision, CiA 402 enable,
-# torque RPDOs, the plant moves. Two runs in one boot:
+# torque RPDOs, the plant moves. Five runs in one boot:
 #   move      the card's guarded move (board/linux/move_task.hpp) -> state idle, cause
 #             primitive_ended, primitive end_conditions_met, no CAN fault, every cycle's PDOs
 #             accepted, the plant's TN moved by the commanded 20/0/10 mm (within 1 mm)
@@ -17,20 +17,18 @@
 #             prediction on the card's perfect plant, no deadline miss, and the command task
 #             (datagram + RemoteSite tick, kernel socket calls included) within its 300 us
 #             uplink budget in virtual time (1 ns = 1 instruction)
-#   restart   the card restarted mid-primitive: gcmsc-board --uplink killed (SIGKILL, as a power
-#             loss ends it) while gcmsc-uplink-station --cut's 2 s primitive runs, and booted
-#             again: the new card has a new session epoch, comes back idle with the amplifiers
-#             disabled and runs no Cartesian cycle nor primitive (its status to the station:
-#             idle, no command, q_cmd at the home posture it boots in); the
-#             station sees the restart, reports command 1 cut short and does not re-send it
-#             (exit 6)
-#   canrestart  gcmsc-board --can killed (SIGKILL) 0.5 s into its guarded move with the
-#             emulated devices running, booted again (no --autostart) for 600 frames: the new card
-#             comes back idle with the amplifiers disabled (never enabled over CAN, no Cartesian
-#             step), and the emulated plant saw no SYNC with its amplifiers enabled from the
-#             moment of the kill (SIGUSR1 mark) to the end: its joints did not move
-#   resend    the same as restart with --resend-after-restart: the station re-sends command 1 to the new
-#             card, which runs it to its end (end_time; the card is quit in its safe stop)
+#   restart   the card restarted mid-primitive, with its arm over CAN: gcmsc-board --uplink
+#             --can against the emulated devices, killed (SIGKILL, as a power loss ends it) while
+#             gcmsc-uplink-station --cut --can's primitive (the card's guarded move slowed to 1 s)
+#             moves the emulated plant, and booted again: the new card has a new session epoch;
+#             from its first SYNC no amplifier is enabled and none applies a torque (it disabled
+#             them before that SYNC); it comes back idle, never enables them, runs no Cartesian
+#             cycle nor primitive, and the emulated plant gets no SYNC under torque after the kill
+#             (SIGUSR1 mark) and does not move; the station sees the restart, reports command 1
+#             cut short and does not re-send it (exit 6)
+#   resend    the same with --resend-after-restart: the station re-sends command 1 to the new
+#             card, which runs it through the CAN devices to end_conditions_met (TN moved by the
+#             commanded 20/0/10 mm from where the cut left it, measured by the encoders)
 # qemu runs with -icount shift=0,sleep=off: guest time is virtual (1 instruction = 1 ns, idle
 # time skipped), so the 1 ms frames keep their deadlines whatever the host's load, and the run
 # takes seconds. These are virtual-time deadlines of an emulated CPU, not the card's timing.
@@ -125,46 +123,40 @@ echo "station rc=$?"
 wait $board
 echo "board rc=$?"
 cat /tmp/board.out /tmp/station.out
-cut() {  # name, station options: the card killed under a running primitive, booted again
+cut() {  # name, station options: the card over CAN killed under a running primitive, booted again
   echo "== $1"
-  /bin/gcmsc-board --uplink 24000 --key1 /key1 --udp 24001 --prio 80 --cpu 0 > /tmp/b1.out 2>&1 &
-  b1=$!
+  /bin/gcmsc-can-emu vcan0,vcan1,vcan2 60 --prio 70 > /tmp/emu.out 2>&1 &
+  emu=$!
   sleep 1
-  /bin/gcmsc-uplink-station --cut $2 /key1 24000 24001 > /tmp/st.out 2>&1 &
+  card="/bin/gcmsc-board --uplink 24000 --key1 /key1 --udp 24001 --can vcan0,vcan1,vcan2 --prio 80 --cpu 0"
+  $card > /tmp/b1.out 2>&1 &
+  b1=$!
+  i=0
+  while ! grep -q 'remote site on' /tmp/b1.out 2>/dev/null && [ $i -lt 100 ]; do sleep 0.05; i=$((i + 1)); done
+  /bin/gcmsc-uplink-station --cut --can $2 /key1 24000 24001 > /tmp/st.out 2>&1 &
   st=$!
   i=0
   while ! grep -q 'command 1 running' /tmp/st.out 2>/dev/null && [ $i -lt 100 ]; do sleep 0.05; i=$((i + 1)); done
   sleep 0.3
   kill -9 $b1; wait $b1
   echo "card killed rc=$?"
-  /bin/gcmsc-board --uplink 24000 --key1 /key1 --udp 24001 --prio 80 --cpu 0 > /tmp/b2.out 2>&1 &
+  sleep 0.1
+  kill -USR1 $emu
+  sleep 0.1
+  $card > /tmp/b2.out 2>&1 &
   b2=$!
   wait $st
   echo "station rc=$?"
   wait $b2
   echo "board rc=$?"
+  kill $emu; wait $emu
   echo "-- first card"; cat /tmp/b1.out
   echo "-- restarted card"; cat /tmp/b2.out
   echo "-- station"; cat /tmp/st.out
+  echo "-- emulator"; cat /tmp/emu.out
 }
 cut restart ""
 cut resend --resend-after-restart
-echo "== canrestart"
-/bin/gcmsc-can-emu vcan0,vcan1,vcan2 60 --prio 70 > /tmp/emu.out 2>&1 &
-emu=$!
-sleep 1
-/bin/gcmsc-board --can vcan0,vcan1,vcan2 --autostart --frames 900 --prio 80 --cpu 0 > /tmp/b1.out 2>&1 &
-b1=$!
-sleep 0.5
-kill -9 $b1; wait $b1
-echo "card killed rc=$?"
-kill -USR1 $emu
-sleep 0.1
-/bin/gcmsc-board --can vcan0,vcan1,vcan2 --frames 600 --prio 80 --cpu 0 > /tmp/b2.out 2>&1
-echo "board rc=$?"
-kill $emu; wait $emu
-echo "-- restarted card"; cat /tmp/b2.out
-echo "-- emulator"; cat /tmp/emu.out
 echo "GCMSC-GUEST-DONE"
 poweroff -f
 INIT
@@ -254,20 +246,39 @@ cmax=$(awk '{print $6}' <<<"$cmd")
 echo "uplink: $cmd"
 [ -n "$cmax" ] && [ "$cmax" -le 300000 ] && ok "uplink: command task at most $cmax ns virtual (budget 300 us)" \
   || bad "uplink: command task max ${cmax:-?} ns > 300 us"
-# ---- restart, resend
+# ---- restart, resend: the card over CAN cut under a primitive from the station
+same_q() {  # two "a,b,c,d,e,f" joint lists within 1e-5 rad (printed to 5 decimals)
+  python3 -c "
+import sys; a = [float(x) for x in '$1'.split(',')]; b = [float(x) for x in '$2'.split(',')]
+sys.exit(0 if len(a) == 6 and len(b) == 6 and max(abs(x - y) for x, y in zip(a, b)) < 1e-5 else 1)" 2>/dev/null
+}
 for run in restart resend; do
   r=$(section $run)
   b1=$(sed -n '/^-- first card/,/^-- restarted card/p' <<<"$r")
   b2=$(sed -n '/^-- restarted card/,/^-- station/p' <<<"$r")
+  em=$(sed -n '/^-- emulator/,$p' <<<"$r")
   e1=$(grep -oE 'session epoch [0-9a-f]+' <<<"$b1" | awk '{print $3}')
   e2=$(grep -oE 'session epoch [0-9a-f]+' <<<"$b2" | awk '{print $3}')
-  [ -n "$e1" ] && [ -n "$e2" ] && [ "$e1" != "$e2" ] && grep -q '^station: command 1 running' <<<"$r" \
-    && ok "$run: the card killed while command 1 ran, booted again with a new epoch ($e1 -> $e2)" \
-    || bad "$run: epochs '${e1:-?}' '${e2:-?}', $(grep '^station' <<<"$r" | head -2 | tr '\n' ';')"
+  mark=$(grep '^emu: mark' <<<"$em")
+  first=$(grep '^emu: first SYNC after the mark' <<<"$em")
+  endl=$(grep '^emu: syncs=' <<<"$em" | tail -1)
+  me=$(field "$mark" enabled_syncs)
+  [ -n "$e1" ] && [ -n "$e2" ] && [ "$e1" != "$e2" ] && grep -q '^station: command 1 running' <<<"$r" &&
+    [ "${me:-0}" -ge 50 ] \
+    && ok "$run: the card killed while command 1 moved the plant over CAN ($me SYNCs under torque), booted again with a new epoch ($e1 -> $e2)" \
+    || bad "$run: epochs '${e1:-?}' '${e2:-?}', ${mark:-no mark}, $(grep '^station' <<<"$r" | head -2 | tr '\n' ';')"
   grep -q '^station: remote restarted: command 1 was cut short' <<<"$r" \
     && ok "$run: the station reports command 1 cut short by the restart" \
     || bad "$run: no cut-short report: $(grep '^station' <<<"$r" | tr '\n' ';')"
+  # The restarted card's first frames disable every amplifier with zero torque before its first
+  # SYNC: from that SYNC on no amplifier is enabled and none applies a torque.
+  [ "$(field "$first" amplifiers_enabled)" = 0 ] && [ "$(field "$first" max_tau_nm)" = 0.000 ] \
+    && ok "$run: at the restarted card's first SYNC no amplifier enabled, no torque" \
+    || bad "$run: first SYNC after the restart: ${first:-none}"
   final=$(grep '^state=' <<<"$b2" | tail -1)
+  [ "$(field "$final" misses)" = 0 ] && [ "${final:+x}" = x ] \
+    && ok "$run: the restarted card (uplink and CAN, frame_plan::kCanUplink): no deadline miss" \
+    || bad "$run: restarted card: ${final:-no status}"
   if [ $run = restart ]; then
     if grep -q '^station rc=6' <<<"$r" && grep -q '^station: command 1 not re-sent' <<<"$r" &&
        ! grep -q 're-sent after the restart' <<<"$r"; then
@@ -276,43 +287,40 @@ for run in restart resend; do
       bad "restart: $(grep '^station' <<<"$r" | tr '\n' ';')"
     fi
     st=$(grep '^station: card after the restart' <<<"$r")
-    # (primitive= is the boot's warm-up of the command path on a throwaway remote site: step=0
-    # and "0 primitives run" say that nothing ran on the arm.)
+    # (primitive= is the boot's warm-up of the command path: step=0 and "0 primitives run" say
+    # that nothing ran on the arm.)
+    cyc=$(field "$final" can_cycles)
     if [ "$(field "$final" state)" = idle ] && [ "$(field "$final" amps)" = 0 ] &&
-       [ "$(field "$final" step)" = 0 ] &&
-       grep -q 'uplink: 0 commands .* 0 primitives run' <<<"$b2" &&
-       grep -qE 'state idle, command 0, q_cmd 0\.000000 rad from home' <<<"$st"; then
-      ok "restart: the card came back idle, amplifiers disabled, no primitive run, no motion ($st)"
+       [ "$(field "$final" step)" = 0 ] && [ "$(field "$final" can_enabled_cycles)" = 0 ] &&
+       [ "${cyc:-0}" -gt 0 ] && grep -q 'uplink: 0 commands .* 0 primitives run' <<<"$b2" &&
+       grep -qE 'state idle, command 0,' <<<"$st"; then
+      ok "restart: the card came back idle over CAN ($cyc SYNCs), amplifiers never enabled, no primitive run"
     else
       bad "restart: restarted card: $final; $(grep '^uplink: [0-9]' <<<"$b2"); ${st:-no status at the station}"
     fi
-  else
-    if grep -q '^station rc=0' <<<"$r" && grep -q 'command 1 re-sent after the restart' <<<"$r" &&
-       grep -q '^station: command 1 result end_time .*(after the restart)' <<<"$r" &&
-       grep -q 'uplink: 2 commands .* 1 primitives run, 1 results' <<<"$b2" &&
-       [ "$(field "$final" amps)" = 0 ] && [ "$(field "$final" primitive)" = end_time ]; then
-      ok "resend: with --resend-after-restart the restarted card runs command 1 to end_time"
+    mt=$(field "$mark" torque_syncs); et=$(field "$endl" torque_syncs)
+    if [ -n "$mt" ] && [ "$mt" = "$et" ] && same_q "$(field "$mark" q)" "$(field "$endl" q_final)"; then
+      ok "restart: the emulated plant got no SYNC under torque after the kill ($mt before), joints unchanged"
     else
-      bad "resend: $(grep '^station' <<<"$r" | tr '\n' ';') $(grep '^uplink: [0-9]' <<<"$b2")"
+      bad "restart: mark: ${mark:-none}; end: ${endl:-none}"
+    fi
+  else
+    end_mm=$(grep -oE 'tn_end_mm=[-0-9.,]+' <<<"$b2" | cut -d= -f2)
+    if grep -q '^station rc=0' <<<"$r" && grep -q 'command 1 re-sent after the restart' <<<"$r" &&
+       grep -q '^station: command 1 result end_conditions_met .*(after the restart)' <<<"$r" &&
+       grep -q 'uplink: 2 commands .* 1 primitives run, 1 results' <<<"$b2" &&
+       [ "$(field "$final" amps)" = 0 ] && [ "$(field "$final" primitive)" = end_conditions_met ]; then
+      ok "resend: with --resend-after-restart the restarted card runs command 1 to end_conditions_met"
+    else
+      bad "resend: $(grep '^station' <<<"$r" | tr '\n' ';') $(grep '^uplink: [0-9]' <<<"$b2"); $final"
+    fi
+    en=$(field "$final" can_enabled_cycles)
+    if [ "${en:-0}" -ge 500 ] && near "${end_mm:-x}" 1.0; then
+      ok "resend: through the CAN devices: amplifiers enabled $en cycles, TN moved $end_mm mm (encoders; commanded 20,0,10)"
+    else
+      bad "resend: enabled cycles ${en:-none}, TN ${end_mm:-none} mm; $final"
     fi
   fi
 done
-# ---- canrestart
-r=$(section canrestart)
-b2=$(sed -n '/^-- restarted card/,/^-- emulator/p' <<<"$r")
-final=$(grep '^state=' <<<"$b2" | tail -1)
-mark=$(grep '^emu: mark' <<<"$r")
-endl=$(grep '^emu: syncs=' <<<"$r" | tail -1)
-me=$(field "$mark" enabled_syncs); ee=$(field "$endl" enabled_syncs)
-mq=$(field "$mark" q); eq=$(field "$endl" q_final)
-[ "${me:-0}" -ge 50 ] && [ "${me:-0}" -le 600 ] && ok "canrestart: killed mid-move ($me SYNCs under torque before)" \
-  || bad "canrestart: not killed mid-move: ${mark:-no mark}"
-if [ "$(field "$final" state)" = idle ] && [ "$(field "$final" amps)" = 0 ] &&
-   [ "$(field "$final" can_enabled_cycles)" = 0 ] && [ "$(field "$final" step)" = 0 ] &&
-   [ "${ee:-x}" = "${me:-y}" ] && [ -n "$mq" ] && [ "$mq" = "$eq" ]; then
-  ok "canrestart: the card came back idle, amplifiers disabled; no SYNC under torque after the kill, joints unchanged"
-else
-  bad "canrestart: restarted card: $final; mark: ${mark:-none}; end: ${endl:-none}"
-fi
 echo "$pass passed, $fail failed"
 [ "$fail" = 0 ]

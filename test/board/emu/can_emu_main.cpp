@@ -21,9 +21,12 @@
 // (0x2310, continuous over-current) at the N-th SYNC the devices answered, to show that the
 // board stops the arm on a driver fault through the real kernel's CAN stack. --prio P: SCHED_FIFO
 // P (below the board's, so the emulator answers as soon as the board's task sleeps). SIGUSR1
-// prints an "emu: mark ..." line with the counters and joints at that moment (the card restart
-// run compares them with the end's: no SYNC with the amplifiers enabled after the mark, so the
-// plant never moved under torque again).
+// prints an "emu: mark ..." line with the counters and joints at that moment, and at the first
+// SYNC after it an "emu: first SYNC after the mark ..." line: how many amplifiers are enabled
+// and the largest torque they apply from that SYNC on (the card restart runs: a restarted card
+// has disabled them before its first SYNC, and the end's counters equal the mark's unless a
+// primitive ran). torque_syncs counts the SYNCs from which any amplifier is enabled or applies a
+// torque; enabled_syncs those with all six enabled (the plant moves).
 #include <sched.h>
 #include <signal.h>
 #include <time.h>
@@ -203,17 +206,21 @@ int main(int argc, char** argv) {
       seen = std::min(seen, std::min(dev.encoder(j).syncsSeen(), dev.amplifier(j).syncsSeen()));
     return std::min(seen, dev.handController().syncsSeen());
   };
-  std::uint32_t integrated = 0, enabled_syncs = 0, braked_syncs = 0, injected_at = 0;
+  std::uint32_t integrated = 0, enabled_syncs = 0, braked_syncs = 0, torque_syncs = 0;
+  std::uint32_t injected_at = 0;
+  bool after_mark = false;
   double max_tau = 0.0;
   const double t_end = wallS() + limit_s;
   while (g_stop == 0 && wallS() < t_end) {
     if (g_mark != 0) {
       g_mark = 0;
       std::printf(
-          "emu: mark syncs=%u enabled_syncs=%u braked_syncs=%u q=%.5f,%.5f,%.5f,%.5f,%.5f,%.5f\n",
-          integrated, enabled_syncs, braked_syncs, plant.q(0), plant.q(1), plant.q(2), plant.q(3),
-          plant.q(4), plant.q(5));
+          "emu: mark syncs=%u enabled_syncs=%u braked_syncs=%u torque_syncs=%u "
+          "q=%.5f,%.5f,%.5f,%.5f,%.5f,%.5f\n",
+          integrated, enabled_syncs, braked_syncs, torque_syncs, plant.q(0), plant.q(1), plant.q(2),
+          plant.q(3), plant.q(4), plant.q(5));
       std::fflush(stdout);
+      after_mark = true;
     }
     hostsim::CanPlantState ps;
     double w[6];
@@ -231,11 +238,21 @@ int main(int argc, char** argv) {
     while (integrated < seen) {  // one plant cycle per SYNC all devices answered
       const hostsim::CanActuation a = dev.actuation();
       bool all_on = true;
+      int n_on = 0;
       JointVec<6> tau;
       for (int j = 0; j < 6; ++j) {
         all_on = all_on && a.amp_enabled[j];
+        n_on += a.amp_enabled[j] ? 1 : 0;
         tau(j) = a.joint_torque_nm[j];
         max_tau = std::max(max_tau, std::fabs(tau(j)));
+      }
+      const double sync_tau = tau.cwiseAbs().maxCoeff();
+      if (n_on > 0 || sync_tau != 0.0) ++torque_syncs;
+      if (after_mark) {
+        after_mark = false;
+        std::printf("emu: first SYNC after the mark: amplifiers_enabled=%d max_tau_nm=%.3f\n", n_on,
+                    sync_tau);
+        std::fflush(stdout);
       }
       if (all_on) {
         plant.step(tau, 1e-6 * p::kCyclePeriodUs);
@@ -266,10 +283,10 @@ int main(int argc, char** argv) {
   const Transform tn = forwardKinematics(plant.arm, plant.q);
   const Vec3 d = tn0.inverse() * tn.translation();  // TN displacement in the start TN frame
   std::printf(
-      "emu: syncs=%u enabled_syncs=%u braked_syncs=%u max_tau_nm=%.3f "
+      "emu: syncs=%u enabled_syncs=%u braked_syncs=%u torque_syncs=%u max_tau_nm=%.3f "
       "tn_move_mm=%.3f,%.3f,%.3f tn_rot_deg=%.3f q_final=%.5f,%.5f,%.5f,%.5f,%.5f,%.5f\n",
-      integrated, enabled_syncs, braked_syncs, max_tau, 1000.0 * d.x(), 1000.0 * d.y(),
-      1000.0 * d.z(),
+      integrated, enabled_syncs, braked_syncs, torque_syncs, max_tau, 1000.0 * d.x(),
+      1000.0 * d.y(), 1000.0 * d.z(),
       180.0 / 3.14159265358979323846 *
           std::atan2(tn0.linear().col(0).cross(tn.linear().col(0)).dot(tn0.linear().col(2)),
                      tn0.linear().col(0).dot(tn.linear().col(0))),

@@ -5,7 +5,7 @@
 // frames whatever the host's load; gcmsc-umi is a host program and cannot run there).
 //
 //   gcmsc-uplink-station KEYFILE PORT [BOARD_UDP_PORT]
-//   gcmsc-uplink-station --cut [--resend-after-restart] KEYFILE PORT BOARD_UDP_PORT
+//   gcmsc-uplink-station --cut [--can] [--resend-after-restart] KEYFILE PORT BOARD_UDP_PORT
 //
 // Takes control authority, sends a start and a queued command (the firmware's all-sources set
 // without teleoperation, shortened; then the same with the trajectory's destination moved), waits
@@ -24,13 +24,18 @@
 // card (state, running command, commanded joints' distance from the kinematic plant's home
 // posture), sends "quit" and ends with 6. With --resend-after-restart it asks for authority again
 // and re-sends command 1, waits for its result and ends with 0. 1: no restart or no result
-// within 60 s.
+// within 60 s. --can: for a card whose arm is over CAN (gcmsc-board --uplink --can, the device
+// emulators' plant), command 1 is the card's guarded move (board/linux/move_task.hpp: zero-force
+// control with the payload compensated, the move relative to where TN is) slowed to 1 s of
+// motion, so the card can be cut under it; it ends end_conditions_met about 1.2 s after its
+// start.
 #include <time.h>
 
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 
+#include "board/linux/move_task.hpp"
 #include "executive/scenario.hpp"
 #include "core/arm/puma560.hpp"
 #include "core/gcmsc/gcmsc.hpp"
@@ -98,13 +103,22 @@ PrimitiveCommand longCommand() {
   return c;
 }
 
+PrimitiveCommand canMoveCommand() {
+  PrimitiveCommand c = command(0);
+  c.params = board::move_task::params();
+  c.params.trajectory.timeVelVal = 1.0;
+  c.params.monitor.endTime = 3.0;
+  return c;
+}
+
 void sendQuit(UdpSocket& sock, int port) {
   const std::uint8_t quit[] = {'q', 'u', 'i', 't'};
   (void)sock.sendTo(loopbackAddress(static_cast<std::uint16_t>(port)), quit, sizeof quit);
 }
 
 /// --cut: a long primitive, the card restarted under it, what the station does then.
-int cutShort(Station& st, UdpSocket& sock, UdpStationPort& port, int board_port, bool resend) {
+int cutShort(Station& st, UdpSocket& sock, UdpStationPort& port, int board_port, bool resend,
+             const PrimitiveCommand& cmd) {
   const double t0 = nowS();
   double t = 0.0;
   (void)st.sendSimple(MsgType::kAuthorityRequest, SimpleCommand{100, 0}, t, port);
@@ -139,7 +153,7 @@ int cutShort(Station& st, UdpSocket& sock, UdpStationPort& port, int board_port,
         ResultReport res;
         if (m.header.type == MsgType::kCommandReply && decode(m, r) &&
             r.code == ReplyCode::kAuthorityGranted && (!started || (cut && !resent))) {
-          (void)st.sendPrimitive(MsgType::kStart, longCommand(), t, port);
+          (void)st.sendPrimitive(MsgType::kStart, cmd, t, port);
           if (cut) {
             resent = true;
             std::printf("station: command 1 re-sent after the restart\n");
@@ -182,10 +196,12 @@ int cutShort(Station& st, UdpSocket& sock, UdpStationPort& port, int board_port,
 
 int main(int argc, char** argv) {
   setvbuf(stdout, nullptr, _IOLBF, 0);  // the test reads the lines as they come
-  bool cut = false, resend = false;
+  bool cut = false, resend = false, can = false;
   while (argc > 1 && std::strncmp(argv[1], "--", 2) == 0) {
     if (std::strcmp(argv[1], "--cut") == 0) {
       cut = true;
+    } else if (std::strcmp(argv[1], "--can") == 0) {
+      can = true;
     } else if (std::strcmp(argv[1], "--resend-after-restart") == 0) {
       resend = true;
     } else {
@@ -198,7 +214,7 @@ int main(int argc, char** argv) {
   if (argc < 3 || (cut && argc < 4)) {
     std::fprintf(stderr,
                  "usage: gcmsc-uplink-station KEYFILE PORT [BOARD_UDP_PORT]\n"
-                 "       gcmsc-uplink-station --cut [--resend-after-restart] KEYFILE PORT "
+                 "       gcmsc-uplink-station --cut [--can] [--resend-after-restart] KEYFILE PORT "
                  "BOARD_UDP_PORT\n");
     return 2;
   }
@@ -220,10 +236,17 @@ int main(int argc, char** argv) {
   UdpStationPort port(sock, remote);
   timespec rt{};
   clock_gettime(CLOCK_REALTIME, &rt);
-  static Station st(kStation1, mac, LinkConfig{},
+  // --cut: a heartbeat every 0.25 s (1 s by default) without other traffic, so the station
+  // hears a restarted card's new epoch sooner (a shorter test; the handling is the same).
+  LinkConfig lc;
+  if (cut) lc.heartbeat_period = 0.25;
+  static Station st(kStation1, mac, lc,
                     static_cast<std::uint64_t>(rt.tv_sec) * 1000000u +
                         static_cast<std::uint64_t>(rt.tv_nsec / 1000));
-  if (cut) return cutShort(st, sock, port, std::atoi(argv[3]), resend);
+  if (cut) {
+    return cutShort(st, sock, port, std::atoi(argv[3]), resend,
+                    can ? canMoveCommand() : longCommand());
+  }
   Outcome predicted[kCommands], got[kCommands];
   predict(predicted);
   const double t0 = nowS();
