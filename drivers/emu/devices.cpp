@@ -134,6 +134,7 @@ void AmplifierEmu::onCommand(const can::AmplifierCommand& c) noexcept {
   latest_ = c;
   have_command_ = true;
   syncs_without_command_ = 0;
+  ++commands_;
   if (state_ == State::kFault) {
     if (reset_edge) {
       state_ = State::kSwitchOnDisabled;
@@ -158,6 +159,23 @@ void AmplifierEmu::onCommand(const can::AmplifierCommand& c) noexcept {
   }
   if (state_ == State::kOperationEnabled && c.mode != p::kModeCyclicSyncTorque)
     enterFault(0x6320);  // parameter error
+}
+
+bool AmplifierEmu::watchdog(std::int64_t now_ns) noexcept {
+  if (!wd_started_ || commands_ != wd_seen_) {
+    wd_started_ = true;
+    wd_seen_ = commands_;
+    wd_last_ns_ = now_ns;
+    return false;
+  }
+  if (wd_timeout_ns_ <= 0 || state_ != State::kOperationEnabled ||
+      now_ns - wd_last_ns_ <= wd_timeout_ns_) {
+    return false;
+  }
+  state_ = State::kSwitchOnDisabled;
+  applied_nm_ = 0;
+  ++wd_trips_;
+  return true;
 }
 
 void AmplifierEmu::step(std::int64_t now_ns, const CanPlantState&) noexcept {

@@ -101,6 +101,22 @@ class AmplifierEmu : public NodeEmu {
   void injectFault(std::uint16_t error_code) noexcept;
   [[nodiscard]] State state() const noexcept { return state_; }
   [[nodiscard]] double appliedTorque() const noexcept { return applied_nm_; }
+
+  /// The command watchdog in time, as a real amplifier's: the RPDO timeout above counts SYNCs,
+  /// so an amplifier whose master died (no SYNC, no RPDO) would hold its last torque for ever.
+  /// timeout_ns > 0 arms it, 0 (the default) disarms it. Nothing calls watchdog() unless its
+  /// user does (gcmsc-can-emu does; host_sim's rig and the firmware self-test do not).
+  void setCommandWatchdog(std::int64_t timeout_ns) noexcept { wd_timeout_ns_ = timeout_ns; }
+  /// Checks the watchdog at now_ns of the caller's own clock (not the SYNC schedule), as often
+  /// as the caller likes; an RPDO received by step() since the previous call restarts it. In
+  /// Operation enabled with no RPDO for longer than the timeout the amplifier disables itself
+  /// (CiA 402 abort-connection reaction "disable voltage"): Switch on disabled, zero torque, no
+  /// latched fault, so a master starts its enable sequence from there. True at the call that
+  /// disables.
+  bool watchdog(std::int64_t now_ns) noexcept;
+  /// The caller's time of the last RPDO the watchdog saw [ns], and how often it disabled.
+  [[nodiscard]] std::int64_t lastCommandNs() const noexcept { return wd_last_ns_; }
+  [[nodiscard]] std::uint32_t watchdogTrips() const noexcept { return wd_trips_; }
   [[nodiscard]] std::uint16_t statusword() const noexcept;
 
  private:
@@ -116,6 +132,12 @@ class AmplifierEmu : public NodeEmu {
   std::int8_t mode_ = 0;
   std::uint16_t pending_emcy_ = 0;
   bool emcy_pending_ = false;
+  std::uint32_t commands_ = 0;  // RPDOs received
+  std::uint32_t wd_seen_ = 0;   // commands_ at the watchdog's previous call
+  std::int64_t wd_timeout_ns_ = 0;
+  std::int64_t wd_last_ns_ = 0;
+  bool wd_started_ = false;
+  std::uint32_t wd_trips_ = 0;
 };
 
 class ForceSensorEmu : public NodeEmu {

@@ -4,7 +4,7 @@
 # clock_nanosleep) against gcmsc-can-emu (host_sim's 14 device emulators in front of a
 # rigid-body plant, test/board/emu/) as a second process. The board's tasks drive the CAN
 # drivers: SYNC, encoder/amplifier/F-T/hand-controller TPDOs, supervision, CiA 402 enable,
-# torque RPDOs, the plant moves. Five runs in one boot:
+# torque RPDOs, the plant moves. Six runs in one boot:
 #   move      the card's guarded move (board/linux/move_task.hpp) -> state idle, cause
 #             primitive_ended, primitive end_conditions_met, no CAN fault, every cycle's PDOs
 #             accepted, the plant's TN moved by the commanded 20/0/10 mm (within 1 mm)
@@ -26,6 +26,10 @@
 #             cycle nor primitive, and the emulated plant gets no SYNC under torque after the kill
 #             (SIGUSR1 mark) and does not move; the station sees the restart, reports command 1
 #             cut short and does not re-send it (exit 6)
+#   watchdog  gcmsc-can-emu's amplifiers with their command watchdog in time (20 ms; off in
+#             restart and resend): gcmsc-board --can killed 0.5 s into its guarded move, no card
+#             restarted: all six amplifiers disable themselves 20..25 ms after their last RPDO;
+#             no watchdog fires in the runs where the card lives
 #   resend    the same with --resend-after-restart: the station re-sends command 1 to the new
 #             card, which runs it through the CAN devices to end_conditions_met (TN moved by the
 #             commanded 20/0/10 mm from where the cut left it, measured by the encoders)
@@ -125,7 +129,8 @@ echo "board rc=$?"
 cat /tmp/board.out /tmp/station.out
 cut() {  # name, station options: the card over CAN killed under a running primitive, booted again
   echo "== $1"
-  /bin/gcmsc-can-emu vcan0,vcan1,vcan2 60 --prio 70 > /tmp/emu.out 2>&1 &
+  # The amplifiers' own watchdog off: what keeps them off is the restarted card's doing.
+  /bin/gcmsc-can-emu vcan0,vcan1,vcan2 60 --prio 70 --amp-watchdog-ms 0 > /tmp/emu.out 2>&1 &
   emu=$!
   sleep 1
   card="/bin/gcmsc-board --uplink 24000 --key1 /key1 --udp 24001 --can vcan0,vcan1,vcan2 --prio 80 --cpu 0"
@@ -157,6 +162,18 @@ cut() {  # name, station options: the card over CAN killed under a running primi
 }
 cut restart ""
 cut resend --resend-after-restart
+echo "== watchdog"
+/bin/gcmsc-can-emu vcan0,vcan1,vcan2 60 --prio 70 > /tmp/emu.out 2>&1 &
+emu=$!
+sleep 1
+/bin/gcmsc-board --can vcan0,vcan1,vcan2 --autostart --frames 900 --prio 80 --cpu 0 > /tmp/b1.out 2>&1 &
+b1=$!
+sleep 0.5
+kill -9 $b1; wait $b1
+echo "card killed rc=$?"
+sleep 0.2
+kill $emu; wait $emu
+cat /tmp/emu.out
 echo "GCMSC-GUEST-DONE"
 poweroff -f
 INIT
@@ -288,11 +305,11 @@ for run in restart resend; do
     fi
     st=$(grep '^station: card after the restart' <<<"$r")
     # (primitive= is the boot's warm-up of the command path: step=0 and "0 primitives run" say
-    # that nothing ran on the arm.)
+    # that nothing ran on the arm; the one command is the station's status request.)
     cyc=$(field "$final" can_cycles)
     if [ "$(field "$final" state)" = idle ] && [ "$(field "$final" amps)" = 0 ] &&
        [ "$(field "$final" step)" = 0 ] && [ "$(field "$final" can_enabled_cycles)" = 0 ] &&
-       [ "${cyc:-0}" -gt 0 ] && grep -q 'uplink: 0 commands .* 0 primitives run' <<<"$b2" &&
+       [ "${cyc:-0}" -gt 0 ] && grep -q 'uplink: 1 commands .* 0 primitives run' <<<"$b2" &&
        grep -qE 'state idle, command 0,' <<<"$st"; then
       ok "restart: the card came back idle over CAN ($cyc SYNCs), amplifiers never enabled, no primitive run"
     else
@@ -322,5 +339,17 @@ for run in restart resend; do
     fi
   fi
 done
+# ---- watchdog
+w=$(section watchdog)
+wl=$(grep '^emu: amplifier watchdog' <<<"$w")
+wa=$(field "$wl" after_ms); we=$(field "$wl" enabled_syncs)
+if [ "$(grep -c '^emu: amplifier watchdog' <<<"$w")" = 1 ] && [ "$(field "$wl" disabled)" = 6 ] &&
+   [ "${we:-0}" -ge 50 ] && python3 -c "import sys; sys.exit(0 if 20 <= ${wa:-0} <= 25 else 1)"; then
+  ok "watchdog: the dead card's six amplifiers disabled themselves $wa ms after its last command ($we SYNCs under torque before)"
+else
+  bad "watchdog: ${wl:-no watchdog line}"
+fi
+n=$(sed -n '/^== move$/,/^== watchdog$/p' <<<"$out" | grep -c '^emu: amplifier watchdog')
+[ "$n" = 0 ] && ok "watchdog: none fired while a card was alive (move, ampfault)" || bad "watchdog: $n fired with a live card"
 echo "$pass passed, $fail failed"
 [ "$fail" = 0 ]

@@ -15,7 +15,7 @@
 // modelled, < 0.1 N for this move). The hand controller reports its home angles, dead-man held.
 // Device time (heartbeats) is protocol time, SYNCs x 1 ms, as on the board.
 //
-//   gcmsc-can-emu IF0,IF1,IF2 [SECONDS] [--prio P] [--amp-fault-at N]
+//   gcmsc-can-emu IF0,IF1,IF2 [SECONDS] [--prio P] [--amp-fault-at N] [--amp-watchdog-ms MS]
 // runs until SIGTERM/SIGINT or SECONDS (default 600) and prints "emu: ..." counters and the TN
 // displacement at the end. --amp-fault-at N: amplifier 2 enters its fault state with an EMCY
 // (0x2310, continuous over-current) at the N-th SYNC the devices answered, to show that the
@@ -26,7 +26,12 @@
 // and the largest torque they apply from that SYNC on (the card restart runs: a restarted card
 // has disabled them before its first SYNC, and the end's counters equal the mark's unless a
 // primitive ran). torque_syncs counts the SYNCs from which any amplifier is enabled or applies a
-// torque; enabled_syncs those with all six enabled (the plant moves).
+// torque; enabled_syncs those with all six enabled (the plant moves). --amp-watchdog-ms MS (20
+// unless given; 0: off): each amplifier's command watchdog in time (drivers/emu
+// AmplifierEmu::watchdog, on CLOCK_MONOTONIC, checked every loop, at least every 2 ms): an
+// enabled amplifier that gets no RPDO for MS disables itself, and an "emu: amplifier watchdog"
+// line says how many, how long after their last command and at which SYNC. 20 ms is a chosen
+// value (20 protocol cycles), not a device's datasheet figure.
 #include <sched.h>
 #include <signal.h>
 #include <time.h>
@@ -152,9 +157,16 @@ int main(int argc, char** argv) {
   }
   double limit_s = 600.0;
   long fault_at = -1;
+  long watchdog_ms = 20;
   for (int i = 2; i < argc; ++i) {
     if (std::strcmp(argv[i], "--amp-fault-at") == 0 && i + 1 < argc) {
       fault_at = std::strtol(argv[++i], nullptr, 10);
+    } else if (std::strcmp(argv[i], "--amp-watchdog-ms") == 0 && i + 1 < argc) {
+      watchdog_ms = std::strtol(argv[++i], nullptr, 10);
+      if (watchdog_ms < 0) {
+        std::fprintf(stderr, "gcmsc-can-emu: --amp-watchdog-ms must be >= 0\n");
+        return 2;
+      }
     } else if (std::strcmp(argv[i], "--prio") == 0 && i + 1 < argc) {
       sched_param sp{};
       sp.sched_priority = static_cast<int>(std::strtol(argv[++i], nullptr, 10));
@@ -195,6 +207,7 @@ int main(int argc, char** argv) {
     if (!openPort(g_wake[b], ifs[b], sync_ids, 1, false)) return 1;
     wake[b] = &g_wake[b];
   }
+  for (int j = 0; j < 6; ++j) dev.amplifier(j).setCommandWatchdog(watchdog_ms * 1000000);
   const JointVec<6> hc_home = handControllerHome();
   const Transform tn0 = forwardKinematics(plant.arm, plant.q);
   std::printf("emu: ready on %s,%s,%s\n", ifs[0], ifs[1], ifs[2]);
@@ -233,6 +246,21 @@ int main(int argc, char** argv) {
     }
     ps.hc_dead_man = true;
     dev.step(static_cast<std::int64_t>(integrated) * p::kCyclePeriodUs * 1000, ps);
+    const auto wall_ns = static_cast<std::int64_t>(wallS() * 1e9);
+    int tripped = 0;
+    std::int64_t last_cmd_ns = 0;
+    for (int j = 0; j < 6; ++j) {
+      if (dev.amplifier(j).watchdog(wall_ns)) {
+        ++tripped;
+        last_cmd_ns = std::max(last_cmd_ns, dev.amplifier(j).lastCommandNs());
+      }
+    }
+    if (tripped > 0) {
+      std::printf(
+          "emu: amplifier watchdog: disabled=%d after_ms=%.1f at_sync=%u enabled_syncs=%u\n",
+          tripped, 1e-6 * static_cast<double>(wall_ns - last_cmd_ns), integrated, enabled_syncs);
+      std::fflush(stdout);
+    }
     const std::uint32_t seen = minSeen();
     bool advanced = false;
     while (integrated < seen) {  // one plant cycle per SYNC all devices answered

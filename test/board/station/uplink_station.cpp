@@ -20,10 +20,10 @@
 // the first status report that shows it running (the test then kills the card and boots it
 // again). When the link sees the remote's new session epoch (Link::restarts) before the
 // command's result, it prints "station: remote restarted: command 1 was cut short" and, as
-// gcmsc-umi send does, sends nothing again: it prints the first status report of the restarted
-// card (state, running command, commanded joints' distance from the kinematic plant's home
-// posture), sends "quit" and ends with 6. With --resend-after-restart it asks for authority again
-// and re-sends command 1, waits for its result and ends with 0. 1: no restart or no result
+// gcmsc-umi send does, sends nothing again: it asks for and prints the first status report of the
+// restarted card (state, running command, commanded joints' distance from the kinematic plant's
+// home posture), sends "quit" and ends with 6. With --resend-after-restart it asks for authority
+// again and re-sends command 1, waits for its result and ends with 0. 1: no restart or no result
 // within 60 s. --can: for a card whose arm is over CAN (gcmsc-board --uplink --can, the device
 // emulators' plant), command 1 is the card's guarded move (board/linux/move_task.hpp: zero-force
 // control with the payload compensated, the move relative to where TN is) slowed to 1 s of
@@ -181,6 +181,8 @@ int cutShort(Station& st, UdpSocket& sock, UdpStationPort& port, int board_port,
           (void)st.sendSimple(MsgType::kAuthorityRequest, SimpleCommand{101, 0}, t, port);
         } else {
           std::printf("station: command 1 not re-sent (--resend-after-restart not given)\n");
+          // Asks for the restarted card's status at once (monitoring needs no authority).
+          (void)st.sendSimple(MsgType::kStatusRequest, SimpleCommand{102, 0}, t, port);
         }
       }
     }
