@@ -35,26 +35,30 @@ struct Rig {
     amp.step(now_ns, gcmsc::hostsim::CanPlantState{});  // the RPDO, then the SYNC
     (void)amp.watchdog(now_ns);
   }
-  // Enabled and applying torque_nm at 1 ms cycles from t = 0; returns the time of the last one.
-  std::int64_t enable(double torque_nm) {
-    std::int64_t t = 0;
+  // The CiA 402 enable sequence, then `cycles` cycles commanding torque_nm, 1 ms apart from t0;
+  // returns the time of the last one.
+  std::int64_t enable(double torque_nm, std::int64_t t0 = 0, int cycles = 10) {
+    std::int64_t t = t0;
     for (const std::uint16_t cw : {p::kCwShutdown, p::kCwSwitchOn, p::kCwEnableOperation}) {
       cycle(cw, 0.0, t);
       t += kMs;
     }
-    for (int i = 0; i < 10; ++i, t += kMs) cycle(p::kCwEnableOperation, torque_nm, t);
+    for (int i = 0; i < cycles; ++i, t += kMs) cycle(p::kCwEnableOperation, torque_nm, t);
     return t - kMs;
   }
 };
 
+void expectApplying(const AmplifierEmu& amp, AmplifierEmu::State st, double torque_nm) {
+  EXPECT_EQ(amp.state(), st);
+  EXPECT_DOUBLE_EQ(amp.appliedTorque(), torque_nm);
+}
+
 TEST(AmplifierWatchdog, DisarmedADeadMastersAmplifierHoldsItsTorque) {
   Rig r;
   const std::int64_t t = r.enable(12.0);
-  ASSERT_EQ(r.amp.state(), AmplifierEmu::State::kOperationEnabled);
-  ASSERT_DOUBLE_EQ(r.amp.appliedTorque(), 12.0);
+  expectApplying(r.amp, AmplifierEmu::State::kOperationEnabled, 12.0);
   EXPECT_FALSE(r.amp.watchdog(t + 10000 * kMs));  // no SYNC, no RPDO: nothing times out
-  EXPECT_EQ(r.amp.state(), AmplifierEmu::State::kOperationEnabled);
-  EXPECT_DOUBLE_EQ(r.amp.appliedTorque(), 12.0);
+  expectApplying(r.amp, AmplifierEmu::State::kOperationEnabled, 12.0);
 }
 
 TEST(AmplifierWatchdog, ArmedItDisablesAfterTheTimeoutWithoutACommand) {
@@ -67,24 +71,16 @@ TEST(AmplifierWatchdog, ArmedItDisablesAfterTheTimeoutWithoutACommand) {
   EXPECT_EQ(r.amp.lastCommandNs(), t);
   // The master dies: no SYNC, no RPDO. Within the timeout nothing changes ...
   EXPECT_FALSE(r.amp.watchdog(t + 20 * kMs));
-  EXPECT_EQ(r.amp.state(), AmplifierEmu::State::kOperationEnabled);
-  EXPECT_DOUBLE_EQ(r.amp.appliedTorque(), 12.0);
+  expectApplying(r.amp, AmplifierEmu::State::kOperationEnabled, 12.0);
   // ... past it the amplifier disables itself, once.
   EXPECT_TRUE(r.amp.watchdog(t + 20 * kMs + 1));
-  EXPECT_EQ(r.amp.state(), AmplifierEmu::State::kSwitchOnDisabled);
-  EXPECT_DOUBLE_EQ(r.amp.appliedTorque(), 0.0);
+  expectApplying(r.amp, AmplifierEmu::State::kSwitchOnDisabled, 0.0);
   EXPECT_EQ(r.amp.statusword(), 0x0040);  // Switch on disabled, no fault bit
   EXPECT_FALSE(r.amp.watchdog(t + 40 * kMs));
   EXPECT_EQ(r.amp.watchdogTrips(), 1u);
   // A master that comes back enables it again from there with the CiA 402 sequence.
-  std::int64_t t2 = t + 100 * kMs;
-  for (const std::uint16_t cw : {p::kCwShutdown, p::kCwSwitchOn, p::kCwEnableOperation}) {
-    r.cycle(cw, 0.0, t2);
-    t2 += kMs;
-  }
-  r.cycle(p::kCwEnableOperation, 5.0, t2);
-  EXPECT_EQ(r.amp.state(), AmplifierEmu::State::kOperationEnabled);
-  EXPECT_DOUBLE_EQ(r.amp.appliedTorque(), 5.0);
+  (void)r.enable(5.0, t + 100 * kMs, 1);
+  expectApplying(r.amp, AmplifierEmu::State::kOperationEnabled, 5.0);
 }
 
 TEST(AmplifierWatchdog, OnlyAnEnabledAmplifierTimesOut) {
