@@ -15,15 +15,23 @@
 // modelled, < 0.1 N for this move). The hand controller reports its home angles, dead-man held.
 // Device time (heartbeats) is protocol time, SYNCs x 1 ms, as on the board.
 //
-//   gcmsc-can-emu IF0,IF1,IF2 [SECONDS] [--prio P] [--amp-fault-at N]
+//   gcmsc-can-emu IF0,IF1,IF2 [SECONDS] [--prio P] [--amp-fault-at N] [--amp-watchdog-ms MS]
 // runs until SIGTERM/SIGINT or SECONDS (default 600) and prints "emu: ..." counters and the TN
 // displacement at the end. --amp-fault-at N: amplifier 2 enters its fault state with an EMCY
 // (0x2310, continuous over-current) at the N-th SYNC the devices answered, to show that the
 // board stops the arm on a driver fault through the real kernel's CAN stack. --prio P: SCHED_FIFO
 // P (below the board's, so the emulator answers as soon as the board's task sleeps). SIGUSR1
-// prints an "emu: mark ..." line with the counters and joints at that moment (the card restart
-// run compares them with the end's: no SYNC with the amplifiers enabled after the mark, so the
-// plant never moved under torque again).
+// prints an "emu: mark ..." line with the counters and joints at that moment, and at the first
+// SYNC after it an "emu: first SYNC after the mark ..." line: how many amplifiers are enabled
+// and the largest torque they apply from that SYNC on (the card restart runs: a restarted card
+// has disabled them before its first SYNC, and the end's counters equal the mark's unless a
+// primitive ran). torque_syncs counts the SYNCs from which any amplifier is enabled or applies a
+// torque; enabled_syncs those with all six enabled (the plant moves). --amp-watchdog-ms MS (20
+// unless given; 0: off): each amplifier's command watchdog in time (drivers/emu
+// AmplifierEmu::watchdog, on CLOCK_MONOTONIC, checked every loop, at least every 2 ms): an
+// enabled amplifier that gets no RPDO for MS disables itself, and an "emu: amplifier watchdog"
+// line says how many, how long after their last command and at which SYNC. 20 ms is a chosen
+// value (20 protocol cycles), not a device's datasheet figure.
 #include <sched.h>
 #include <signal.h>
 #include <time.h>
@@ -149,9 +157,16 @@ int main(int argc, char** argv) {
   }
   double limit_s = 600.0;
   long fault_at = -1;
+  long watchdog_ms = 20;
   for (int i = 2; i < argc; ++i) {
     if (std::strcmp(argv[i], "--amp-fault-at") == 0 && i + 1 < argc) {
       fault_at = std::strtol(argv[++i], nullptr, 10);
+    } else if (std::strcmp(argv[i], "--amp-watchdog-ms") == 0 && i + 1 < argc) {
+      watchdog_ms = std::strtol(argv[++i], nullptr, 10);
+      if (watchdog_ms < 0) {
+        std::fprintf(stderr, "gcmsc-can-emu: --amp-watchdog-ms must be >= 0\n");
+        return 2;
+      }
     } else if (std::strcmp(argv[i], "--prio") == 0 && i + 1 < argc) {
       sched_param sp{};
       sp.sched_priority = static_cast<int>(std::strtol(argv[++i], nullptr, 10));
@@ -192,6 +207,7 @@ int main(int argc, char** argv) {
     if (!openPort(g_wake[b], ifs[b], sync_ids, 1, false)) return 1;
     wake[b] = &g_wake[b];
   }
+  for (int j = 0; j < 6; ++j) dev.amplifier(j).setCommandWatchdog(watchdog_ms * 1000000);
   const JointVec<6> hc_home = handControllerHome();
   const Transform tn0 = forwardKinematics(plant.arm, plant.q);
   std::printf("emu: ready on %s,%s,%s\n", ifs[0], ifs[1], ifs[2]);
@@ -203,17 +219,21 @@ int main(int argc, char** argv) {
       seen = std::min(seen, std::min(dev.encoder(j).syncsSeen(), dev.amplifier(j).syncsSeen()));
     return std::min(seen, dev.handController().syncsSeen());
   };
-  std::uint32_t integrated = 0, enabled_syncs = 0, braked_syncs = 0, injected_at = 0;
+  std::uint32_t integrated = 0, enabled_syncs = 0, braked_syncs = 0, torque_syncs = 0;
+  std::uint32_t injected_at = 0;
+  bool after_mark = false;
   double max_tau = 0.0;
   const double t_end = wallS() + limit_s;
   while (g_stop == 0 && wallS() < t_end) {
     if (g_mark != 0) {
       g_mark = 0;
       std::printf(
-          "emu: mark syncs=%u enabled_syncs=%u braked_syncs=%u q=%.5f,%.5f,%.5f,%.5f,%.5f,%.5f\n",
-          integrated, enabled_syncs, braked_syncs, plant.q(0), plant.q(1), plant.q(2), plant.q(3),
-          plant.q(4), plant.q(5));
+          "emu: mark syncs=%u enabled_syncs=%u braked_syncs=%u torque_syncs=%u "
+          "q=%.5f,%.5f,%.5f,%.5f,%.5f,%.5f\n",
+          integrated, enabled_syncs, braked_syncs, torque_syncs, plant.q(0), plant.q(1), plant.q(2),
+          plant.q(3), plant.q(4), plant.q(5));
       std::fflush(stdout);
+      after_mark = true;
     }
     hostsim::CanPlantState ps;
     double w[6];
@@ -226,16 +246,41 @@ int main(int argc, char** argv) {
     }
     ps.hc_dead_man = true;
     dev.step(static_cast<std::int64_t>(integrated) * p::kCyclePeriodUs * 1000, ps);
+    const auto wall_ns = static_cast<std::int64_t>(wallS() * 1e9);
+    int tripped = 0;
+    std::int64_t last_cmd_ns = 0;
+    for (int j = 0; j < 6; ++j) {
+      if (dev.amplifier(j).watchdog(wall_ns)) {
+        ++tripped;
+        last_cmd_ns = std::max(last_cmd_ns, dev.amplifier(j).lastCommandNs());
+      }
+    }
+    if (tripped > 0) {
+      std::printf(
+          "emu: amplifier watchdog: disabled=%d after_ms=%.1f at_sync=%u enabled_syncs=%u\n",
+          tripped, 1e-6 * static_cast<double>(wall_ns - last_cmd_ns), integrated, enabled_syncs);
+      std::fflush(stdout);
+    }
     const std::uint32_t seen = minSeen();
     bool advanced = false;
     while (integrated < seen) {  // one plant cycle per SYNC all devices answered
       const hostsim::CanActuation a = dev.actuation();
       bool all_on = true;
+      int n_on = 0;
       JointVec<6> tau;
       for (int j = 0; j < 6; ++j) {
         all_on = all_on && a.amp_enabled[j];
+        n_on += a.amp_enabled[j] ? 1 : 0;
         tau(j) = a.joint_torque_nm[j];
         max_tau = std::max(max_tau, std::fabs(tau(j)));
+      }
+      const double sync_tau = tau.cwiseAbs().maxCoeff();
+      if (n_on > 0 || sync_tau != 0.0) ++torque_syncs;
+      if (after_mark) {
+        after_mark = false;
+        std::printf("emu: first SYNC after the mark: amplifiers_enabled=%d max_tau_nm=%.3f\n", n_on,
+                    sync_tau);
+        std::fflush(stdout);
       }
       if (all_on) {
         plant.step(tau, 1e-6 * p::kCyclePeriodUs);
@@ -266,10 +311,10 @@ int main(int argc, char** argv) {
   const Transform tn = forwardKinematics(plant.arm, plant.q);
   const Vec3 d = tn0.inverse() * tn.translation();  // TN displacement in the start TN frame
   std::printf(
-      "emu: syncs=%u enabled_syncs=%u braked_syncs=%u max_tau_nm=%.3f "
+      "emu: syncs=%u enabled_syncs=%u braked_syncs=%u torque_syncs=%u max_tau_nm=%.3f "
       "tn_move_mm=%.3f,%.3f,%.3f tn_rot_deg=%.3f q_final=%.5f,%.5f,%.5f,%.5f,%.5f,%.5f\n",
-      integrated, enabled_syncs, braked_syncs, max_tau, 1000.0 * d.x(), 1000.0 * d.y(),
-      1000.0 * d.z(),
+      integrated, enabled_syncs, braked_syncs, torque_syncs, max_tau, 1000.0 * d.x(),
+      1000.0 * d.y(), 1000.0 * d.z(),
       180.0 / 3.14159265358979323846 *
           std::atan2(tn0.linear().col(0).cross(tn.linear().col(0)).dot(tn0.linear().col(2)),
                      tn0.linear().col(0).dot(tn.linear().col(0))),
