@@ -20,6 +20,7 @@ $(foreach s,$(filter-out $(if $(filter 1,$(SAN)),noheap),$(CORE_TEST_SUBDIRS)),$
 # inverse dynamics and M(q), so a miscompiled dynamics would fail on the card too.
 A64_CORE_SUITES := geometry arm ik oracle gcmsc
 HOST_ONLY_TESTS := test/core/oracle/gcmsc_kin_test.cpp test/core/oracle/kdl_oracle_test.cpp \
+  test/core/oracle/iiwa14_urdf_test.cpp \
   test/core/gcmsc/no_alloc_test.cpp
 $(foreach s,$(A64_CORE_SUITES),$(eval $(call a64_test,$(A64)/test/core_$(s)_tests,$(filter-out $(HOST_ONLY_TESTS),$(wildcard test/core/$(s)/*_test.cpp)),core)))
 

@@ -1,6 +1,7 @@
 // gcmsc kinematics and dynamics against Orocos KDL, built from the same ArmModel, at hundreds of
-// random configurations: the PUMA 560 of core/arm/puma560.cpp and random 6- and 7-joint arms
-// that exercise every parameter the PUMA leaves at zero (offsets, products of inertia, ...).
+// random configurations: the PUMA 560 of core/arm/puma560.cpp, the KUKA LBR iiwa 14 of
+// core/arm/iiwa14.cpp (inside its joint limits) and random 6- and 7-joint arms that exercise
+// every parameter the PUMA leaves at zero (offsets, products of inertia, ...).
 #include <gtest/gtest.h>
 
 #include <kdl/chaindynparam.hpp>
@@ -9,6 +10,7 @@
 #include <kdl/chainjnttojacsolver.hpp>
 
 #include "core/arm/dynamics.hpp"
+#include "core/arm/iiwa14.hpp"
 #include "core/arm/kinematics.hpp"
 #include "core/arm/puma560.hpp"
 #include "test/core/oracle/kdl_chain.hpp"
@@ -19,6 +21,15 @@ namespace {
 constexpr int kConfigs = 300;  // per arm and per quantity
 constexpr double kTol = 1e-9;
 
+/// How a check draws its configurations: anywhere in [-pi, pi]^N, or inside the arm's limits.
+enum class Draw { kFullCircle, kWithinLimits };
+
+template <int N>
+JointVec<N> drawQ(const ArmModel<N>& arm, std::mt19937& rng, Draw draw) {
+  return draw == Draw::kWithinLimits ? oracle::randomWithinLimits<N>(rng, arm)
+                                     : oracle::randomJoints<N>(rng, -M_PI, M_PI);
+}
+
 /// Largest |a - b| over all entries.
 template <typename A, typename B>
 double maxAbsDiff(const A& a, const B& b) {
@@ -26,11 +37,11 @@ double maxAbsDiff(const A& a, const B& b) {
 }
 
 template <int N>
-void checkFk(const ArmModel<N>& arm, std::mt19937& rng) {
+void checkFk(const ArmModel<N>& arm, std::mt19937& rng, Draw draw = Draw::kFullCircle) {
   const KDL::Chain chain = oracle::kdlChain(arm);
   KDL::ChainFkSolverPos_recursive fk(chain);
   for (int n = 0; n < kConfigs; ++n) {
-    const JointVec<N> q = oracle::randomJoints<N>(rng, -M_PI, M_PI);
+    const JointVec<N> q = drawQ(arm, rng, draw);
     const KDL::JntArray kq = oracle::toKdl<N>(q);
     std::array<Transform, N + 1> frames;
     forwardKinematicsAll(arm, q, frames);
@@ -48,13 +59,13 @@ void checkFk(const ArmModel<N>& arm, std::mt19937& rng) {
 }
 
 template <int N>
-void checkJacobian(const ArmModel<N>& arm, std::mt19937& rng) {
+void checkJacobian(const ArmModel<N>& arm, std::mt19937& rng, Draw draw = Draw::kFullCircle) {
   const KDL::Chain chain = oracle::kdlChain(arm);
   KDL::ChainJntToJacSolver jac_solver(chain);
   KDL::ChainFkSolverPos_recursive fk(chain);
   std::uniform_real_distribution<double> u(-0.3, 0.3);
   for (int n = 0; n < kConfigs; ++n) {
-    const JointVec<N> q = oracle::randomJoints<N>(rng, -M_PI, M_PI);
+    const JointVec<N> q = drawQ(arm, rng, draw);
     const KDL::JntArray kq = oracle::toKdl<N>(q);
     // KDL: reference point at the last segment's tip (the TN origin), base-frame axes, rows
     // (vx vy vz wx wy wz): the same convention as gcmsc::jacobian with a zero tool point.
@@ -74,12 +85,12 @@ void checkJacobian(const ArmModel<N>& arm, std::mt19937& rng) {
 }
 
 template <int N>
-void checkGravity(const ArmModel<N>& arm, std::mt19937& rng) {
+void checkGravity(const ArmModel<N>& arm, std::mt19937& rng, Draw draw = Draw::kFullCircle) {
   const KDL::Chain chain = oracle::kdlChain(arm);
   const Vec3 g(0.0, 0.0, -9.81);
   KDL::ChainDynParam dyn(chain, KDL::Vector(g.x(), g.y(), g.z()));
   for (int n = 0; n < kConfigs; ++n) {
-    const JointVec<N> q = oracle::randomJoints<N>(rng, -M_PI, M_PI);
+    const JointVec<N> q = drawQ(arm, rng, draw);
     KDL::JntArray kg(N);
     ASSERT_GE(dyn.JntToGravity(oracle::toKdl<N>(q), kg), 0);
     ASSERT_LT(maxAbsDiff(gravityTorques(arm, q), oracle::fromKdl<N>(kg)), kTol)
@@ -89,7 +100,7 @@ void checkGravity(const ArmModel<N>& arm, std::mt19937& rng) {
   const Vec3 tilted(1.5, -2.0, -9.0);
   KDL::ChainDynParam dyn_tilted(chain, KDL::Vector(tilted.x(), tilted.y(), tilted.z()));
   for (int n = 0; n < kConfigs / 10; ++n) {
-    const JointVec<N> q = oracle::randomJoints<N>(rng, -M_PI, M_PI);
+    const JointVec<N> q = drawQ(arm, rng, draw);
     KDL::JntArray kg(N);
     ASSERT_GE(dyn_tilted.JntToGravity(oracle::toKdl<N>(q), kg), 0);
     ASSERT_LT(maxAbsDiff(gravityTorques(arm, q, tilted), oracle::fromKdl<N>(kg)), kTol);
@@ -97,14 +108,15 @@ void checkGravity(const ArmModel<N>& arm, std::mt19937& rng) {
 }
 
 template <int N>
-void checkInverseDynamics(const ArmModel<N>& arm, std::mt19937& rng) {
+void checkInverseDynamics(const ArmModel<N>& arm, std::mt19937& rng,
+                          Draw draw = Draw::kFullCircle) {
   const KDL::Chain chain = oracle::kdlChain(arm);
   const Vec3 g(0.3, 0.2, -9.81);
   KDL::ChainIdSolver_RNE id(chain, KDL::Vector(g.x(), g.y(), g.z()));
   KDL::ChainFkSolverPos_recursive fk(chain);
   std::uniform_real_distribution<double> u(-20.0, 20.0);
   for (int n = 0; n < kConfigs; ++n) {
-    const JointVec<N> q = oracle::randomJoints<N>(rng, -M_PI, M_PI);
+    const JointVec<N> q = drawQ(arm, rng, draw);
     const JointVec<N> qd = oracle::randomJoints<N>(rng, -3.0, 3.0);
     const JointVec<N> qdd = oracle::randomJoints<N>(rng, -10.0, 10.0);
     const KDL::JntArray kq = oracle::toKdl<N>(q);
@@ -131,11 +143,11 @@ void checkInverseDynamics(const ArmModel<N>& arm, std::mt19937& rng) {
 }
 
 template <int N>
-void checkInertia(const ArmModel<N>& arm, std::mt19937& rng) {
+void checkInertia(const ArmModel<N>& arm, std::mt19937& rng, Draw draw = Draw::kFullCircle) {
   const KDL::Chain chain = oracle::kdlChain(arm);
   KDL::ChainDynParam dyn(chain, KDL::Vector(0.0, 0.0, -9.81));
   for (int n = 0; n < kConfigs; ++n) {
-    const JointVec<N> q = oracle::randomJoints<N>(rng, -M_PI, M_PI);
+    const JointVec<N> q = drawQ(arm, rng, draw);
     KDL::JntSpaceInertiaMatrix km(N);
     ASSERT_GE(dyn.JntToMass(oracle::toKdl<N>(q), km), 0);
     const Eigen::Matrix<double, N, N> m = inertiaMatrix(arm, q);
@@ -164,6 +176,28 @@ TEST_F(Puma, InverseDynamicsMatchesKdl) {
 }
 TEST_F(Puma, InertiaMatrixMatchesKdl) {
   checkInertia(arm_, rng_);
+}
+
+class Iiwa14 : public ::testing::Test {
+ protected:
+  ArmModel<7> arm_ = iiwa14::model();
+  std::mt19937 rng_{14};
+};
+
+TEST_F(Iiwa14, ForwardKinematicsMatchesKdl) {
+  checkFk(arm_, rng_, Draw::kWithinLimits);
+}
+TEST_F(Iiwa14, JacobianMatchesKdlAtTnAndToolPoint) {
+  checkJacobian(arm_, rng_, Draw::kWithinLimits);
+}
+TEST_F(Iiwa14, GravityTorquesMatchKdl) {
+  checkGravity(arm_, rng_, Draw::kWithinLimits);
+}
+TEST_F(Iiwa14, InverseDynamicsMatchesKdl) {
+  checkInverseDynamics(arm_, rng_, Draw::kWithinLimits);
+}
+TEST_F(Iiwa14, InertiaMatrixMatchesKdl) {
+  checkInertia(arm_, rng_, Draw::kWithinLimits);
 }
 
 TEST(RandomArm6, AllQuantitiesMatchKdl) {
