@@ -182,5 +182,7 @@ std::string armMjcf(const ArmModel<N>& arm, const SceneSpec& scene) {
 
 template std::string armMjcf<6>(const ArmModel<6>&, const SceneSpec&);
 template std::vector<std::string> inertiaAdjustments<6>(const ArmModel<6>&);
+template std::string armMjcf<7>(const ArmModel<7>&, const SceneSpec&);
+template std::vector<std::string> inertiaAdjustments<7>(const ArmModel<7>&);
 
 }  // namespace gcmsc::sim

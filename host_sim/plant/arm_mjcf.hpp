@@ -1,10 +1,11 @@
 // MJCF of a DH arm generated from core's ArmModel: one source of truth for kinematics, inertia
-// and drive train (core/arm/puma560.cpp). The scene (task environment) adds its own bodies.
+// and drive train (core/arm/puma560.cpp, core/arm/iiwa14.cpp; instantiated for N = 6 and 7).
+// The scene (task environment) adds its own bodies.
 //
 // Mapping (standard DH, A_i = Rz(q_i + offset_i) Tz(d_i) Tx(a_i) Rx(alpha_i)):
 //  - body "link<i>" sits at DH frame i-1 rotated by offset_i; its hinge "j<i>" turns about its
 //    local z; DH frame i = body frame * P_i with P_i = Tz(d_i) Tx(a_i) Rx(alpha_i). Site "T<i>"
-//    marks DH frame i; site "TN" is frame N (T6 for the PUMA 560).
+//    marks DH frame i; site "TN" is frame N (T6 for the PUMA 560, the flange for the iiwa).
 //  - inertial: mass, COM P_i*r, inertia R_i I R_i^T (fullinertia) of core's LinkDynamics.
 //  - drive train reflected to the joint: armature = G^2 Jm, damping = G^2 B,
 //    frictionloss = |G| (Tc+ - Tc-)/2 (MuJoCo's dry friction is symmetric: the mean of the two
@@ -15,6 +16,7 @@
 //    violate the triangle inequality A + B >= C (PUMA links 1 and 3 as published) have their two
 //    smaller moments raised by half the deficit each. For link 1 this changes nothing physical
 //    (it only turns about joint 1, whose moment is kept); for link 3 it adds 3.75e-3 kg m^2.
+//    The iiwa 14's inertials need neither.
 #pragma once
 
 #include <string>

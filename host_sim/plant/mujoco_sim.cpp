@@ -181,6 +181,9 @@ const double* MujocoSim::qfrcBias() const {
 const double* MujocoSim::qfrcPassive() const {
   return impl_->d->qfrc_passive;
 }
+void MujocoSim::fullMassMatrix(double* out) const {
+  mj_fullM(impl_->m, out, impl_->d->qM);
+}
 const double* MujocoSim::sensorData(int s) const {
   return impl_->d->sensordata + impl_->m->sensor_adr[s];
 }

@@ -71,6 +71,9 @@ class MujocoSim {
   /// Coriolis, centrifugal and gravity generalized forces (mjData.qfrc_bias) of the last forward.
   const double* qfrcBias() const;
   const double* qfrcPassive() const;
+  /// The joint-space inertia matrix of the last forward, armature included (MuJoCo's qM
+  /// expanded by mj_fullM): nv x nv, row-major, into `out` (nv * nv doubles).
+  void fullMassMatrix(double* out) const;
 
   /// Sensor data of sensor id s (dimension from the model).
   const double* sensorData(int s) const;

@@ -1,10 +1,14 @@
-// The MuJoCo PUMA 560 generated from core's model agrees with core: body poses against
-// forwardKinematics at random q, drive-train reflection, and the compiled model loads.
+// The MuJoCo arms generated from core's models (the PUMA 560 and the KUKA LBR iiwa 14) agree
+// with core: body and site poses against forwardKinematics at random q within the limits,
+// drive-train reflection and limits; for the iiwa also MuJoCo's gravity, Coriolis and inertia
+// against core's dynamics, and the wrist F/T sensor and gripper on its flange.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
+#include "core/arm/dynamics.hpp"
+#include "core/arm/iiwa14.hpp"
 #include "core/arm/kinematics.hpp"
 #include "core/arm/puma560.hpp"
 #include "host_sim/plant/arm_mjcf.hpp"
@@ -13,32 +17,59 @@
 namespace gcmsc::sim {
 namespace {
 
-std::unique_ptr<MujocoSim> load(const SceneSpec& s) {
+template <int N>
+std::unique_ptr<MujocoSim> load(const ArmModel<N>& arm, const SceneSpec& s) {
   std::string err;
-  auto sim = MujocoSim::fromXml(armMjcf(puma560::model(), s), &err);
+  auto sim = MujocoSim::fromXml(armMjcf(arm, s), &err);
   EXPECT_NE(sim, nullptr) << err;
   return sim;
 }
 
-TEST(ArmMjcf, FramesMatchCoreForwardKinematicsAtRandomQ) {
+std::string jointName(int i) {
+  return "j" + std::to_string(i + 1);
+}
+
+template <int N>
+JointVec<N> randomWithinLimits(const ArmModel<N>& arm, std::mt19937& rng) {
+  JointVec<N> q;
+  for (int i = 0; i < N; ++i) {
+    const DhLink& l = arm.dh[static_cast<std::size_t>(i)];
+    q(i) = std::uniform_real_distribution<double>(l.q_min, l.q_max)(rng);
+  }
+  return q;
+}
+
+template <int N>
+void setJoints(MujocoSim& sim, const JointVec<N>& q, const JointVec<N>& qd) {
+  for (int i = 0; i < N; ++i) {
+    const int j = sim.jointId(jointName(i).c_str());
+    sim.qpos()[sim.jointQposAdr(j)] = q(i);
+    sim.qvel()[sim.jointDofAdr(j)] = qd(i);
+  }
+}
+
+/// MuJoCo's kinematics (mj_forward) against core's FK: site T<i> is DH frame i, TN frame N, and
+/// body link<i> is DH frame i-1 turned by q_i + offset_i about its z.
+template <int N>
+void checkFramesAtRandomQ(const ArmModel<N>& arm, int trials, std::uint32_t seed) {
   SceneSpec scene;
-  auto sim = load(scene);
+  auto sim = load(arm, scene);
   ASSERT_NE(sim, nullptr);
-  const auto arm = puma560::model();
-  std::mt19937 rng(7);
-  for (int trial = 0; trial < 50; ++trial) {
-    JointVec<6> q;
-    for (int i = 0; i < 6; ++i) {
-      std::uniform_real_distribution<double> u(arm.dh[i].q_min, arm.dh[i].q_max);
-      q(i) = u(rng);
-      sim->qpos()[sim->jointQposAdr(sim->jointId(("j" + std::to_string(i + 1)).c_str()))] = q(i);
-    }
+  std::mt19937 rng(seed);
+  for (int trial = 0; trial < trials; ++trial) {
+    const JointVec<N> q = randomWithinLimits(arm, rng);
+    setJoints<N>(*sim, q, JointVec<N>::Zero());
     sim->forward();
-    std::array<Transform, 7> f;
+    std::array<Transform, N + 1> f;
     forwardKinematicsAll(arm, q, f);
-    for (int i = 1; i <= 6; ++i) {
+    for (int i = 1; i <= N; ++i) {
+      const auto k = static_cast<std::size_t>(i);
       const Transform m = sim->sitePose(sim->siteId(("T" + std::to_string(i)).c_str()));
-      EXPECT_LT((m.matrix() - f[i].matrix()).cwiseAbs().maxCoeff(), 1e-9) << "frame " << i;
+      EXPECT_LT((m.matrix() - f[k].matrix()).cwiseAbs().maxCoeff(), 1e-9) << "frame " << i;
+      const Transform body = sim->bodyPose(sim->bodyId(("link" + std::to_string(i)).c_str()));
+      const Transform expect =
+          f[k - 1] * Eigen::AngleAxisd(q(i - 1) + arm.dh[k - 1].offset, Vec3::UnitZ());
+      EXPECT_LT((body.matrix() - expect.matrix()).cwiseAbs().maxCoeff(), 1e-9) << "body " << i;
     }
     const Transform tn = sim->sitePose(sim->siteId("TN"));
     EXPECT_LT((tn.matrix() - forwardKinematics(arm, q).matrix()).cwiseAbs().maxCoeff(), 1e-9);
@@ -48,15 +79,15 @@ TEST(ArmMjcf, FramesMatchCoreForwardKinematicsAtRandomQ) {
 // Every joint of the compiled model: its range is core's joint limits, and the drive train is
 // reflected to the joint side (armature G^2 Jm, damping G^2 B, friction loss |G| times the mean
 // Coulomb level); every motor's control range is the drive's torque limit.
-TEST(ArmMjcf, EveryJointCarriesCoresLimitsAndReflectedDriveTrain) {
+template <int N>
+void checkDriveTrain(const ArmModel<N>& arm) {
   SceneSpec scene;
-  auto sim = load(scene);
+  auto sim = load(arm, scene);
   ASSERT_NE(sim, nullptr);
-  const auto arm = puma560::model();
-  ASSERT_EQ(sim->nu(), 6);
-  for (int i = 0; i < 6; ++i) {
+  ASSERT_EQ(sim->nu(), N);
+  for (int i = 0; i < N; ++i) {
     const auto& dy = arm.dyn[static_cast<std::size_t>(i)];
-    const int j = sim->jointId(("j" + std::to_string(i + 1)).c_str());
+    const int j = sim->jointId(jointName(i).c_str());
     ASSERT_GE(j, 0) << i;
     const int d = sim->jointDofAdr(j);
     const double g2 = dy.gear * dy.gear;
@@ -68,14 +99,25 @@ TEST(ArmMjcf, EveryJointCarriesCoresLimitsAndReflectedDriveTrain) {
     EXPECT_NEAR(sim->dofFrictionLoss(d), fl, 1e-12 * fl + 1e-15) << i;
     double r[2];
     sim->jointRange(j, r);
-    EXPECT_DOUBLE_EQ(r[0], arm.dh[i].q_min) << "range of joint " << i + 1;
-    EXPECT_DOUBLE_EQ(r[1], arm.dh[i].q_max) << "range of joint " << i + 1;
+    EXPECT_DOUBLE_EQ(r[0], arm.dh[static_cast<std::size_t>(i)].q_min) << "joint " << i + 1;
+    EXPECT_DOUBLE_EQ(r[1], arm.dh[static_cast<std::size_t>(i)].q_max) << "joint " << i + 1;
     sim->actuatorCtrlRange(i, r);
     EXPECT_DOUBLE_EQ(r[0], -dy.torque_limit) << "motor " << i + 1;
     EXPECT_DOUBLE_EQ(r[1], dy.torque_limit) << "motor " << i + 1;
   }
+}
+
+TEST(ArmMjcf, FramesMatchCoreForwardKinematicsAtRandomQ) {
+  checkFramesAtRandomQ(puma560::model(), 50, 7);
+}
+
+TEST(ArmMjcf, EveryJointCarriesCoresLimitsAndReflectedDriveTrain) {
+  const auto arm = puma560::model();
+  checkDriveTrain(arm);
   // Joint 1's armature against the published numbers: G = -62.6111, Jm = 200e-6 kg m^2
   // (core/arm/puma560.cpp's sources).
+  auto sim = load(arm, SceneSpec{});
+  ASSERT_NE(sim, nullptr);
   EXPECT_NEAR(sim->dofArmature(sim->jointDofAdr(sim->jointId("j1"))), 62.6111 * 62.6111 * 200e-6,
               1e-9);
 }
@@ -85,6 +127,98 @@ TEST(ArmMjcf, ReportsTheInertiaCorrectionsItMade) {
   ASSERT_EQ(adj.size(), 2u);  // link 1 (zero mass, degenerate inertia) and link 3
   EXPECT_NE(adj[0].find("link1"), std::string::npos);
   EXPECT_NE(adj[1].find("link3"), std::string::npos);
+}
+
+TEST(Iiwa14Mjcf, FramesMatchCoreForwardKinematicsAtRandomQ) {
+  checkFramesAtRandomQ(iiwa14::model(), 50, 14);
+}
+
+TEST(Iiwa14Mjcf, EveryJointCarriesCoresLimitsAndReflectedDriveTrain) {
+  checkDriveTrain(iiwa14::model());
+}
+
+// The iiwa's published inertias are physical as they stand: MuJoCo gets them unchanged.
+TEST(Iiwa14Mjcf, NeedsNoInertiaCorrection) {
+  EXPECT_TRUE(inertiaAdjustments(iiwa14::model()).empty());
+}
+
+// Without the tool, MuJoCo's bias forces at rest are core's gravity torques, at a joint rate
+// they are core's RNE with zero acceleration (gravity + Coriolis and centrifugal), and its
+// inertia matrix is core's M(q) plus the reflected armatures on the diagonal. (MuJoCo's
+// qfrc_bias has no drive-train friction or damping: those are in qfrc_passive.)
+TEST(Iiwa14Mjcf, MujocoDynamicsEqualCoreDynamics) {
+  SceneSpec bare;
+  bare.tool.present = false;
+  const auto arm = iiwa14::model();
+  auto sim = load(arm, bare);
+  ASSERT_NE(sim, nullptr);
+  ASSERT_EQ(sim->nv(), 7);
+  std::mt19937 rng(820);
+  for (int trial = 0; trial < 30; ++trial) {
+    const JointVec<7> q = randomWithinLimits(arm, rng);
+    setJoints<7>(*sim, q, JointVec<7>::Zero());
+    sim->forward();
+    const JointVec<7> g = gravityTorques(arm, q);
+    for (int i = 0; i < 7; ++i) {
+      EXPECT_NEAR(sim->qfrcBias()[i], g(i), 1e-9) << "gravity, joint " << i + 1;
+    }
+    JointVec<7> qd;
+    for (int i = 0; i < 7; ++i) {
+      qd(i) = std::uniform_real_distribution<double>(-1.0, 1.0)(rng) *
+              iiwa14::kMaxJointRate[static_cast<std::size_t>(i)];
+    }
+    setJoints<7>(*sim, q, qd);
+    sim->forward();
+    const JointVec<7> c = inverseDynamics(arm, q, qd, JointVec<7>::Zero());
+    Eigen::Matrix<double, 7, 7, Eigen::RowMajor> m;
+    sim->fullMassMatrix(m.data());
+    Eigen::Matrix<double, 7, 7> expect = inertiaMatrix(arm, q);
+    for (int i = 0; i < 7; ++i) {
+      EXPECT_NEAR(sim->qfrcBias()[i], c(i), 1e-9) << "bias at a rate, joint " << i + 1;
+      const auto& dy = arm.dyn[static_cast<std::size_t>(i)];
+      expect(i, i) += dy.gear * dy.gear * dy.jm;
+    }
+    EXPECT_LT((m - expect).cwiseAbs().maxCoeff(), 1e-9) << "q = " << q.transpose();
+  }
+}
+
+// The wrist F/T sensor and the gripper hang on the iiwa's flange: SENSOR is TN moved along its
+// z by the sensor offset, the F/T sensors exist, and MuJoCo's gravity torques at rest are core's
+// for the arm with the tool's two masses (sensor body, gripper) lumped into link 7.
+TEST(Iiwa14Mjcf, WristSensorAndGripperSitOnTheFlange) {
+  const auto arm = iiwa14::model();
+  SceneSpec scene;
+  scene.tool.sensor_offset_m = 0.035;
+  auto sim = load(arm, scene);
+  ASSERT_NE(sim, nullptr);
+  EXPECT_GE(sim->bodyId("ft_sensor"), 0);
+  EXPECT_GE(sim->bodyId("gripper"), 0);
+  EXPECT_GE(sim->sensorId("ft_force"), 0);
+  EXPECT_GE(sim->sensorId("ft_torque"), 0);
+  const ToolSpec& t = scene.tool;
+  ArmModel<7> with_tool = arm;
+  LinkDynamics& l7 = with_tool.dyn[6];
+  const Vec3 sensor_com(0.0, 0.0, t.sensor_offset_m - 0.01);  // arm_mjcf.cpp's sensor inertial
+  const Vec3 gripper_com = Vec3(0.0, 0.0, t.sensor_offset_m) + t.gripper_com_m;
+  const double mass = l7.mass + t.sensor_mass_kg + t.gripper_mass_kg;
+  const Vec3 com = (l7.mass * Vec3(l7.r[0], l7.r[1], l7.r[2]) + t.sensor_mass_kg * sensor_com +
+                    t.gripper_mass_kg * gripper_com) /
+                   mass;
+  l7.mass = mass;
+  l7.r = {com.x(), com.y(), com.z()};
+  std::mt19937 rng(35);
+  for (int trial = 0; trial < 10; ++trial) {
+    const JointVec<7> q = trial == 0 ? iiwa14::homeQ() : randomWithinLimits(arm, rng);
+    setJoints<7>(*sim, q, JointVec<7>::Zero());
+    sim->forward();
+    const Transform expect = forwardKinematics(arm, q) * Eigen::Translation3d(0.0, 0.0, 0.035);
+    const Transform sensor = sim->sitePose(sim->siteId("SENSOR"));
+    EXPECT_LT((sensor.matrix() - expect.matrix()).cwiseAbs().maxCoeff(), 1e-9);
+    const JointVec<7> g = gravityTorques(with_tool, q);
+    for (int i = 0; i < 7; ++i) {
+      EXPECT_NEAR(sim->qfrcBias()[i], g(i), 1e-9) << "joint " << i + 1;
+    }
+  }
 }
 
 TEST(ArmMjcf, BadXmlIsRejectedWithAMessage) {
