@@ -221,6 +221,37 @@ TEST(Iiwa14Mjcf, WristSensorAndGripperSitOnTheFlange) {
   }
 }
 
+// The motors drive the simulated arm: core's gravity torques as the motor commands hold the bare
+// iiwa at the home posture for 1 s of 1 ms steps (a wrong sign, gear or joint order would let
+// it fall: uncompensated, gravity moves joint 2 by far more in that time).
+TEST(Iiwa14Mjcf, MotorsHoldTheArmWithCoresGravityTorques) {
+  SceneSpec bare;
+  bare.tool.present = false;
+  const auto arm = iiwa14::model();
+  auto sim = load(arm, bare);
+  ASSERT_NE(sim, nullptr);
+  const JointVec<7> q0 = iiwa14::homeQ();
+  for (const bool compensate : {true, false}) {
+    setJoints<7>(*sim, q0, JointVec<7>::Zero());
+    const JointVec<7> g = gravityTorques(arm, q0);
+    for (int i = 0; i < 7; ++i) {
+      sim->ctrl()[i] = compensate ? g(i) : 0.0;
+    }
+    for (int step = 0; step < 1000; ++step) {
+      ASSERT_EQ(sim->step(), SimFault::kNone) << sim->lastMessage();
+    }
+    double drift = 0.0;
+    for (int i = 0; i < 7; ++i) {
+      drift = std::max(drift, std::abs(sim->qpos()[i] - q0(i)));
+    }
+    if (compensate) {
+      EXPECT_LT(drift, 1e-3) << "held by the motors";
+    } else {
+      EXPECT_GT(drift, 0.1) << "falls without them";
+    }
+  }
+}
+
 TEST(ArmMjcf, BadXmlIsRejectedWithAMessage) {
   std::string err;
   auto sim = MujocoSim::fromXml(
