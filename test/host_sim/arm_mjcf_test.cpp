@@ -13,6 +13,7 @@
 #include "core/arm/puma560.hpp"
 #include "host_sim/plant/arm_mjcf.hpp"
 #include "host_sim/plant/mujoco_sim.hpp"
+#include "test/core/arm/arm_test_support.hpp"
 
 namespace gcmsc::sim {
 namespace {
@@ -25,18 +26,16 @@ std::unique_ptr<MujocoSim> load(const ArmModel<N>& arm, const SceneSpec& s) {
   return sim;
 }
 
-std::string jointName(int i) {
-  return "j" + std::to_string(i + 1);
+/// The arm without the tool (no F/T sensor, no gripper): MuJoCo's dynamics are the arm's alone.
+template <int N>
+std::unique_ptr<MujocoSim> loadBare(const ArmModel<N>& arm) {
+  SceneSpec bare;
+  bare.tool.present = false;
+  return load(arm, bare);
 }
 
-template <int N>
-JointVec<N> randomWithinLimits(const ArmModel<N>& arm, std::mt19937& rng) {
-  JointVec<N> q;
-  for (int i = 0; i < N; ++i) {
-    const DhLink& l = arm.dh[static_cast<std::size_t>(i)];
-    q(i) = std::uniform_real_distribution<double>(l.q_min, l.q_max)(rng);
-  }
-  return q;
+std::string jointName(int i) {
+  return "j" + std::to_string(i + 1);
 }
 
 template <int N>
@@ -57,7 +56,7 @@ void checkFramesAtRandomQ(const ArmModel<N>& arm, int trials, std::uint32_t seed
   ASSERT_NE(sim, nullptr);
   std::mt19937 rng(seed);
   for (int trial = 0; trial < trials; ++trial) {
-    const JointVec<N> q = randomWithinLimits(arm, rng);
+    const JointVec<N> q = testing_support::randomWithinLimits(rng, arm);
     setJoints<N>(*sim, q, JointVec<N>::Zero());
     sim->forward();
     std::array<Transform, N + 1> f;
@@ -147,15 +146,13 @@ TEST(Iiwa14Mjcf, NeedsNoInertiaCorrection) {
 // inertia matrix is core's M(q) plus the reflected armatures on the diagonal. (MuJoCo's
 // qfrc_bias has no drive-train friction or damping: those are in qfrc_passive.)
 TEST(Iiwa14Mjcf, MujocoDynamicsEqualCoreDynamics) {
-  SceneSpec bare;
-  bare.tool.present = false;
   const auto arm = iiwa14::model();
-  auto sim = load(arm, bare);
+  auto sim = loadBare(arm);
   ASSERT_NE(sim, nullptr);
   ASSERT_EQ(sim->nv(), 7);
   std::mt19937 rng(820);
   for (int trial = 0; trial < 30; ++trial) {
-    const JointVec<7> q = randomWithinLimits(arm, rng);
+    const JointVec<7> q = testing_support::randomWithinLimits(rng, arm);
     setJoints<7>(*sim, q, JointVec<7>::Zero());
     sim->forward();
     const JointVec<7> g = gravityTorques(arm, q);
@@ -208,7 +205,8 @@ TEST(Iiwa14Mjcf, WristSensorAndGripperSitOnTheFlange) {
   l7.r = {com.x(), com.y(), com.z()};
   std::mt19937 rng(35);
   for (int trial = 0; trial < 10; ++trial) {
-    const JointVec<7> q = trial == 0 ? iiwa14::homeQ() : randomWithinLimits(arm, rng);
+    const JointVec<7> q =
+        trial == 0 ? iiwa14::homeQ() : testing_support::randomWithinLimits(rng, arm);
     setJoints<7>(*sim, q, JointVec<7>::Zero());
     sim->forward();
     const Transform expect = forwardKinematics(arm, q) * Eigen::Translation3d(0.0, 0.0, 0.035);
@@ -225,10 +223,8 @@ TEST(Iiwa14Mjcf, WristSensorAndGripperSitOnTheFlange) {
 // iiwa at the home posture for 1 s of 1 ms steps (a wrong sign, gear or joint order would let
 // it fall: uncompensated, gravity moves joint 2 by far more in that time).
 TEST(Iiwa14Mjcf, MotorsHoldTheArmWithCoresGravityTorques) {
-  SceneSpec bare;
-  bare.tool.present = false;
   const auto arm = iiwa14::model();
-  auto sim = load(arm, bare);
+  auto sim = loadBare(arm);
   ASSERT_NE(sim, nullptr);
   const JointVec<7> q0 = iiwa14::homeQ();
   for (const bool compensate : {true, false}) {

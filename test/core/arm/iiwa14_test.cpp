@@ -10,20 +10,12 @@
 
 #include "core/arm/kinematics.hpp"
 #include "core/geometry/geometry.hpp"
+#include "test/core/arm/arm_test_support.hpp"
 
 namespace gcmsc {
 namespace {
 
 using Q = JointVec<iiwa14::kJoints>;
-
-Q randomQ(std::mt19937& g, const ArmModel<7>& arm) {
-  Q q;
-  for (int i = 0; i < 7; ++i) {
-    const auto& l = arm.dh[static_cast<std::size_t>(i)];
-    q(i) = std::uniform_real_distribution<double>(l.q_min, l.q_max)(g);
-  }
-  return q;
-}
 
 // At q = 0 the arm stands straight up with the flange 1.306 m above the base and its axes
 // aligned with the base's; at the home posture (q2 = 45 deg, q4 = -90 deg) the upper arm
@@ -89,20 +81,9 @@ TEST(Iiwa14Kinematics, JacobianMatchesFiniteDifferences) {
   std::mt19937 g(14);
   const Vec3 tools[] = {Vec3::Zero(), Vec3(0.0, 0.0, 0.2), Vec3(0.05, -0.03, 0.15)};
   for (int k = 0; k < 100; ++k) {
-    const Q q = randomQ(g, arm);
+    const Q q = testing_support::randomWithinLimits(g, arm);
     for (const Vec3& tool : tools) {
-      const Jacobian<7> j = jacobian(arm, q, tool);
-      const double h = 1e-6;
-      for (int i = 0; i < 7; ++i) {
-        Q qp = q, qm = q;
-        qp(i) += h;
-        qm(i) -= h;
-        const Transform tp = forwardKinematics(arm, qp), tm = forwardKinematics(arm, qm);
-        const Vec3 dv = (tp * tool - tm * tool) / (2 * h);
-        const Vec3 dw = rotationVector(tp.linear() * tm.linear().transpose()) / (2 * h);
-        EXPECT_LT((dv - j.block<3, 1>(0, i)).norm(), 1e-8) << "joint " << i;
-        EXPECT_LT((dw - j.block<3, 1>(3, i)).norm(), 1e-8) << "joint " << i;
-      }
+      testing_support::expectJacobianMatchesFiniteDifferences(arm, q, tool);
     }
   }
 }

@@ -6,20 +6,12 @@
 
 #include "core/arm/puma560.hpp"
 #include "core/geometry/geometry.hpp"
+#include "test/core/arm/arm_test_support.hpp"
 
 namespace gcmsc {
 namespace {
 
 using Q = JointVec<6>;
-
-Q randomQ(std::mt19937& g, const ArmModel<6>& arm) {
-  Q q;
-  for (int i = 0; i < 6; ++i) {
-    const auto& l = arm.dh[static_cast<std::size_t>(i)];
-    q(i) = std::uniform_real_distribution<double>(l.q_min, l.q_max)(g);
-  }
-  return q;
-}
 
 TEST(Puma560Kinematics, ZeroPoseMatchesHandDerivation) {
   const auto arm = puma560::model();
@@ -38,20 +30,9 @@ TEST(Puma560Kinematics, JacobianMatchesFiniteDifferences) {
   std::mt19937 g(11);
   const Vec3 tools[] = {Vec3::Zero(), Vec3(0.0, 0.0, 0.4), Vec3(-0.0903, -0.0045, 0.3366)};
   for (int k = 0; k < 200; ++k) {
-    const Q q = randomQ(g, arm);
+    const Q q = testing_support::randomWithinLimits(g, arm);
     for (const Vec3& tool : tools) {
-      const Jacobian<6> j = jacobian(arm, q, tool);
-      const double h = 1e-6;
-      for (int i = 0; i < 6; ++i) {
-        Q qp = q, qm = q;
-        qp(i) += h;
-        qm(i) -= h;
-        const Transform tp = forwardKinematics(arm, qp), tm = forwardKinematics(arm, qm);
-        const Vec3 dv = (tp * tool - tm * tool) / (2 * h);
-        const Vec3 dw = rotationVector(tp.linear() * tm.linear().transpose()) / (2 * h);
-        EXPECT_LT((dv - j.block<3, 1>(0, i)).norm(), 1e-8) << "joint " << i;
-        EXPECT_LT((dw - j.block<3, 1>(3, i)).norm(), 1e-8) << "joint " << i;
-      }
+      testing_support::expectJacobianMatchesFiniteDifferences(arm, q, tool);
     }
   }
 }

@@ -17,6 +17,7 @@
 #include "core/arm/dynamics.hpp"
 #include "core/arm/iiwa14.hpp"
 #include "core/arm/kinematics.hpp"
+#include "test/core/arm/arm_test_support.hpp"
 #include "test/core/oracle/kdl_chain.hpp"
 
 namespace gcmsc {
@@ -100,7 +101,7 @@ TEST_F(Iiwa14Urdf, ChainHasSevenJointsAndTheFlange) {
 TEST_F(Iiwa14Urdf, FlangeAndLinkFramesMatchTheUrdfChain) {
   KDL::ChainFkSolverPos_recursive fk(chain_);
   for (int n = 0; n < kConfigs; ++n) {
-    const JointVec<7> q = oracle::randomWithinLimits<7>(rng_, arm_);
+    const JointVec<7> q = testing_support::randomWithinLimits<7>(rng_, arm_);
     const KDL::JntArray kq = oracle::toKdl<7>(q);
     KDL::Frame flange;
     ASSERT_GE(fk.JntToCart(kq, flange), 0);
@@ -122,7 +123,7 @@ TEST_F(Iiwa14Urdf, FlangeAndLinkFramesMatchTheUrdfChain) {
 TEST_F(Iiwa14Urdf, JacobianMatchesTheUrdfChain) {
   KDL::ChainJntToJacSolver jac(chain_);
   for (int n = 0; n < kConfigs; ++n) {
-    const JointVec<7> q = oracle::randomWithinLimits<7>(rng_, arm_);
+    const JointVec<7> q = testing_support::randomWithinLimits<7>(rng_, arm_);
     KDL::Jacobian kj(7);
     ASSERT_GE(jac.JntToJac(oracle::toKdl<7>(q), kj), 0);
     ASSERT_LT(maxAbsDiff(jacobian(arm_, q), oracle::fromKdl<7>(kj)), kTol);
@@ -135,7 +136,7 @@ TEST_F(Iiwa14Urdf, DynamicsMatchTheUrdfChain) {
   KDL::ChainDynParam dyn(chain_, KDL::Vector(g.x(), g.y(), g.z()));
   KDL::ChainIdSolver_RNE id(chain_, KDL::Vector(g.x(), g.y(), g.z()));
   for (int n = 0; n < kConfigs; ++n) {
-    const JointVec<7> q = oracle::randomWithinLimits<7>(rng_, arm_);
+    const JointVec<7> q = testing_support::randomWithinLimits<7>(rng_, arm_);
     const JointVec<7> qd = oracle::randomJoints<7>(rng_, -1.5, 1.5);
     const JointVec<7> qdd = oracle::randomJoints<7>(rng_, -5.0, 5.0);
     const KDL::JntArray kq = oracle::toKdl<7>(q);

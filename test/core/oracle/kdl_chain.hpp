@@ -98,17 +98,6 @@ JointVec<N> randomJoints(std::mt19937& rng, double lo, double hi) {
   return q;
 }
 
-/// Uniform random joint vector inside the arm's joint limits (each q_i in [q_min, q_max]).
-template <int N>
-JointVec<N> randomWithinLimits(std::mt19937& rng, const ArmModel<N>& arm) {
-  JointVec<N> q;
-  for (int i = 0; i < N; ++i) {
-    const DhLink& l = arm.dh[static_cast<std::size_t>(i)];
-    q(i) = std::uniform_real_distribution<double>(l.q_min, l.q_max)(rng);
-  }
-  return q;
-}
-
 /// A random arm that exercises every parameter the PUMA 560 leaves at zero: non-zero a, d and
 /// offsets on every link, arbitrary twists, COM off every axis and a full COM inertia tensor
 /// (a random rotation of positive principal moments that satisfy the triangle inequality).

@@ -13,6 +13,7 @@
 #include "core/arm/iiwa14.hpp"
 #include "core/arm/kinematics.hpp"
 #include "core/arm/puma560.hpp"
+#include "test/core/arm/arm_test_support.hpp"
 #include "test/core/oracle/kdl_chain.hpp"
 
 namespace gcmsc {
@@ -26,7 +27,7 @@ enum class Draw { kFullCircle, kWithinLimits };
 
 template <int N>
 JointVec<N> drawQ(const ArmModel<N>& arm, std::mt19937& rng, Draw draw) {
-  return draw == Draw::kWithinLimits ? oracle::randomWithinLimits<N>(rng, arm)
+  return draw == Draw::kWithinLimits ? testing_support::randomWithinLimits<N>(rng, arm)
                                      : oracle::randomJoints<N>(rng, -M_PI, M_PI);
 }
 
