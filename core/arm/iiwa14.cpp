@@ -49,8 +49,9 @@ const std::array<LinkFrameMap, kJoints>& urdfInDh() {
 ArmModel<kJoints> model() {
   ArmModel<kJoints> m{};
   // clang-format off
-  // Joint ranges [SPEC] +-170 +-120 +-170 +-120 +-170 +-120 +-175 deg, as in [DRAKE]'s
-  // <limit lower/upper> (2.96705972839 = 170 deg, ...) and [MENAG]'s ranges.
+  // Joint ranges +-170 +-120 +-170 +-120 +-170 +-120 +-175 deg: [DRAKE]'s <limit lower/upper>
+  // (2.96705972839 rad = 170 deg, 2.09439510239 = 120, 3.05432619099 = 175), the same as
+  // [MENAG]'s ranges and IFL-CAMP/iiwa_stack's iiwa14.xacro (commit below).
   //        a    alpha     d    offset  q_min          q_max          source
   m.dh[0] = {0.0, -kPi / 2, kD1, 0.0, -170.0 * kDeg, 170.0 * kDeg};  // [DRAKE] J1, J2 origins
   m.dh[1] = {0.0, kPi / 2,  0.0, 0.0, -120.0 * kDeg, 120.0 * kDeg};  // [DRAKE] J2, J3

@@ -9,7 +9,7 @@
 //          (link 1's Ixx and Iyy are swapped there: 0.0333 / 0.033; [DRAKE]'s order is used),
 //          the joint ranges and the "home" keyframe.
 //  [SPEC]  KUKA Roboter GmbH, "LBR iiwa 7 R800, LBR iiwa 14 R820 Specification", Sec. 4.3.2
-//          "Axis data, LBR iiwa 14 R820": joint ranges, maximum joint rates and torques. The
+//          "Axis data, LBR iiwa 14 R820": maximum joint rates and torques. The
 //          rates are as transcribed in RobotLocomotion/drake manipulation/kuka_iiwa/
 //          iiwa_constants.cc, commit 15d7360d9ce6848955776e9b781bca964969035a, which cites this
 //          section. The document itself was not read here; the torques are the per-axis values
@@ -17,10 +17,11 @@
 //          40 40 N m), not checked against the PDF.
 //
 // Estimates, not measurements: KUKA publishes no inertial parameters. The masses, centres of
-// mass and (diagonal) inertia tensors of [DRAKE] are CAD-derived estimates, rounded; [DRAKE]'s
-// own comments give lower "kuka CAD" masses for links 2..7 (3.95 3.18 2.74 1.69 1.8 0.31 kg)
-// beside the values its URDF uses (6.35 3.5 3.5 3.5 1.8 1.2 kg), so even the source is unsure
-// of them. A controller that needs accurate dynamics identifies them on the real arm.
+// mass and (diagonal, rounded) inertia tensors of [DRAKE] are CAD-based estimates, not
+// identified on an arm. [DRAKE]'s own comments give lower "kuka CAD" masses for links 2..7
+// (3.95 3.18 2.74 1.69 1.8 0.31 kg) beside the values its URDF uses (6.35 3.5 3.5 3.5 1.8
+// 1.2 kg) without saying where the difference comes from, so even the source is unsure of them.
+// A controller that needs accurate dynamics identifies them on the real arm.
 //
 // Motor, gear and friction data (LinkDynamics jm, gear, viscous, coulomb_*) are NOT published by
 // KUKA: the values in iiwa14.cpp are assumptions, chosen and documented there.
@@ -36,8 +37,9 @@
 // inertials are carried into DH frames. test/core/oracle/iiwa14_urdf_test.cpp checks this
 // against a KDL chain built directly from [DRAKE]'s joint origins.
 //
-// TN = DH frame 7 is the centre of the media flange's mounting face, 0.045 m beyond link 7's
-// URDF origin ([DRAKE] "iiwa_link_ee_kuka"), with the URDF link 7 orientation.
+// TN = DH frame 7 is [DRAKE]'s flange frame "iiwa_link_ee_kuka": 0.045 m beyond link 7's URDF
+// origin along its z, with link 7's orientation (its rpy (pi, pi, pi) is the identity); 1.306 m
+// above the base at q = 0.
 #pragma once
 
 #include <array>
