@@ -248,6 +248,84 @@ TEST(Iiwa14Mjcf, MotorsHoldTheArmWithCoresGravityTorques) {
   }
 }
 
+// A second, independent reading of the iiwa: MuJoCo Menagerie's kuka_iiwa_14/iiwa14.xml
+// (google-deepmind/mujoco_menagerie, commit c71a0fa7ee4ebd1c7bc957418eb0f82c7bc1e035), its
+// bodies' pos and quat, joint axes and inertials transcribed below without meshes, geoms or
+// actuators. Its bodies are the URDF's link frames: core's DH frames times urdfInDh() must land
+// on them, its attachment_site on TN, and its gravity forces at rest must be core's. (Its
+// inertia tensors are not compared: Menagerie swaps link 1's Ixx and Iyy, see iiwa14.hpp.)
+constexpr const char* kMenagerieIiwa14 = R"(<mujoco model="iiwa14_menagerie_kinematics">
+  <compiler angle="radian" autolimits="true"/>
+  <default><joint axis="0 0 1"/><geom contype="0" conaffinity="0"/></default>
+  <worldbody>
+    <body name="base">
+      <body name="link1" pos="0 0 0.1575">
+        <inertial mass="5.76" pos="0 -0.03 0.12" diaginertia="0.0333 0.033 0.0123"/>
+        <joint name="joint1" range="-2.96706 2.96706"/>
+        <body name="link2" pos="0 0 0.2025" quat="0 0 1 1">
+          <inertial mass="6.35" pos="0.0003 0.059 0.042" diaginertia="0.0305 0.0304 0.011" quat="0 0 1 1"/>
+          <joint name="joint2" range="-2.0944 2.0944"/>
+          <body name="link3" pos="0 0.2045 0" quat="0 0 1 1">
+            <inertial mass="3.5" pos="0 0.03 0.13" diaginertia="0.025 0.0238 0.0076"/>
+            <joint name="joint3" range="-2.96706 2.96706"/>
+            <body name="link4" pos="0 0 0.2155" quat="1 1 0 0">
+              <inertial mass="3.5" pos="0 0.067 0.034" diaginertia="0.017 0.0164 0.006" quat="1 1 0 0"/>
+              <joint name="joint4" range="-2.0944 2.0944"/>
+              <body name="link5" pos="0 0.1845 0" quat="0 0 1 1">
+                <inertial mass="3.5" pos="0.0001 0.021 0.076" diaginertia="0.01 0.0087 0.00449"/>
+                <joint name="joint5" range="-2.96706 2.96706"/>
+                <body name="link6" pos="0 0 0.2155" quat="1 1 0 0">
+                  <inertial mass="1.8" pos="0 0.0006 0.0004" diaginertia="0.0049 0.0047 0.0036" quat="1 1 0 0"/>
+                  <joint name="joint6" range="-2.0944 2.0944"/>
+                  <body name="link7" pos="0 0.081 0" quat="0 0 1 1">
+                    <inertial mass="1.2" pos="0 0 0.02" diaginertia="0.001 0.001 0.001"/>
+                    <joint name="joint7" range="-3.05433 3.05433"/>
+                    <site pos="0 0 0.045" name="attachment_site"/>
+                  </body>
+                </body>
+              </body>
+            </body>
+          </body>
+        </body>
+      </body>
+    </body>
+  </worldbody>
+</mujoco>
+)";
+
+TEST(Iiwa14Mjcf, MenageriesModelAgreesWithCoresFramesAndGravity) {
+  std::string err;
+  auto sim = MujocoSim::fromXml(kMenagerieIiwa14, &err);
+  ASSERT_NE(sim, nullptr) << err;
+  const auto arm = iiwa14::model();
+  std::mt19937 rng(1414);
+  for (int trial = 0; trial < 30; ++trial) {
+    const JointVec<7> q = testing_support::randomWithinLimits(rng, arm);
+    for (int i = 0; i < 7; ++i) {
+      const int j = sim->jointId(("joint" + std::to_string(i + 1)).c_str());
+      sim->qpos()[sim->jointQposAdr(j)] = q(i);
+      sim->qvel()[sim->jointDofAdr(j)] = 0.0;
+    }
+    sim->forward();
+    std::array<Transform, 8> f;
+    forwardKinematicsAll(arm, q, f);
+    for (int i = 1; i <= 7; ++i) {
+      const Transform link = testing_support::urdfLinkInDh(static_cast<std::size_t>(i - 1));
+      const Transform body = sim->bodyPose(sim->bodyId(("link" + std::to_string(i)).c_str()));
+      EXPECT_LT(
+          (body.matrix() - (f[static_cast<std::size_t>(i)] * link).matrix()).cwiseAbs().maxCoeff(),
+          1e-9)
+          << "link " << i << " at q = " << q.transpose();
+    }
+    const Transform site = sim->sitePose(sim->siteId("attachment_site"));
+    EXPECT_LT((site.matrix() - f[7].matrix()).cwiseAbs().maxCoeff(), 1e-9);
+    const JointVec<7> g = gravityTorques(arm, q);
+    for (int i = 0; i < 7; ++i) {
+      EXPECT_NEAR(sim->qfrcBias()[i], g(i), 1e-9) << "joint " << i + 1;
+    }
+  }
+}
+
 TEST(ArmMjcf, BadXmlIsRejectedWithAMessage) {
   std::string err;
   auto sim = MujocoSim::fromXml(

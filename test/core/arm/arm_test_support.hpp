@@ -1,12 +1,13 @@
 // Test helpers shared by the arm tests of every model (test/core/arm, test/core/oracle,
-// test/host_sim): random configurations inside the limits and the Jacobian against finite
-// differences of the forward kinematics.
+// test/host_sim): random configurations inside the limits, the Jacobian against finite
+// differences of the forward kinematics, and the iiwa's URDF link frame maps as transforms.
 #pragma once
 
 #include <gtest/gtest.h>
 
 #include <random>
 
+#include "core/arm/iiwa14.hpp"
 #include "core/arm/kinematics.hpp"
 #include "core/geometry/geometry.hpp"
 
@@ -40,6 +41,19 @@ void expectJacobianMatchesFiniteDifferences(const ArmModel<N>& arm, const JointV
     EXPECT_LT((dv - j.template block<3, 1>(0, i)).norm(), 1e-8) << "joint " << i;
     EXPECT_LT((dw - j.template block<3, 1>(3, i)).norm(), 1e-8) << "joint " << i;
   }
+}
+
+/// The pose of the iiwa's URDF link frame in its DH frame (iiwa14::urdfInDh()[i]) as a transform.
+inline Transform urdfLinkInDh(std::size_t i) {
+  const iiwa14::LinkFrameMap& m = iiwa14::urdfInDh()[i];
+  Transform t = Transform::Identity();
+  for (std::size_t r = 0; r < 3; ++r) {
+    for (std::size_t c = 0; c < 3; ++c) {
+      t.linear()(static_cast<int>(r), static_cast<int>(c)) = m.rot[r][c];
+    }
+  }
+  t.translation() = Vec3(m.t[0], m.t[1], m.t[2]);
+  return t;
 }
 
 }  // namespace gcmsc::testing_support

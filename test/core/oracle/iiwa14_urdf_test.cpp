@@ -68,17 +68,6 @@ KDL::Chain urdfChain(const std::array<iiwa14::UrdfInertial, 7>& inertials) {
   return chain;
 }
 
-Transform linkFrameMap(const iiwa14::LinkFrameMap& m) {
-  Transform t = Transform::Identity();
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) {
-      t.linear()(r, c) = m.rot[static_cast<std::size_t>(r)][static_cast<std::size_t>(c)];
-    }
-  }
-  t.translation() = Vec3(m.t[0], m.t[1], m.t[2]);
-  return t;
-}
-
 template <typename A, typename B>
 double maxAbsDiff(const A& a, const B& b) {
   return (a - b).cwiseAbs().maxCoeff();
@@ -112,8 +101,8 @@ TEST_F(Iiwa14Urdf, FlangeAndLinkFramesMatchTheUrdfChain) {
     for (int i = 1; i <= 7; ++i) {
       KDL::Frame link;
       ASSERT_GE(fk.JntToCart(kq, link, i), 0);
-      const Transform expect =
-          frames[static_cast<std::size_t>(i)] * linkFrameMap(iiwa14::urdfInDh()[i - 1]);
+      const Transform expect = frames[static_cast<std::size_t>(i)] *
+                               testing_support::urdfLinkInDh(static_cast<std::size_t>(i - 1));
       ASSERT_LT(maxAbsDiff(expect.matrix(), oracle::fromKdl(link)), kTol)
           << "link " << i << " at q = " << q.transpose();
     }
