@@ -124,6 +124,20 @@ class Loader : public taskfile::TomlFileErrors {
     std::string outer_name;
   };
 
+  /// A step's `name` (it labels the step's results and log lines): false, with an error, if
+  /// present and not a string or empty; `out` is left as it is when there is none.
+  bool stepName(const toml::table& t, std::string& out) {
+    const toml::node* n = t.get("name");
+    if (!n) return true;
+    const auto* s = n->as_string();
+    if (!s || s->get().empty()) {
+      error(*n, "name: must be a string that is not empty (it labels the step's results)");
+      return false;
+    }
+    out = s->get();
+    return true;
+  }
+
   bool acceptMask(const toml::array* a, std::uint32_t& mask) {
     if (!a) return true;
     mask = 0;
@@ -177,8 +191,8 @@ class Loader : public taskfile::TomlFileErrors {
       error(*t.get("gripper"), "gripper: must be \"open\", \"close\" or \"move_to\"");
       return;
     }
-    const auto* name = t.get_as<std::string>("name");
-    const std::string base = name ? name->get() : "gripper_" + op->get();
+    std::string base = "gripper_" + op->get();
+    if (!stepName(t, base)) return;
     const std::string& group = rs.outer_name.empty() ? rs.macro : rs.outer_name;
     s.label = group.empty() ? base : group + "/" + base;
     if (g.op == uplink::GripperOp::kMoveTo && !t.get("width_mm")) {
@@ -247,8 +261,8 @@ class Loader : public taskfile::TomlFileErrors {
       return;
     }
     Step s;
-    const auto* name = t.get_as<std::string>("name");
-    const std::string base = name ? name->get() : fs::path(task->get()).stem().string();
+    std::string base = fs::path(task->get()).stem().string();
+    if (!stepName(t, base)) return;
     const std::string& group = rs.outer_name.empty() ? rs.macro : rs.outer_name;
     s.label = group.empty() ? base : group + "/" + base;
     fs::path p = task->get();
@@ -351,7 +365,8 @@ class Loader : public taskfile::TomlFileErrors {
             error(*use, "unknown macro '" + use->get() + "'");
             continue;
           }
-          const auto* nm = t->get_as<std::string>("name");
+          std::string nm;
+          if (!stepName(*t, nm)) continue;
           for (auto&& ms : *it->second) {
             const auto* mt = ms.as_table();
             if (!mt) {
@@ -363,7 +378,7 @@ class Loader : public taskfile::TomlFileErrors {
               continue;
             }
             RawStep rs{mt, use->get(), t->get_as<toml::table>("override"),
-                       t->get_as<toml::array>("accept"), nm ? nm->get() : ""};
+                       t->get_as<toml::array>("accept"), nm};
             buildStep(rs, task_dir, seq);
           }
         } else {

@@ -41,6 +41,21 @@ override = { monitor = { posThreshold = -5.0 } }
 T
 $umi check "$w/bad2.toml" 2>"$w/e"; rc=$?
 check "bad override refused, naming the key" "[ $rc = 2 ] && grep -q 'posThreshold' '$w/e' && grep -q 'after its overrides' '$w/e'"
+# a step's name labels its results: empty or not a string is refused where it is written
+cat >"$w/noname.toml" <<T
+[sequence]
+name = "bad"
+task_dir = "$PWD/tasks/paper"
+[[step]]
+task = "oru_removal.toml"
+name = ""
+[[step]]
+gripper = "open"
+name = 7
+T
+$umi check "$w/noname.toml" 2>"$w/e"; rc=$?
+check "an empty or non-string step name refused with file:line:column" \
+  "[ $rc = 2 ] && grep -q 'noname.toml:6:8: name: must be a string that is not empty' '$w/e' && grep -q 'noname.toml:9:8: name: must be' '$w/e'"
 cat >"$w/bad3.toml" <<T
 [sequence]
 name = "bad"
