@@ -69,6 +69,10 @@ int main(int argc, char** argv) {
   using namespace gcmsc::board;
   App& a = g_app;
   if (!parseArgs(argc, argv, a.opt)) return 2;
+  if (a.opt.help) {
+    printUsage(stdout);
+    return 0;
+  }
   ExecConfig cfg = kDefaultExecConfig;
   cfg.frame_ns = static_cast<std::uint32_t>(a.opt.frame_us) * 1000u;
   cfg.watchdog_timeout_ns = 3u * cfg.frame_ns;

@@ -1,9 +1,11 @@
 // gcmsc-board's command line:
-//   gcmsc-board [--frames N] [--frame-us U] [--prio P] [--cpu C] [--no-rt]
+//   gcmsc-board [--help] [--frames N] [--frame-us U] [--prio P] [--cpu C] [--no-rt]
 //               [--udp PORT] [--telemetry PORT] [--can IF0,IF1,IF2] [--autostart]
 //               [--uplink PORT --key1 FILE [--key2 FILE]]
 // --uplink with --can: the uplink's primitives on the arm over CAN; --autostart not with --uplink.
 #pragma once
+
+#include <cstdio>
 
 #include "drivers/devices/protocol.hpp"
 
@@ -23,10 +25,14 @@ struct Options {
   int uplink_port = 0;  // the uplink's remote site (needs --key1)
   const char* key1 = nullptr;
   const char* key2 = nullptr;
+  bool help = false;  // --help: print the options and exit 0
 };
 
 /// Parses argv into o; false (after a message on stderr) on an unknown option or a value out of
 /// range.
 bool parseArgs(int argc, char** argv, Options& o);
+
+/// Writes what each option does (gcmsc-board --help) to f.
+void printUsage(std::FILE* f);
 
 }  // namespace gcmsc::board

@@ -19,6 +19,17 @@ file "$bin" | grep -q 'ARM aarch64.*statically linked' && ok "static aarch64 ELF
 out=$(timeout 30 qemu-aarch64 "$bin" --frames 5 --bogus 2>&1); rc=$?
 [ "$rc" = 2 ] && grep -q "unknown or incomplete option '--bogus'" <<<"$out" \
   && ok "bad option refused (rc=2)" || bad "bad option: rc=$rc $out"
+out=$(timeout 30 qemu-aarch64 "$bin" --help 2>&1); rc=$?
+missing=""
+for o in --help --frames --frame-us --prio --cpu --no-rt --udp --telemetry --can --autostart \
+  --uplink --key1 --key2; do
+  grep -qE "^  $o( |$)" <<<"$out" || missing="$missing $o"
+done
+# every option the parser takes is in the text (a new one without its line shows here)
+taken=$(grep -oE 'strcmp\(a, "--[a-z0-9-]+"\)' board/linux/options.cpp | grep -oE -- '--[a-z0-9-]+' | sort -u)
+for o in $taken; do grep -qE "^  $o( |$)" <<<"$out" || missing="$missing $o"; done
+[ "$rc" = 0 ] && [ -z "$missing" ] && ok "--help: exit 0, a line for each option" \
+  || bad "--help: rc=$rc, not explained:$missing"
 out=$(timeout 30 qemu-aarch64 "$bin" --frames 5 --frame-us 10 2>&1); rc=$?
 [ "$rc" = 2 ] && grep -q "out of range" <<<"$out" && ok "bad frame period refused" || bad "frame-us: rc=$rc $out"
 
