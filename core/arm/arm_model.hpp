@@ -42,6 +42,9 @@ struct ArmModel {
   std::array<LinkDynamics, N> dyn;
 };
 
+/// Gravity [m/s^2] along -z of WORLD (standard value, fixed: g = 9.81), for every arm.
+inline constexpr double kGravity = 9.81;
+
 template <int N>
 using JointVec = VecN<N>;
 /// Joint vector in a non-deduced context: N is taken from the ArmModel argument only, so that

@@ -60,6 +60,20 @@ Jacobian<N> jacobian(const ArmModel<N>& arm, const JointArg<N>& q,
   return j;
 }
 
+/// Geometric Jacobian at the origin of frames[N], from all frames ^0T_0..^0T_N.
+template <int N>
+Jacobian<N> jacobianAtLastFrame(const std::array<Transform, N + 1>& frames) {
+  const Vec3 pe = frames[N].translation();
+  Jacobian<N> j;
+  for (int k = 0; k < N; ++k) {
+    const auto u = static_cast<std::size_t>(k);
+    const Vec3 z = frames[u].linear().col(2);
+    j.template block<3, 1>(0, k) = z.cross(pe - frames[u].translation());
+    j.template block<3, 1>(3, k) = z;
+  }
+  return j;
+}
+
 /// Joint-limit check: true when every q_i lies in [q_min, q_max].
 template <int N>
 bool withinJointLimits(const ArmModel<N>& arm, const JointArg<N>& q) {

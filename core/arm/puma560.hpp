@@ -36,7 +36,7 @@ inline JointVec<kJoints> homeQ() {
   return q;
 }
 
-/// Gravity [m/s^2] along -z of the base frame (standard value, fixed: g = 9.81).
-inline constexpr double kGravity = 9.81;
+/// Gravity [m/s^2] along -z of the base frame (arm_model.hpp).
+using gcmsc::kGravity;
 
 }  // namespace gcmsc::puma560

@@ -31,21 +31,15 @@
 #include <cstdint>
 
 #include "core/arm/arm_model.hpp"
+#include "core/arm/singularity.hpp"
 
 namespace gcmsc::puma560 {
 
 enum class Singularity : std::uint8_t { kWrist = 0, kElbow = 1, kShoulder = 2 };
 inline constexpr int kNumSingularities = 3;
 
-struct SingularApproach {
-  int joint;  ///< 0-based index of the joint whose motion approaches/leaves this singularity
-  double theta_limit;  ///< value of that joint [rad], others fixed, at which the arm is singular
-                       ///< (nearest to the current one)
-  double distance;     ///< |q[joint] - theta_limit| [rad]
-};
-
-/// Reported as the distance when no value of the joint makes the arm singular [rad].
-inline constexpr double kNoSingularityDistance = 1e6;
+using gcmsc::kNoSingularityDistance;
+using gcmsc::SingularApproach;
 
 /// Distances to the wrist, elbow and shoulder singularities, indexed by Singularity. q are the
 /// joint angles of puma560::model() [rad] (zero offsets). No heap; any finite q.

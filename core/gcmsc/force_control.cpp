@@ -3,13 +3,13 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/arm/puma560.hpp"
+#include "core/arm/arm_model.hpp"
 #include "core/geometry/geometry.hpp"
 
 namespace gcmsc {
 
 Vec6 gravityWrenchTn(const MassProp& m, const Mat3& r_world_tn) {
-  const Vec3 g_world(0.0, 0.0, -puma560::kGravity);
+  const Vec3 g_world(0.0, 0.0, -kGravity);
   const Vec3 f = r_world_tn.transpose() * (m.mass * g_world);
   Vec6 w;
   w.head<3>() = f;

@@ -10,7 +10,6 @@
 #include <cmath>
 
 #include "core/arm/kinematics.hpp"
-#include "core/arm/puma560_ik.hpp"
 #include "core/gcmsc/dither.hpp"
 #include "core/gcmsc/force_control.hpp"
 #include "core/gcmsc/force_field.hpp"
@@ -43,25 +42,28 @@ void premultiply(const Vec6& d, Transform& trDel) {
 
 }  // namespace
 
-Gcmsc::Gcmsc(const ArmModel<6>& arm) : arm_(arm) {
-  state_.arm_cache = DhCache(arm_);
+template <class Arm>
+GcmscT<Arm>::GcmscT(const ArmModel<N>& arm) : arm_(arm) {
+  state_.arm_cache = DhCacheT<N>(arm_.model());
   state_.hc_cache = DhCache(handControllerModel());
 }
 
 // The poses start() computes before it changes anything.
-struct Gcmsc::StartPoses {
+template <class Arm>
+struct GcmscT<Arm>::StartPoses {
   Transform trTool_inv;
   Transform trTnInit;  ///< measured TN at start
   Transform dest;      ///< absolute destination of TN (trTnInit without a trajectory)
 };
 
-ValidationError Gcmsc::start(const GcmscParams& p, const JointArg<6>& q_now) {
+template <class Arm>
+ValidationError GcmscT<Arm>::start(const Params& p, const JointArg<N>& q_now) {
   StartPoses poses;
   const ValidationError e = checkStart(p, q_now, poses);
   if (!e.ok()) return e;
   params_ = p;
   armState(q_now, poses);
-  status_ = GcmscStatus{};
+  status_ = Status{};
   status_.segment = GcmscSegment::kNominal;
   status_.result = GcmscResult::kRunning;
   status_.q = q_now;
@@ -72,26 +74,35 @@ ValidationError Gcmsc::start(const GcmscParams& p, const JointArg<6>& q_now) {
 
 // The parameter set, the start configuration and the destination's reachability; computed into
 // poses only, so that a rejection changes nothing.
-ValidationError Gcmsc::checkStart(const GcmscParams& p, const JointArg<6>& q_now,
+template <class Arm>
+ValidationError GcmscT<Arm>::checkStart(const Params& p, const JointArg<N>& q_now,
                                   StartPoses& poses) const {
   const ValidationError e = validate(p);
   if (!e.ok()) return e;
-  for (int i = 0; i < 6; ++i) {
+  for (int i = 0; i < N; ++i) {
     if (!std::isfinite(q_now(i))) {
       return ValidationError{ParamField::kInitialJoints, ParamReason::kNotFinite, i};
     }
   }
-  if (!withinJointLimits(arm_, q_now)) {
+  if (!withinJointLimits(arm_.model(), q_now)) {
     return ValidationError{ParamField::kInitialJoints, ParamReason::kOutsideJointLimits, -1};
   }
   poses.trTool_inv = p.system.trTool.inverse(Eigen::Isometry);
-  poses.trTnInit = forwardKinematics(arm_, q_now) * p.system.trTool;
+  poses.trTnInit = forwardKinematics(arm_.model(), q_now) * p.system.trTool;
   poses.dest =
       p.fusion.trajectory ? absoluteDestination(p.trajectory, poses.trTnInit) : poses.trTnInit;
   if (p.fusion.trajectory) {
-    JointVec<6> q_dest;
-    if (puma560::ik(arm_, poses.dest * poses.trTool_inv, q_now, q_dest) != puma560::IkStatus::kOk) {
+    JointVec<N> q_dest;
+    if (!Arm::ikOk(arm_.ik(poses.dest * poses.trTool_inv, q_now, IkUse::kReach, q_dest))) {
       return ValidationError{ParamField::kTrTnDest, ParamReason::kUnreachable, -1};
+    }
+  }
+  const RedundancyParams& r = p.redundancy;
+  if (r.armAngleJoint >= 0) {
+    const DhLink& l = arm_.model().dh[static_cast<std::size_t>(r.armAngleJoint)];
+    if (!(r.armAngleSetpoint >= l.q_min && r.armAngleSetpoint <= l.q_max)) {
+      return ValidationError{ParamField::kArmAngleSetpoint, ParamReason::kOutsideJointLimits,
+                             r.armAngleJoint};
     }
   }
   return e;
@@ -99,14 +110,15 @@ ValidationError Gcmsc::checkStart(const GcmscParams& p, const JointArg<6>& q_now
 
 // A fresh state for params_ (the kinematics caches are kept): per-sample gains as rates, the
 // constant frame products, the trajectory plan and the monitor window.
-void Gcmsc::armState(const JointArg<6>& q_now, const StartPoses& poses) {
-  const GcmscParams& p = params_;
-  const DhCache arm_cache = state_.arm_cache;
+template <class Arm>
+void GcmscT<Arm>::armState(const JointArg<N>& q_now, const StartPoses& poses) {
+  const Params& p = params_;
+  const DhCacheT<N> arm_cache = state_.arm_cache;
   const DhCache hc_cache = state_.hc_cache;
-  state_ = GcmscState{};
+  state_ = GcmscStateT<N>{};
   state_.arm_cache = arm_cache;
   state_.hc_cache = hc_cache;
-  GcmscState& s = state_;
+  GcmscStateT<N>& s = state_;
   s.dt = p.system.cartesianPeriod;
   const double tp = config::kPaperCartesianPeriodS;
   s.force_rate = p.force.forceGains / tp;
@@ -142,8 +154,9 @@ void Gcmsc::armState(const JointArg<6>& q_now, const StartPoses& poses) {
   s.termination.reset(s.window, p.monitor.select);
 }
 
-GcmscResult Gcmsc::step(const GcmscInputs& in, GcmscOutputs& out) {
-  GcmscState& s = state_;
+template <class Arm>
+GcmscResult GcmscT<Arm>::step(const Inputs& in, Outputs& out) {
+  GcmscStateT<N>& s = state_;
   if (running()) {
     stepRunning(in, out);
   }
@@ -158,15 +171,16 @@ GcmscResult Gcmsc::step(const GcmscInputs& in, GcmscOutputs& out) {
 }
 
 // One cycle's intermediate values, handed from one step of stepRunning() to the next.
-struct Gcmsc::Cycle {
+template <class Arm>
+struct GcmscT<Arm>::Cycle {
   double t_prev = 0.0;         ///< time at the previous cycle [s]
   double t_now = 0.0;          ///< [s]
   double seg_t = 0.0;          ///< time in the segment [s]
-  std::array<Transform, 7> f;  ///< measured T1..T6 frames (f[6] = T6)
+  std::array<Transform, N + 1> f;  ///< measured DH frames (f[N] = the last, T6 for the PUMA)
   Transform tn;                ///< measured TN
   Mat3 r_world_tn;             ///< TN orientation w.r.t. WORLD
   ForceControlOut fc;
-  JointSensorOut js;
+  JointSensorOutT<N> js;
   FieldOut field;
   Jacobian<6> j_hc;  ///< hand-controller Jacobian (teleoperation only)
   Transform grip = Transform::Identity();
@@ -177,7 +191,8 @@ struct Gcmsc::Cycle {
   MonitoredValues monitored;
 };
 
-void Gcmsc::stepRunning(const GcmscInputs& in, GcmscOutputs& out) {
+template <class Arm>
+void GcmscT<Arm>::stepRunning(const Inputs& in, Outputs& out) {
   if (!checkInputs(in)) return;
   Cycle c;
   advanceClock(in, c);
@@ -188,8 +203,9 @@ void Gcmsc::stepRunning(const GcmscInputs& in, GcmscOutputs& out) {
   stepSegment(c);
 }
 
-bool Gcmsc::checkInputs(const GcmscInputs& in) {
-  const GcmscParams& p = params_;
+template <class Arm>
+bool GcmscT<Arm>::checkInputs(const Inputs& in) {
+  const Params& p = params_;
   if (in.operator_stop) {
     abort(GcmscResult::kOperatorStop);
     return false;
@@ -217,8 +233,9 @@ bool Gcmsc::checkInputs(const GcmscInputs& in) {
   return true;
 }
 
-void Gcmsc::advanceClock(const GcmscInputs& in, Cycle& c) {
-  GcmscState& s = state_;
+template <class Arm>
+void GcmscT<Arm>::advanceClock(const Inputs& in, Cycle& c) {
+  GcmscStateT<N>& s = state_;
   const double dt = s.dt;
   ++status_.cycle;
   ++s.segment_cycles;
@@ -231,9 +248,10 @@ void Gcmsc::advanceClock(const GcmscInputs& in, Cycle& c) {
 }
 
 // Measured pose, contact wrench and the nominal motion of this cycle.
-void Gcmsc::measure(const GcmscInputs& in, Cycle& c, GcmscOutputs& out) {
-  GcmscState& s = state_;
-  const GcmscParams& p = params_;
+template <class Arm>
+void GcmscT<Arm>::measure(const Inputs& in, Cycle& c, Outputs& out) {
+  GcmscStateT<N>& s = state_;
+  const Params& p = params_;
   // Measured pose: T6 frames, TN, orientation w.r.t. WORLD, Jacobian at TN.
   s.arm_cache.forwardAll(in.q, c.f);
   c.tn = c.f[6] * p.system.trTool;
@@ -264,9 +282,10 @@ void Gcmsc::measure(const GcmscInputs& in, Cycle& c, GcmscOutputs& out) {
 // Force control and dither enter as the paper defines them; teleoperation and the joint
 // sensor compute a desired motion of NOM and enter with a minus sign (a perturbation d on
 // trDel moves NOM by -d, ring equation). Then the springs and the ring equation.
-void Gcmsc::fuseSources(const GcmscInputs& in, Cycle& c) {
-  GcmscState& s = state_;
-  const GcmscParams& p = params_;
+template <class Arm>
+void GcmscT<Arm>::fuseSources(const Inputs& in, Cycle& c) {
+  GcmscStateT<N>& s = state_;
+  const Params& p = params_;
   const double dt = s.dt;
   Vec6 d_sum = Vec6::Zero();
   if (p.fusion.force) d_sum += c.fc.d_nom;                                // eq. 5
@@ -275,11 +294,19 @@ void Gcmsc::fuseSources(const GcmscInputs& in, Cycle& c) {
   c.r_world_teleop = c.r_world_tn * p.trajectory.trNom.linear() * p.teleop.trTeleop.linear();
   if (p.fusion.teleop) teleopMotion(in, c, d_sum);
 
-  if (p.fusion.jointSensor || p.monitor.jSafetyMonitor) {
-    Jacobian<6> j_arm;
+  const bool null_space = p.redundancy.nullSpace;  // validate(): only for N > 6
+  if (p.fusion.jointSensor || p.monitor.jSafetyMonitor || null_space) {
+    Jacobian<N> j_arm;
     jacobianFromFrames(c.f, p.system.trTool.translation(), j_arm);
-    jointSensor(p.jointSensor, s.joint_rate, p.monitor.jSafetyLimit, arm_, in.q, j_arm,
-                c.tn.linear(), p.trajectory.trNom, dt, p.fusion.jointSensor, c.js);
+    std::array<SingularApproach, Arm::kSingularities> a{};
+    SingularApproaches singular;
+    if (p.jointSensor.singularities) {
+      a = arm_.singularApproaches(in.q, c.f);
+      singular = SingularApproaches{a.data(), Arm::kSingularities};
+    }
+    jointSensor<N>(p.jointSensor, s.joint_rate, p.monitor.jSafetyLimit, arm_.model(), in.q,
+                   singular, j_arm, c.tn.linear(), p.trajectory.trNom, dt,
+                   p.fusion.jointSensor || null_space, c.js);
     if (p.fusion.jointSensor) d_sum -= c.js.d_nom;
   }
   if (p.fusion.field || p.field.fieldMonitor) fieldMotion(c, d_sum);
@@ -295,9 +322,10 @@ void Gcmsc::fuseSources(const GcmscInputs& in, Cycle& c) {
 }
 
 // Teleoperation: the hand controller's pose and Jacobian, and its motion since the last cycle.
-void Gcmsc::teleopMotion(const GcmscInputs& in, Cycle& c, Vec6& d_sum) {
-  GcmscState& s = state_;
-  const GcmscParams& p = params_;
+template <class Arm>
+void GcmscT<Arm>::teleopMotion(const Inputs& in, Cycle& c, Vec6& d_sum) {
+  GcmscStateT<N>& s = state_;
+  const Params& p = params_;
   std::array<Transform, 7> hf;
   s.hc_cache.forwardAll(in.hand, hf);
   c.grip = hf[6];
@@ -312,9 +340,10 @@ void Gcmsc::teleopMotion(const GcmscInputs& in, Cycle& c, Vec6& d_sum) {
 
 // Virtual force field: the tool's distances to the obstacles at the measured pose and (when the
 // field is on) its push, entered with a minus sign like the joint sensor's.
-void Gcmsc::fieldMotion(Cycle& c, Vec6& d_sum) {
-  GcmscState& s = state_;
-  const GcmscParams& p = params_;
+template <class Arm>
+void GcmscT<Arm>::fieldMotion(Cycle& c, Vec6& d_sum) {
+  GcmscStateT<N>& s = state_;
+  const Params& p = params_;
   forceField(p.field, s.field_frames, c.tn, p.trajectory.trNom, s.field_rate, s.dt, p.fusion.field,
              c.field);
   if (p.fusion.field) d_sum -= c.field.d_nom;
@@ -324,9 +353,10 @@ void Gcmsc::fieldMotion(Cycle& c, Vec6& d_sum) {
 
 // Threshold monitors on the updated trDel and this cycle's contact wrench; trDel is kept.
 // False when one fired (this cycle's setpoint is not sent: the arm holds the last one).
-bool Gcmsc::applyThresholdMonitors(Cycle& c) {
-  GcmscState& s = state_;
-  const GcmscParams& p = params_;
+template <class Arm>
+bool GcmscT<Arm>::applyThresholdMonitors(Cycle& c) {
+  GcmscStateT<N>& s = state_;
+  const Params& p = params_;
   // The equivalent angle costs a quaternion and an atan2: only when something uses it.
   c.at_sample = status_.segment == GcmscSegment::kEnding && c.seg_t >= s.next_sample - kTimeEps;
   c.monitored = monitoredValues(c.del, c.fc.contact_force, p.monitor.orientMonitor || c.at_sample);
@@ -343,13 +373,16 @@ bool Gcmsc::applyThresholdMonitors(Cycle& c) {
   return true;
 }
 
-// Inverse kinematics from the last setpoint (keeps the configuration, continuous), then force
-// reflection. False when the pose is unreachable.
-bool Gcmsc::commandJoints(const Cycle& c, GcmscOutputs& out) {
-  GcmscState& s = state_;
-  const GcmscParams& p = params_;
-  JointVec<6> q_new;
-  if (puma560::ik(arm_, c.trTn * s.trTool_inv, s.q_cmd, q_new) != puma560::IkStatus::kOk) {
+// Inverse kinematics from the last setpoint (keeps the configuration, continuous), or from the
+// last setpoint moved in the null space (redundant arms), then force reflection. False when the
+// pose is unreachable.
+template <class Arm>
+bool GcmscT<Arm>::commandJoints(const Cycle& c, Outputs& out) {
+  GcmscStateT<N>& s = state_;
+  const Params& p = params_;
+  JointVec<N> q_new;
+  const JointVec<N> seed = p.redundancy.nullSpace ? nullSpaceSeed(c) : s.q_cmd;
+  if (!Arm::ikOk(arm_.ik(c.trTn * s.trTool_inv, seed, IkUse::kTrack, q_new))) {
     abort(GcmscResult::kIkFailure);
     return false;
   }
@@ -370,9 +403,10 @@ bool Gcmsc::commandJoints(const Cycle& c, GcmscOutputs& out) {
 
 // Segments: the nominal segment ends with its motion; the ending segment tests the termination
 // conditions every 200 ms, then stops at endTime.
-void Gcmsc::stepSegment(const Cycle& c) {
-  GcmscState& s = state_;
-  const GcmscParams& p = params_;
+template <class Arm>
+void GcmscT<Arm>::stepSegment(const Cycle& c) {
+  GcmscStateT<N>& s = state_;
+  const Params& p = params_;
   if (status_.segment == GcmscSegment::kNominal) {
     if (c.seg_t >= s.plan.duration - kTimeEps) {
       status_.segment = GcmscSegment::kEnding;
@@ -389,8 +423,8 @@ void Gcmsc::stepSegment(const Cycle& c) {
     ts.ang_err = anyOrientationSpring(p.springs.selVectSp)
                      ? springAngle(p.springs.selVectSp, c.del.linear()).theta
                      : c.monitored.ang;
-    ts.force_err = c.fc.error.head<3>().norm();
-    ts.torque_err = c.fc.error.tail<3>().norm();
+    ts.force_err = c.fc.error.template head<3>().norm();
+    ts.torque_err = c.fc.error.template tail<3>().norm();
     const std::uint8_t met = s.termination.add(ts, p.monitor);
     status_.conditions_met = met;
     status_.window_full = s.termination.full();
@@ -404,11 +438,39 @@ void Gcmsc::stepSegment(const Cycle& c) {
   }
 }
 
-void Gcmsc::abort(GcmscResult cause) {
+template <class Arm>
+void GcmscT<Arm>::abort(GcmscResult cause) {
   if (!running()) return;
   if (cause == GcmscResult::kRunning || cause == GcmscResult::kIdle) cause = GcmscResult::kAborted;
   status_.result = cause;
   status_.segment = GcmscSegment::kStopped;
 }
+
+// Redundancy (params.hpp, RedundancyParams): the last setpoint moved by (I - J+ J) dq0, with
+// dq0 the joint sensor's eq. 7 step (at the measured joints) and the arm-angle joint's pull to
+// its setpoint, projected at the last setpoint and scaled to maxNullSpaceVel. The IK then
+// corrects the second-order pose change of that step, so TN follows the ring equation exactly.
+template <class Arm>
+JointVec<GcmscT<Arm>::N> GcmscT<Arm>::nullSpaceSeed(const Cycle& c) const {
+  const GcmscStateT<N>& s = state_;
+  const RedundancyParams& r = params_.redundancy;
+  JointVec<N> dq0 = c.js.dtheta;
+  if (r.armAngleJoint >= 0) {
+    dq0(r.armAngleJoint) += r.armAngleGain * (r.armAngleSetpoint - s.q_cmd(r.armAngleJoint)) * s.dt;
+  }
+  std::array<Transform, N + 1> f;
+  s.arm_cache.forwardAll(s.q_cmd, f);
+  Jacobian<N> j;
+  jacobianFromFrames(f, Vec3::Zero(), j);
+  JointVec<N> dq = nullSpaceProjection<N>(j, dq0);
+  const double big = dq.cwiseAbs().maxCoeff();
+  const double lim = r.maxNullSpaceVel * s.dt;
+  if (big > lim) dq *= lim / big;  // uniform: the scaled step stays in the null space
+  return s.q_cmd + dq;
+}
+
+template class GcmscT<PumaArm>;
+template class GcmscT<GeneralArm<6>>;
+template class GcmscT<GeneralArm<7>>;
 
 }  // namespace gcmsc

@@ -5,7 +5,8 @@
 // header. Changes are additive only (further result codes are appended, result.hpp).
 //
 // Use:
-//   static gcmsc::Gcmsc prim{gcmsc::puma560::model()};
+//   static gcmsc::Gcmsc prim{gcmsc::puma560::model()};        // the PUMA 560
+//   static gcmsc::GcmscT<gcmsc::GeneralArm<7>> arm7{model7};  // any DH arm (arm_interface.hpp)
 //   if (auto e = prim.start(params, q_now); !e.ok()) { report(e); }   // nothing moved
 //   every cartesianPeriod:  GcmscResult r = prim.step(in, out);       // out.q_cmd -> servo
 //                           if (r != GcmscResult::kRunning) { ... prim.status() ... }
@@ -14,6 +15,7 @@
 
 #include <cstdint>
 
+#include "core/arm/arm_interface.hpp"
 #include "core/arm/arm_model.hpp"
 #include "core/config.hpp"
 #include "core/eigen.hpp"
@@ -22,9 +24,10 @@
 
 namespace gcmsc {
 
-/// One Cartesian cycle's inputs.
-struct GcmscInputs {
-  JointVec<6> q = JointVec<6>::Zero();  ///< measured joint angles [rad]
+/// One Cartesian cycle's inputs (N: the arm's joints).
+template <int N>
+struct GcmscInputsT {
+  JointVec<N> q = JointVec<N>::Zero();  ///< measured joint angles [rad]
   /// Wrist F/T reading in SENSOR: wrench the load exerts on the sensor [N, N m].
   Vec6 wrench = Vec6::Zero();
   bool wrench_valid = false;
@@ -40,8 +43,9 @@ struct GcmscInputs {
 };
 
 /// One Cartesian cycle's outputs. While stopped the setpoints hold their last value.
-struct GcmscOutputs {
-  JointVec<6> q_cmd = JointVec<6>::Zero();  ///< joint setpoints [rad] (to the joint servo)
+template <int N>
+struct GcmscOutputsT {
+  JointVec<N> q_cmd = JointVec<N>::Zero();  ///< joint setpoints [rad] (to the joint servo)
   Transform trTn = Transform::Identity();   ///< commanded BASE -> TN
   Transform trDel = Transform::Identity();  ///< accumulated sensor-based motion
   Transform trDrive = Transform::Identity();
@@ -61,7 +65,8 @@ struct GcmscOutputs {
 };
 
 /// Status report, refreshed every step() (paper V: "contact forces and joint angles").
-struct GcmscStatus {
+template <int N>
+struct GcmscStatusT {
   GcmscSegment segment = GcmscSegment::kIdle;
   GcmscResult result = GcmscResult::kIdle;
   std::uint32_t cycle = 0;    ///< steps since start()
@@ -70,8 +75,8 @@ struct GcmscStatus {
   Transform trDel = Transform::Identity();
   Transform trTn = Transform::Identity();  ///< commanded
   Vec6 contact_force = Vec6::Zero();       ///< in FORCE, as GcmscOutputs::contact_force
-  JointVec<6> q = JointVec<6>::Zero();     ///< measured
-  JointVec<6> q_cmd = JointVec<6>::Zero();
+  JointVec<N> q = JointVec<N>::Zero();     ///< measured
+  JointVec<N> q_cmd = JointVec<N>::Zero();
   GcmscMonitor nearest_monitor = GcmscMonitor::kNone;
   double nearest_ratio = 0.0;  ///< its value / threshold (>= 1 fires); 0 if none enabled
   /// Termination conditions currently satisfied (select_bit), valid once the window is full.
@@ -83,7 +88,9 @@ struct GcmscStatus {
   Vec3 field_vel = Vec3::Zero();
 };
 
-struct GcmscState;  // defined in gcmsc_state.hpp (internal)
+using GcmscInputs = GcmscInputsT<config::kArmJoints>;
+using GcmscOutputs = GcmscOutputsT<config::kArmJoints>;
+using GcmscStatus = GcmscStatusT<config::kArmJoints>;
 
 }  // namespace gcmsc
 
@@ -91,19 +98,29 @@ struct GcmscState;  // defined in gcmsc_state.hpp (internal)
 
 namespace gcmsc {
 
-class Gcmsc {
+/// The primitive over an arm (core/arm/arm_interface.hpp: PumaArm, GeneralArm<N>). Instantiated
+/// in gcmsc.cpp for PumaArm, GeneralArm<6> and GeneralArm<7>.
+template <class Arm>
+class GcmscT {
  public:
+  static constexpr int kJoints = Arm::kJoints;
+  static constexpr int N = kJoints;
+  using Inputs = GcmscInputsT<N>;
+  using Outputs = GcmscOutputsT<N>;
+  using Status = GcmscStatusT<N>;
+  using Params = GcmscParamsT<N>;
+
   /// @param arm the manipulator (PUMA 560: puma560::model()); copied.
-  explicit Gcmsc(const ArmModel<6>& arm);
+  explicit GcmscT(const ArmModel<N>& arm);
 
   /// Validates p and the start configuration, then arms the nominal segment. On error returns
   /// the failing field and reason and changes nothing (a running motion keeps running).
   /// @param q_now current measured joint angles [rad]
-  [[nodiscard]] ValidationError start(const GcmscParams& p, const JointArg<6>& q_now);
+  [[nodiscard]] ValidationError start(const Params& p, const JointArg<N>& q_now);
 
   /// One Cartesian cycle. Returns kRunning while active, else the (sticky) stopping cause.
   /// When not running, out holds the last setpoints.
-  [[nodiscard]] GcmscResult step(const GcmscInputs& in, GcmscOutputs& out);
+  [[nodiscard]] GcmscResult step(const Inputs& in, Outputs& out);
 
   /// Operator stop: the next step() returns kOperatorStop (immediately effective).
   void stop() { abort(GcmscResult::kOperatorStop); }
@@ -113,34 +130,39 @@ class Gcmsc {
 
   [[nodiscard]] bool running() const { return status_.result == GcmscResult::kRunning; }
   [[nodiscard]] GcmscResult result() const { return status_.result; }
-  [[nodiscard]] const GcmscStatus& status() const { return status_; }
-  [[nodiscard]] const GcmscParams& params() const { return params_; }
-  [[nodiscard]] const ArmModel<6>& arm() const { return arm_; }
+  [[nodiscard]] const Status& status() const { return status_; }
+  [[nodiscard]] const Params& params() const { return params_; }
+  [[nodiscard]] const ArmModel<N>& arm() const { return arm_.model(); }
 
  private:
   struct StartPoses;  // the poses start() checks (gcmsc.cpp)
   struct Cycle;       // one cycle's intermediate values (gcmsc.cpp)
 
-  [[nodiscard]] ValidationError checkStart(const GcmscParams& p, const JointArg<6>& q_now,
+  [[nodiscard]] ValidationError checkStart(const Params& p, const JointArg<N>& q_now,
                                            StartPoses& poses) const;
-  void armState(const JointArg<6>& q_now, const StartPoses& poses);
+  void armState(const JointArg<N>& q_now, const StartPoses& poses);
 
   // The steps of one running cycle, in order; a step that stops the primitive returns false.
-  void stepRunning(const GcmscInputs& in, GcmscOutputs& out);
-  [[nodiscard]] bool checkInputs(const GcmscInputs& in);
-  void advanceClock(const GcmscInputs& in, Cycle& c);
-  void measure(const GcmscInputs& in, Cycle& c, GcmscOutputs& out);
-  void fuseSources(const GcmscInputs& in, Cycle& c);
-  void teleopMotion(const GcmscInputs& in, Cycle& c, Vec6& d_sum);
+  void stepRunning(const Inputs& in, Outputs& out);
+  [[nodiscard]] bool checkInputs(const Inputs& in);
+  void advanceClock(const Inputs& in, Cycle& c);
+  void measure(const Inputs& in, Cycle& c, Outputs& out);
+  void fuseSources(const Inputs& in, Cycle& c);
+  void teleopMotion(const Inputs& in, Cycle& c, Vec6& d_sum);
   void fieldMotion(Cycle& c, Vec6& d_sum);
   [[nodiscard]] bool applyThresholdMonitors(Cycle& c);
-  [[nodiscard]] bool commandJoints(const Cycle& c, GcmscOutputs& out);
+  [[nodiscard]] bool commandJoints(const Cycle& c, Outputs& out);
   void stepSegment(const Cycle& c);
 
-  ArmModel<6> arm_;
-  GcmscParams params_;
-  GcmscState state_;
-  GcmscStatus status_;
+  [[nodiscard]] JointVec<N> nullSpaceSeed(const Cycle& c) const;
+
+  Arm arm_;
+  Params params_;
+  GcmscStateT<N> state_;
+  Status status_;
 };
+
+/// The PUMA 560 primitive of the paper.
+using Gcmsc = GcmscT<PumaArm>;
 
 }  // namespace gcmsc

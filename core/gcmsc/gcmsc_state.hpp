@@ -13,12 +13,13 @@
 
 namespace gcmsc {
 
-struct GcmscState {
+template <int N>
+struct GcmscStateT {
   double dt = config::kPaperCartesianPeriodS;  ///< cartesianPeriod [s]
   // Per-sample gains as rates (computed once in start(), see params.hpp).
   Vec6 force_rate = Vec6::Zero();   ///< forceGains / 0.01 s
   Vec4 spring_frac = Vec4::Zero();  ///< per-cycle fraction 1 - exp(-rate dt)
-  Vec6 joint_rate = Vec6::Zero();   ///< jointSensorGain / 0.01 s
+  JointVec<N> joint_rate = JointVec<N>::Zero();  ///< jointSensorGain / 0.01 s
   double field_rate = 0.0;          ///< fieldGain / 0.01 s [m^2/s]
   FieldFrames field_frames;         ///< obstacle frames from BASE
   Transform trTool_inv = Transform::Identity();
@@ -33,7 +34,7 @@ struct GcmscState {
   Transform trDel = Transform::Identity();
   Transform trDrive = Transform::Identity();
   Transform trTn = Transform::Identity();
-  JointVec<6> q_cmd = JointVec<6>::Zero();
+  JointVec<N> q_cmd = JointVec<N>::Zero();
   JointVec<6> hand_prev = JointVec<6>::Zero();
   bool hand_prev_valid = false;
   bool need_wrench = false;
@@ -41,7 +42,7 @@ struct GcmscState {
   double next_sample = 0.0;  ///< ending-segment time of the next termination sample [s]
   int window = 1;
   TerminationMonitor termination;
-  DhCache arm_cache;
+  DhCacheT<N> arm_cache;
   DhCache hc_cache;
 };
 

@@ -10,11 +10,13 @@
 
 namespace gcmsc {
 
-struct DhCache {
-  std::array<double, 6> a{}, d{}, ca{}, sa{}, offset{};
-  DhCache() = default;
-  explicit DhCache(const ArmModel<6>& arm) {
-    for (std::size_t i = 0; i < 6; ++i) {
+template <int N>
+struct DhCacheT {
+  static constexpr auto kN = static_cast<std::size_t>(N);
+  std::array<double, kN> a{}, d{}, ca{}, sa{}, offset{};
+  DhCacheT() = default;
+  explicit DhCacheT(const ArmModel<N>& arm) {
+    for (std::size_t i = 0; i < kN; ++i) {
       a[i] = arm.dh[i].a;
       d[i] = arm.dh[i].d;
       ca[i] = std::cos(arm.dh[i].alpha);
@@ -22,13 +24,13 @@ struct DhCache {
       offset[i] = arm.dh[i].offset;
     }
   }
-  /// frames[i] = ^0T_i, i = 0..6. Column recurrence of T_i = T_{i-1} A_i with
+  /// frames[i] = ^0T_i, i = 0..N. Column recurrence of T_i = T_{i-1} A_i with
   /// A_i = Rz(th) Tz(d) Tx(a) Rx(alpha): n' = ct n + st o, o' = ca (ct o - st n) + sa a,
   /// a' = ca a - sa (ct o - st n), p' = p + d a + a_len n' (about 40 flops instead of a 4x4
   /// product).
-  void forwardAll(const JointVec<6>& q, std::array<Transform, 7>& frames) const {
+  void forwardAll(const JointVec<N>& q, std::array<Transform, kN + 1>& frames) const {
     frames[0] = Transform::Identity();
-    for (std::size_t i = 0; i < 6; ++i) {
+    for (std::size_t i = 0; i < kN; ++i) {
       const double th = q(static_cast<Eigen::Index>(i)) + offset[i];
       const double ct = std::cos(th), st = std::sin(th);
       const Transform& f = frames[i];
@@ -45,16 +47,19 @@ struct DhCache {
   }
 };
 
+using DhCache = DhCacheT<6>;
+
 /// Geometric Jacobian in base axes at the point tool_point (given in the last frame).
-inline void jacobianFromFrames(const std::array<Transform, 7>& f, const Vec3& tool_point,
-                               Jacobian<6>& j) {
-  const Vec3 pe = f[6] * tool_point;
-  for (std::size_t k = 0; k < 6; ++k) {
+template <std::size_t M>
+void jacobianFromFrames(const std::array<Transform, M>& f, const Vec3& tool_point,
+                        Jacobian<static_cast<int>(M) - 1>& j) {
+  const Vec3 pe = f[M - 1] * tool_point;
+  for (std::size_t k = 0; k + 1 < M; ++k) {
     const Vec3 z = f[k].linear().col(2);
     const Vec3 o = f[k].translation();
     const auto i = static_cast<Eigen::Index>(k);
-    j.block<3, 1>(0, i) = z.cross(pe - o);
-    j.block<3, 1>(3, i) = z;
+    j.template block<3, 1>(0, i) = z.cross(pe - o);
+    j.template block<3, 1>(3, i) = z;
   }
 }
 

@@ -16,7 +16,7 @@ MonitoredValues monitoredValues(const Transform& trDel, const Vec6& contact_forc
   return v;
 }
 
-MonitorVerdict thresholdMonitors(const MonitorParams& p, const MonitoredValues& v,
+MonitorVerdict thresholdMonitors(const MonitorCommonParams& p, const MonitoredValues& v,
                                  const JointLimitDistance& joint) {
   struct Check {
     bool on;
@@ -95,7 +95,7 @@ bool TerminationMonitor::full() const {
 // the rate of change of the endTransErr and endAngErr conditions" (likewise endForceVel,
 // endTorqueVel). The error condition is A_k = mean of the newest n samples; its rate of change
 // is (A_k - A_{k-1}) / 0.2 s = (c_k - c_{k-n}) / (n 0.2 s), compared by magnitude.
-std::uint8_t TerminationMonitor::add(const TerminationSample& s, const MonitorParams& p) {
+std::uint8_t TerminationMonitor::add(const TerminationSample& s, const MonitorCommonParams& p) {
   buf_[head_] = s;
   head_ = (head_ + 1) % kCapacity;
   if (count_ < kCapacity) ++count_;

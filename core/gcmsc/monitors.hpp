@@ -60,7 +60,7 @@ struct MonitorVerdict {
 
 /// Evaluates the enabled threshold monitors in the order above.
 /// @param joint the joint sensor's nearest approach (joint -1: not computed this cycle)
-[[nodiscard]] MonitorVerdict thresholdMonitors(const MonitorParams& p, const MonitoredValues& v,
+[[nodiscard]] MonitorVerdict thresholdMonitors(const MonitorCommonParams& p, const MonitoredValues& v,
                                                const JointLimitDistance& joint);
 
 /// Samples in a window of testTime [s]: the 200 ms samples taken in the last testTime, i.e.
@@ -93,7 +93,7 @@ class TerminationMonitor {
   void reset(int window, std::uint8_t select);
   /// Adds a sample; returns the bit mask of selected conditions that are satisfied (0 until the
   /// window is full).
-  std::uint8_t add(const TerminationSample& s, const MonitorParams& p);
+  std::uint8_t add(const TerminationSample& s, const MonitorCommonParams& p);
   [[nodiscard]] bool full() const;
   /// The eight conditions in select_bit order (trans, ang, transVel, angVel, force, torque,
   /// forceVel, torqueVel): moving averages of the errors, rates of change of those averages

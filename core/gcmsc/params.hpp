@@ -165,16 +165,41 @@ struct TeleopParams {
 };
 
 /// Joint sensor (IV.E, eq. 7): Δθ = K (θ_actual − θ_limit)^-1 for every joint, θ_limit the
-/// nearest of its joint limits and (if singularities) the PUMA's wrist, elbow and shoulder
-/// singularities it governs. jointSensorZone and maxJointSensorVel are extensions (not paper
-/// parameters); 0 switches each off, leaving the paper's law.
-struct JointSensorParams {
-  Vec6 jointSensorGain = Vec6::Zero();  ///< K_theta [rad^2 per paper-sample], >= 0
+/// nearest of its joint limits and (if singularities) the singularities it governs (the PUMA's
+/// wrist, elbow and shoulder; for a general arm the manipulability estimate of
+/// core/arm/manipulability.hpp). jointSensorZone and maxJointSensorVel are extensions (not paper
+/// parameters); 0 switches each off, leaving the paper's law. One entry per joint of the arm.
+template <int N>
+struct JointSensorParamsT {
+  using JVec = Eigen::Matrix<double, N, 1>;
+  JVec jointSensorGain = JVec::Zero();  ///< K_theta [rad^2 per paper-sample], >= 0
   /// Extension: act only within this distance of the limit [rad], >= 0; 0: everywhere (paper).
-  Vec6 jointSensorZone = Vec6::Zero();
+  JVec jointSensorZone = JVec::Zero();
   /// Extension: rate limit [rad/s], >= 0; 0: no limit (paper).
-  Vec6 maxJointSensorVel = Vec6::Zero();
+  JVec maxJointSensorVel = JVec::Zero();
   bool singularities = true;
+};
+using JointSensorParams = JointSensorParamsT<config::kArmJoints>;
+
+/// Redundancy resolution (paper Sec. IX, an extension; only an arm with more than six joints
+/// has a null space): each cycle the previous joint setpoint moves by (I - J+ J) dq0 before the
+/// inverse kinematics, dq0 = the joint sensor's eq. 7 perturbation (jointSensorGain, zone,
+/// rate limit, limits and singularities of JointSensorParamsT) plus
+/// armAngleGain * (armAngleSetpoint - q[armAngleJoint]) * dt on the chosen joint. The Cartesian
+/// pose is that of the ring equation either way: the null-space motion only moves the arm
+/// inside its self-motion manifold. Off by default; enabling it on a 6-joint arm is rejected
+/// (not_redundant). The task-file layer does not read this group.
+struct RedundancyParams {
+  bool nullSpace = false;
+  /// The joint whose angle is driven to armAngleSetpoint (0-based; -1: none). On a 7-joint
+  /// S-R-S arm (the iiwa) joint 2 swings the elbow about the shoulder-wrist line, so its
+  /// setpoint stands for the arm angle.
+  int armAngleJoint = -1;
+  double armAngleSetpoint = 0.0;  ///< [rad], within that joint's limits (checked at start)
+  double armAngleGain = 0.0;      ///< [1/s], 0 .. 100
+  /// The null-space step is scaled down so that no joint moves faster than this [rad/s];
+  /// > 0 when nullSpace is on, <= 3.2.
+  double maxNullSpaceVel = 0.5;
 };
 
 /// Virtual restoration springs (IV.F, eq. 8). selVectSp: x, y, z, then orientation DOFs
@@ -212,7 +237,7 @@ struct FieldParams {
 };
 
 /// Monitors (V). Each threshold monitor has an enable flag; thresholds must be > 0.
-struct MonitorParams {
+struct MonitorCommonParams {
   bool posMonitor = false;
   double posThreshold = 0.1;  ///< |trDel p| [m]
   bool orientMonitor = false;
@@ -222,7 +247,6 @@ struct MonitorParams {
   bool torqueMonitor = false;
   double torqueThreshold = 10.0;  ///< |contact torque| in FORCE [N m]
   bool jSafetyMonitor = false;
-  Vec6 jSafetyLimit = Vec6::Zero();  ///< distance to a joint limit or singularity [rad], >= 0
   std::uint8_t select = 0;  ///< termination conditions tested in the ending segment (select_bit)
   double endTime = 0.0;     ///< longest ending segment [s]
   /// Moving-average window [s] (the paper gives it in ms): it holds floor(testTime / 200 ms)
@@ -238,18 +262,32 @@ struct MonitorParams {
   double endTorqueVel = 0.1;   ///< [N m/s]
 };
 
-struct GcmscParams {
+/// The monitors with jSafetyLimit, one entry per joint of the arm.
+template <int N>
+struct MonitorParamsT : MonitorCommonParams {
+  using JVec = Eigen::Matrix<double, N, 1>;
+  JVec jSafetyLimit = JVec::Zero();  ///< distance to a joint limit or singularity [rad], >= 0
+};
+using MonitorParams = MonitorParamsT<config::kArmJoints>;
+
+/// The parameter set of a primitive over an arm of N joints; GcmscParams is the PUMA's (N = 6).
+template <int N>
+struct GcmscParamsT {
+  static_assert(N >= 1 && N <= config::kMaxArmJoints, "joint count beyond config::kMaxArmJoints");
+  static constexpr int kJoints = N;
   SystemParams system;
   TrajectoryParams trajectory;
   FusionParams fusion;
   ForceParams force;
   DitherParams dither;
   TeleopParams teleop;
-  JointSensorParams jointSensor;
+  JointSensorParamsT<N> jointSensor;
   SpringParams springs;
-  MonitorParams monitor;
+  MonitorParamsT<N> monitor;
   FieldParams field;
+  RedundancyParams redundancy;
 };
+using GcmscParams = GcmscParamsT<config::kArmJoints>;
 
 /// The parameter (or start() argument) a ValidationError names: X(enumerator, stable name (the
 /// paper's parameter name, used in logs and JSON), task-file key (host_sim/taskfile's dotted key
@@ -333,7 +371,13 @@ struct GcmscParams {
   X(kFieldGain, "fieldGain", "sensor.field.fieldGain")                         \
   X(kMaxFieldVel, "maxFieldVel", "sensor.field.maxFieldVel")                   \
   X(kInfluenceDistance, "influenceDistance", "sensor.field.influenceDistance") \
-  X(kSafetyDistance, "safetyDistance", "sensor.field.safetyDistance")
+  X(kSafetyDistance, "safetyDistance", "sensor.field.safetyDistance")          \
+  /* redundancy (C++ only: no task-file key) */                                \
+  X(kNullSpace, "nullSpace", "(redundancy.nullSpace)")                         \
+  X(kArmAngleJoint, "armAngleJoint", "(redundancy.armAngleJoint)")             \
+  X(kArmAngleSetpoint, "armAngleSetpoint", "(redundancy.armAngleSetpoint)")    \
+  X(kArmAngleGain, "armAngleGain", "(redundancy.armAngleGain)")                \
+  X(kMaxNullSpaceVel, "maxNullSpaceVel", "(redundancy.maxNullSpaceVel)")
 enum class ParamField : std::uint8_t { GCMSC_PARAM_FIELDS(GCMSC_ENUMERATOR) };
 GCMSC_ENUM_NAMES(ParamField, GCMSC_PARAM_FIELDS)
 
@@ -359,7 +403,9 @@ GCMSC_ENUM_NAMES(ParamField, GCMSC_PARAM_FIELDS)
   /* start(): current joints outside the arm's limits */                                       \
   X(kOutsideJointLimits, "outside_joint_limits")                                               \
   /* force control, teleoperation or the field enabled with nothing selected (no obstacle) */  \
-  X(kNothingSelected, "nothing_selected")
+  X(kNothingSelected, "nothing_selected")                                                      \
+  /* redundancy resolution asked of an arm without a null space (six joints or fewer) */       \
+  X(kNotRedundant, "not_redundant")
 
 enum class ParamReason : std::uint8_t { GCMSC_PARAM_REASONS(GCMSC_ENUMERATOR) };
 GCMSC_ENUM_NAMES(ParamReason, GCMSC_PARAM_REASONS)
@@ -380,7 +426,9 @@ struct ValidationError {
 /// DOF needs a non-zero gain and a non-zero velocity limit, and an enabled force or teleoperation
 /// source needs a selected DOF; a selected spring DOF may have a zero gain or limit, which disables
 /// it, as in the paper's door test without springs), testTime fits its window,
-/// cartesianPeriod 1..100 ms whole ms. Returns the first failure in declaration order.
-[[nodiscard]] ValidationError validate(const GcmscParams& p);
+/// cartesianPeriod 1..100 ms whole ms, the redundancy group consistent with N. Returns the first
+/// failure in declaration order. Instantiated for N = 6 and N = 7 (validate.cpp).
+template <int N>
+[[nodiscard]] ValidationError validate(const GcmscParamsT<N>& p);
 
 }  // namespace gcmsc

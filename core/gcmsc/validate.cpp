@@ -176,10 +176,29 @@ ValidationError checkTeleop(const TeleopParams& t) {
   return okResult();
 }
 
-ValidationError checkJointSensor(const JointSensorParams& j) {
-  GCMSC_CHECK(checkVec<6>(F::kJointSensorGain, j.jointSensorGain, 0.0, 0.01));
-  GCMSC_CHECK(checkVec<6>(F::kJointSensorZone, j.jointSensorZone, 0.0, 1.0));
-  GCMSC_CHECK(checkVec<6>(F::kMaxJointSensorVel, j.maxJointSensorVel, 0.0, 3.2));
+template <int N>
+ValidationError checkJointSensor(const JointSensorParamsT<N>& j) {
+  GCMSC_CHECK(checkVec<N>(F::kJointSensorGain, j.jointSensorGain, 0.0, 0.01));
+  GCMSC_CHECK(checkVec<N>(F::kJointSensorZone, j.jointSensorZone, 0.0, 1.0));
+  GCMSC_CHECK(checkVec<N>(F::kMaxJointSensorVel, j.maxJointSensorVel, 0.0, 3.2));
+  return okResult();
+}
+
+// The null space exists only beyond six joints; the arm-angle joint is one of the arm's (its
+// setpoint's place within that joint's limits is checked by start(), which knows the limits).
+template <int N>
+ValidationError checkRedundancy(const RedundancyParams& r) {
+  if (r.nullSpace && N <= 6) return fail(F::kNullSpace, R::kNotRedundant);
+  if (r.armAngleJoint < -1 || r.armAngleJoint >= N) return fail(F::kArmAngleJoint, R::kOutOfRange);
+  GCMSC_CHECK(checkScalar(F::kArmAngleSetpoint, r.armAngleSetpoint, -7.0, 7.0));
+  GCMSC_CHECK(checkScalar(F::kArmAngleGain, r.armAngleGain, 0.0, 100.0));
+  GCMSC_CHECK(checkScalar(F::kMaxNullSpaceVel, r.maxNullSpaceVel, 0.0, 3.2));
+  if (r.nullSpace && r.armAngleJoint >= 0 && r.armAngleGain == 0.0) {
+    return fail(F::kArmAngleGain, R::kSelectedZeroGain);
+  }
+  if (r.nullSpace && r.maxNullSpaceVel == 0.0) {
+    return fail(F::kMaxNullSpaceVel, R::kSelectedZeroGain);
+  }
   return okResult();
 }
 
@@ -200,12 +219,13 @@ ValidationError checkSprings(const SpringParams& s) {
   return okResult();
 }
 
-ValidationError checkMonitor(const MonitorParams& m) {
+template <int N>
+ValidationError checkMonitor(const MonitorParamsT<N>& m) {
   GCMSC_CHECK(checkScalar(F::kPosThreshold, m.posThreshold, 0.0, 10.0, true));
   GCMSC_CHECK(checkScalar(F::kOrientThreshold, m.orientThreshold, 0.0, 100.0, true));
   GCMSC_CHECK(checkScalar(F::kForceThreshold, m.forceThreshold, 0.0, 1e5, true));
   GCMSC_CHECK(checkScalar(F::kTorqueThreshold, m.torqueThreshold, 0.0, 1e4, true));
-  GCMSC_CHECK(checkVec<6>(F::kJSafetyLimit, m.jSafetyLimit, 0.0, 1.0));
+  GCMSC_CHECK(checkVec<N>(F::kJSafetyLimit, m.jSafetyLimit, 0.0, 1.0));
   GCMSC_CHECK(checkScalar(F::kEndTime, m.endTime, 0.0, 3600.0));
   if (!finite(m.testTime)) return fail(F::kTestTime, R::kNotFinite);
   const std::size_t n = monitorWindowSamples(m.testTime);
@@ -266,11 +286,18 @@ ValidationError checkField(const FieldParams& f, bool on) {
 
 }  // namespace
 
-ValidationError validate(const GcmscParams& p) {
-  const ValidationError checks[] = {
-      checkSystem(p.system),   checkTrajectory(p.trajectory), checkForce(p.force),
-      checkDither(p.dither),   checkTeleop(p.teleop),         checkJointSensor(p.jointSensor),
-      checkSprings(p.springs), checkMonitor(p.monitor),       checkField(p.field, p.fusion.field)};
+template <int N>
+ValidationError validate(const GcmscParamsT<N>& p) {
+  const ValidationError checks[] = {checkSystem(p.system),
+                                    checkTrajectory(p.trajectory),
+                                    checkForce(p.force),
+                                    checkDither(p.dither),
+                                    checkTeleop(p.teleop),
+                                    checkJointSensor(p.jointSensor),
+                                    checkSprings(p.springs),
+                                    checkMonitor(p.monitor),
+                                    checkField(p.field, p.fusion.field),
+                                    checkRedundancy<N>(p.redundancy)};
   for (const ValidationError& e : checks) {
     if (!e.ok()) return e;
   }
@@ -287,5 +314,8 @@ ValidationError validate(const GcmscParams& p) {
   }
   return okResult();
 }
+
+template ValidationError validate<6>(const GcmscParamsT<6>& p);
+template ValidationError validate<7>(const GcmscParamsT<7>& p);
 
 }  // namespace gcmsc
