@@ -62,8 +62,8 @@ class PumaArm {
 
 /// The iteration bounds GeneralArm uses: a tracking step starts next to its solution (Gauss-
 /// Newton converges in a few iterations); a reach check may start far away.
-inline constexpr DlsParams kDlsTrack{20, 1e-10, 1e-10, 0.04, 0.04, 0.2};
-inline constexpr DlsParams kDlsReach{200, 1e-10, 1e-10, 0.04, 0.04, 0.2};
+inline constexpr DlsParams kDlsTrack{20, 1e-10, 1e-10, 0.01, 0.02, 0.2};
+inline constexpr DlsParams kDlsReach{200, 1e-10, 1e-10, 0.01, 0.02, 0.2};
 
 template <int N>
 class GeneralArm {

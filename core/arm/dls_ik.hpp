@@ -45,8 +45,11 @@ struct DlsParams {
   int maxIterations = 20;  ///< bound of the loop, >= 1
   double posTol = 1e-10;   ///< convergence: position error [m]
   double rotTol = 1e-10;   ///< convergence: orientation error [rad]
-  double epsilon = 0.04;   ///< damping starts below this smallest singular value
-  double lambdaMax = 0.04; ///< damping at sigma_min = 0
+  /// Damping starts below this smallest singular value. The PUMA's sigma_min is about 0.03
+  /// at |sin q5| = 0.3 (the wrist block's columns are unit axes): 0.01 damps only the last
+  /// few degrees before a singularity, where convergence becomes linear.
+  double epsilon = 0.01;
+  double lambdaMax = 0.02;  ///< damping at sigma_min = 0 (the step is at most sigma / lambda^2)
   double maxStep = 0.2;    ///< largest joint change of one iteration [rad]
 };
 
