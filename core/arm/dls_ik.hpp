@@ -33,10 +33,10 @@
 
 namespace gcmsc {
 
-#define GCMSC_DLS_STATUSES(X)              \
-  X(kConverged, "converged")               \
-  X(kIterationLimit, "iteration limit")    \
-  X(kJointLimit, "joint limit")            \
+#define GCMSC_DLS_STATUSES(X)           \
+  X(kConverged, "converged")            \
+  X(kIterationLimit, "iteration limit") \
+  X(kJointLimit, "joint limit")         \
   X(kInvalidInput, "invalid input")
 enum class DlsStatus : std::uint8_t { GCMSC_DLS_STATUSES(GCMSC_ENUMERATOR) };
 GCMSC_ENUM_NAMES(DlsStatus, GCMSC_DLS_STATUSES)
@@ -50,16 +50,16 @@ struct DlsParams {
   /// few degrees before a singularity, where convergence becomes linear.
   double epsilon = 0.01;
   double lambdaMax = 0.02;  ///< damping at sigma_min = 0 (the step is at most sigma / lambda^2)
-  double maxStep = 0.2;    ///< largest joint change of one iteration [rad]
+  double maxStep = 0.2;     ///< largest joint change of one iteration [rad]
 };
 
 struct DlsResult {
   DlsStatus status = DlsStatus::kInvalidInput;
-  int iterations = 0;        ///< steps taken
-  double pos_err = 0.0;      ///< final |e_p| [m]
-  double rot_err = 0.0;      ///< final |e_r| [rad]
-  double sigma_min = 0.0;    ///< smallest singular value at the last step
-  double lambda = 0.0;       ///< damping of the last step
+  int iterations = 0;      ///< steps taken
+  double pos_err = 0.0;    ///< final |e_p| [m]
+  double rot_err = 0.0;    ///< final |e_r| [rad]
+  double sigma_min = 0.0;  ///< smallest singular value at the last step
+  double lambda = 0.0;     ///< damping of the last step
 };
 
 /// Damping of the law above for a smallest singular value sigma_min.

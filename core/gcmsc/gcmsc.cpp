@@ -76,7 +76,7 @@ ValidationError GcmscT<Arm>::start(const Params& p, const JointArg<N>& q_now) {
 // poses only, so that a rejection changes nothing.
 template <class Arm>
 ValidationError GcmscT<Arm>::checkStart(const Params& p, const JointArg<N>& q_now,
-                                  StartPoses& poses) const {
+                                        StartPoses& poses) const {
   const ValidationError e = validate(p);
   if (!e.ok()) return e;
   for (int i = 0; i < N; ++i) {
@@ -173,12 +173,12 @@ GcmscResult GcmscT<Arm>::step(const Inputs& in, Outputs& out) {
 // One cycle's intermediate values, handed from one step of stepRunning() to the next.
 template <class Arm>
 struct GcmscT<Arm>::Cycle {
-  double t_prev = 0.0;         ///< time at the previous cycle [s]
-  double t_now = 0.0;          ///< [s]
-  double seg_t = 0.0;          ///< time in the segment [s]
+  double t_prev = 0.0;             ///< time at the previous cycle [s]
+  double t_now = 0.0;              ///< [s]
+  double seg_t = 0.0;              ///< time in the segment [s]
   std::array<Transform, N + 1> f;  ///< measured DH frames (f[N] = the last, T6 for the PUMA)
-  Transform tn;                ///< measured TN
-  Mat3 r_world_tn;             ///< TN orientation w.r.t. WORLD
+  Transform tn;                    ///< measured TN
+  Mat3 r_world_tn;                 ///< TN orientation w.r.t. WORLD
   ForceControlOut fc;
   JointSensorOutT<N> js;
   FieldOut field;

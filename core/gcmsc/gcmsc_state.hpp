@@ -17,11 +17,11 @@ template <int N>
 struct GcmscStateT {
   double dt = config::kPaperCartesianPeriodS;  ///< cartesianPeriod [s]
   // Per-sample gains as rates (computed once in start(), see params.hpp).
-  Vec6 force_rate = Vec6::Zero();   ///< forceGains / 0.01 s
-  Vec4 spring_frac = Vec4::Zero();  ///< per-cycle fraction 1 - exp(-rate dt)
+  Vec6 force_rate = Vec6::Zero();                ///< forceGains / 0.01 s
+  Vec4 spring_frac = Vec4::Zero();               ///< per-cycle fraction 1 - exp(-rate dt)
   JointVec<N> joint_rate = JointVec<N>::Zero();  ///< jointSensorGain / 0.01 s
-  double field_rate = 0.0;          ///< fieldGain / 0.01 s [m^2/s]
-  FieldFrames field_frames;         ///< obstacle frames from BASE
+  double field_rate = 0.0;                       ///< fieldGain / 0.01 s [m^2/s]
+  FieldFrames field_frames;                      ///< obstacle frames from BASE
   Transform trTool_inv = Transform::Identity();
   Transform trTnInit = Transform::Identity();
   Transform trTnDestAbs = Transform::Identity();

@@ -60,7 +60,8 @@ struct MonitorVerdict {
 
 /// Evaluates the enabled threshold monitors in the order above.
 /// @param joint the joint sensor's nearest approach (joint -1: not computed this cycle)
-[[nodiscard]] MonitorVerdict thresholdMonitors(const MonitorCommonParams& p, const MonitoredValues& v,
+[[nodiscard]] MonitorVerdict thresholdMonitors(const MonitorCommonParams& p,
+                                               const MonitoredValues& v,
                                                const JointLimitDistance& joint);
 
 /// Samples in a window of testTime [s]: the 200 ms samples taken in the last testTime, i.e.

@@ -13,7 +13,8 @@ namespace {
 static_assert(std::string_view(toString(GcmscResult::kHandControllerLost)) ==
               "hand_controller_lost");
 static_assert(enumCount<GcmscResult>() == static_cast<std::size_t>(kLastGcmscResult) + 1);
-static_assert(enumCount<ParamField>() == static_cast<std::size_t>(ParamField::kMaxNullSpaceVel) + 1);
+static_assert(enumCount<ParamField>() ==
+              static_cast<std::size_t>(ParamField::kMaxNullSpaceVel) + 1);
 static_assert(enumDeclared<uplink::MsgType>(33) && !enumDeclared<uplink::MsgType>(9));
 
 TEST(EnumNames, NamesAreTheStableStrings) {

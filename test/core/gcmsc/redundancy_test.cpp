@@ -134,11 +134,11 @@ TEST(Redundancy, NullSpaceKeepsTheTnPoseAndGrowsTheMargins) {
   const double ma = margin(arm, a.q.back());
   const double mb = margin(arm, b.q.back());
   EXPECT_GE(mb, ma);
-  std::printf("joint 1 margin [deg]: start %.2f, end without null space %.2f, with %.2f; "
-              "smallest margin: start %.2f, without %.2f, with %.2f\n",
-              near0(q0) / iiwa14::kDeg, near0(a.q.back()) / iiwa14::kDeg,
-              near0(b.q.back()) / iiwa14::kDeg, m0 / iiwa14::kDeg, ma / iiwa14::kDeg,
-              mb / iiwa14::kDeg);
+  std::printf(
+      "joint 1 margin [deg]: start %.2f, end without null space %.2f, with %.2f; "
+      "smallest margin: start %.2f, without %.2f, with %.2f\n",
+      near0(q0) / iiwa14::kDeg, near0(a.q.back()) / iiwa14::kDeg, near0(b.q.back()) / iiwa14::kDeg,
+      m0 / iiwa14::kDeg, ma / iiwa14::kDeg, mb / iiwa14::kDeg);
 }
 
 TEST(Redundancy, ArmAngleJointGoesToItsSetpoint) {

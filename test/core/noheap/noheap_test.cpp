@@ -28,6 +28,9 @@
 #include "core/arm/puma560_ik.hpp"
 #define GCMSC_NOHEAP_HAVE_IK 1
 #endif
+#include "core/arm/arm_interface.hpp"
+#include "core/arm/iiwa14.hpp"
+#include "core/gcmsc/gcmsc.hpp"
 #if __has_include("core/arm/puma560_singularity.hpp")
 #include "core/arm/puma560_singularity.hpp"
 #define GCMSC_NOHEAP_HAVE_SINGULARITY 1
@@ -291,6 +294,63 @@ TEST(NoHeap, SevenJointArmAllocatesNothing) {
     allocs = g_allocs;
   }
   g_sink = s;
+  EXPECT_EQ(allocs, 0);
+}
+
+// A general arm: the DLS IK (converging, at its iteration bound, at a singular pose), the
+// manipulability and its gradient, the null-space projection, and steps of the 7-joint
+// primitive with the null-space motion, the joint sensor and its monitor on.
+TEST(NoHeap, GeneralArmAndItsPrimitiveAllocateNothing) {
+  const ArmModel<7> arm = iiwa14::model();
+  JointVec<7> q = iiwa14::homeQ();
+  q(5) = 1.0;
+  JointVec<7> q_far = q;
+  q_far(0) += 0.5;
+  q_far(3) += 0.3;
+  gcmsc::GcmscParamsT<7> p;
+  p.trajectory.trTnDest = Transform(Eigen::Translation3d(0.02, 0.0, 0.0));
+  p.fusion.jointSensor = true;
+  p.jointSensor.jointSensorGain = JointVec<7>::Constant(1e-4);
+  p.monitor.jSafetyMonitor = true;
+  p.monitor.jSafetyLimit = JointVec<7>::Constant(0.01);
+  p.redundancy.nullSpace = true;
+  p.redundancy.armAngleJoint = 2;
+  p.redundancy.armAngleGain = 1.0;
+  gcmsc::GcmscT<GeneralArm<7>> prim{arm};
+  ASSERT_TRUE(prim.start(p, q).ok());
+  double s = 0.0;
+  long allocs = 0;
+  int steps = 0;
+  {
+    NoHeapRegion region;
+    JointVec<7> out;
+    DlsParams one;
+    one.maxIterations = 1;
+    s += static_cast<double>(dlsIk(arm, forwardKinematics(arm, q_far), q, DlsParams{}, out).status);
+    s += static_cast<double>(dlsIk(arm, forwardKinematics(arm, q_far), q, one, out).status);
+    JointVec<7> q_sing = q;
+    q_sing(3) = 0.0;  // stretched elbow
+    s += static_cast<double>(dlsIk(arm, forwardKinematics(arm, q_far), q_sing, one, out).status);
+    std::array<Transform, 8> f;
+    forwardKinematicsAll(arm, q, f);
+    const Manipulability<7> m = manipulability<7>(f);
+    s += m.w + m.grad.sum();
+    for (const auto& a : singularApproachesFromManipulability<7>(q, m)) s += a.distance;
+    s += nullSpaceProjection<7>(jacobian(arm, q), JointVec<7>::Ones()).sum();
+    gcmsc::GcmscT<GeneralArm<7>>::Inputs in;
+    in.q = q;
+    gcmsc::GcmscT<GeneralArm<7>>::Outputs o;
+    for (int k = 0; k < 20; ++k) {
+      if (prim.step(in, o) != gcmsc::GcmscResult::kRunning) break;
+      in.q = o.q_cmd;
+      ++steps;
+    }
+    s += o.q_cmd.sum();
+    region.stop();
+    allocs = g_allocs;
+  }
+  g_sink = s;
+  EXPECT_EQ(steps, 20);
   EXPECT_EQ(allocs, 0);
 }
 
