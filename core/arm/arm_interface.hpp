@@ -22,6 +22,7 @@
 
 #include "core/arm/arm_model.hpp"
 #include "core/arm/dls_ik.hpp"
+#include "core/arm/jacobian_svd.hpp"
 #include "core/arm/manipulability.hpp"
 #include "core/arm/puma560_ik.hpp"
 #include "core/arm/puma560_singularity.hpp"
@@ -103,13 +104,11 @@ class GeneralArm {
 /// singularity the lost direction belongs to the null space as well).
 template <int N>
 JointVec<N> nullSpaceProjection(const Jacobian<N>& j, const JointVec<N>& v) {
-  const Eigen::JacobiSVD<Jacobian<N>> svd(j, Eigen::ComputeFullV);
-  const auto& s = svd.singularValues();
-  constexpr int kRank = N < 6 ? N : 6;
+  const JacobianSvd<N> svd(j, Eigen::ComputeFullV);
   JointVec<N> out = v;
-  for (int k = 0; k < kRank; ++k) {
-    if (!(s(k) > 1e-12 * s(0))) continue;
-    const auto vk = svd.matrixV().col(k);
+  for (int k = 0; k < 6; ++k) {
+    if (!(svd.sigma(k) > 1e-12 * svd.sigma(0))) continue;
+    const JointVec<N> vk = svd.v(k);
     out -= vk.dot(v) * vk;
   }
   return out;

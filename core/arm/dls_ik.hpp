@@ -20,13 +20,13 @@
 // otherwise kIterationLimit; q_out holds the last iterate either way (finite, within limits).
 #pragma once
 
-#include <Eigen/SVD>
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 
 #include "core/arm/arm_model.hpp"
+#include "core/arm/jacobian_svd.hpp"
 #include "core/arm/kinematics.hpp"
 #include "core/enum_names.hpp"
 #include "core/geometry/geometry.hpp"
@@ -72,17 +72,16 @@ inline double dlsLambdaSquared(double sigma_min, const DlsParams& p) {
 /// One damped least-squares step for the pose error e at Jacobian j (before the step limit).
 template <int N>
 JointVec<N> dlsStep(const Jacobian<N>& j, const Vec6& e, const DlsParams& p, DlsResult& r) {
-  const Eigen::JacobiSVD<Jacobian<N>> svd(j, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const auto& s = svd.singularValues();
-  constexpr int kRank = N < 6 ? N : 6;
-  r.sigma_min = s(kRank - 1);
+  const JacobianSvd<N> svd(j, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  r.sigma_min = svd.sigma(5);
   const double l2 = dlsLambdaSquared(r.sigma_min, p);
   r.lambda = std::sqrt(l2);
   JointVec<N> dq = JointVec<N>::Zero();
-  for (int k = 0; k < kRank; ++k) {
-    const double den = s(k) * s(k) + l2;
+  for (int k = 0; k < 6; ++k) {
+    const double s = svd.sigma(k);
+    const double den = s * s + l2;
     if (!(den > 0.0)) continue;  // sigma = 0 undamped: that direction gets no motion
-    dq += (s(k) / den) * svd.matrixU().col(k).dot(e) * svd.matrixV().col(k);
+    dq += (s / den) * svd.u(k).dot(e) * svd.v(k);
   }
   return dq;
 }

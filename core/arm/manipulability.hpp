@@ -26,11 +26,11 @@
 // along it: distance kNoSingularityDistance.
 #pragma once
 
-#include <Eigen/SVD>
 #include <array>
 #include <cmath>
 
 #include "core/arm/arm_model.hpp"
+#include "core/arm/jacobian_svd.hpp"
 #include "core/arm/kinematics.hpp"
 #include "core/arm/singularity.hpp"
 
@@ -72,8 +72,9 @@ template <int N>
 Manipulability<N> manipulability(const std::array<Transform, N + 1>& frames) {
   static_assert(N >= 6, "the measure needs a full-rank 6 x N Jacobian to be non-zero");
   const Jacobian<N> j = jacobianAtLastFrame<N>(frames);
-  const Eigen::JacobiSVD<Jacobian<N>> svd(j, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const Vec6 s = svd.singularValues();
+  const JacobianSvd<N> svd(j, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Vec6 s;
+  for (int k = 0; k < 6; ++k) s(k) = svd.sigma(k);
   Manipulability<N> m;
   m.w = s.prod();
   m.sigma_min = s(5);
@@ -87,7 +88,7 @@ Manipulability<N> manipulability(const std::array<Transform, N + 1>& frames) {
     const Jacobian<N> dj = jacobianDerivative<N>(frames, i);
     double g = 0.0;
     for (int k = 0; k < 6; ++k) {
-      g += others(k) * svd.matrixU().col(k).dot(dj * svd.matrixV().col(k));
+      g += others(k) * svd.u(k).dot(dj * svd.v(k));
     }
     m.grad(i) = g;
   }
